@@ -1,0 +1,23 @@
+"""corrugation: how rail corrugation, axle load and speed drive the track's response.
+
+The public API is `Scenario` and `simulate`; see README.md.
+"""
+
+from importlib.metadata import PackageNotFoundError, version
+
+from corrugation.scenario import ModelParameters, Scenario
+from corrugation.simulate import SimulationError, SimulationResult, simulate
+
+try:
+    __version__ = version("corrugation")
+except PackageNotFoundError:  # running from a source tree that is not installed
+    __version__ = "0+unknown"
+
+__all__ = [
+    "ModelParameters",
+    "Scenario",
+    "SimulationError",
+    "SimulationResult",
+    "__version__",
+    "simulate",
+]

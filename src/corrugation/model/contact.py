@@ -1,0 +1,45 @@
+"""Wheel-rail contact: the paper's linearised Hertz spring (eq. 9) or full Hertz."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["CONTACT_LAWS", "ContactParameters", "contact_force", "linearised_stiffness"]
+
+CONTACT_LAWS = ("linear", "hertz")
+
+
+@dataclass(frozen=True)
+class ContactParameters:
+    """Contact law and its constants (per wheel, not halved).
+
+    `linear_stiffness_n_per_m = None` linearises Hertz at the static wheel load:
+    `K_H = 1.5 P_0^(1/3) / G`.
+    """
+
+    hertz_coefficient_m_per_n23: float = 5.18e-8
+    linear_stiffness_n_per_m: float | None = None
+
+
+def linearised_stiffness(contact: ContactParameters, static_wheel_load_n: float) -> float:
+    """`K_H` of the linear law: the given value, or Hertz's tangent at `P_0`."""
+    if contact.linear_stiffness_n_per_m is not None:
+        return float(contact.linear_stiffness_n_per_m)
+    return 1.5 * static_wheel_load_n ** (1.0 / 3.0) / contact.hertz_coefficient_m_per_n23
+
+
+def contact_force(
+    compression_m: np.ndarray, law: str, stiffness: float, hertz_coefficient: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """Contact force `P(δ)` (positive in compression) and its tangent `dP/dδ`.
+
+    linear: `P = K_H δ` (tension allowed and reported); hertz: `P = (max(δ,0)/G)^(3/2)`.
+    """
+    delta = np.asarray(compression_m, dtype=float)
+    if law == "linear":
+        return stiffness * delta, np.full_like(delta, stiffness)
+    positive = np.maximum(delta, 0.0)
+    root = np.sqrt(positive / hertz_coefficient)
+    return root**3, 1.5 * root / hertz_coefficient

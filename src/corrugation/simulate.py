@@ -1,0 +1,85 @@
+"""One run: validate, discretise, solve, measure."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+from corrugation.model.system import build_system
+from corrugation.scenario import ModelParameters, Scenario, validate_options
+from corrugation.solver.discretisation import choose_discretisation
+from corrugation.solver.metrics import history_frame, metrics_from_history
+from corrugation.solver.newmark import DivergenceError, solve_fast
+from corrugation.solver.reference import solve_reference
+from corrugation.solver.static import ConvergenceError, static_equilibrium
+
+__all__ = ["SimulationError", "SimulationResult", "simulate"]
+
+SOLVERS = {"fast": solve_fast, "reference": solve_reference}
+
+
+class SimulationError(RuntimeError):
+    """A run that diverged or whose contact iteration failed; names the scenario."""
+
+
+@dataclass(frozen=True)
+class SimulationResult:
+    """`metrics`: MODEL.md's scalar outputs; `history`: a DataFrame when asked for."""
+
+    scenario: Scenario
+    metrics: dict
+    history: pd.DataFrame | None = None
+
+
+def static_rail_deflection_m(params, scenario, elements_per_bay: int, contact: str) -> float:
+    """Largest `w(x_i)` over the wheels, smooth rail, static, at the start position."""
+    system = build_system(params, scenario, elements_per_bay, contact, smooth=True)
+    y, _ = static_equilibrium(system)
+    first, shapes = system.wheel_interpolation(system.wheel_positions(0.0))
+    q = y[: system.n_rail_dof]
+    return max(float(shapes[i] @ q[first[i] : first[i] + 4]) for i in range(4))
+
+
+def simulate(
+    scenario: Scenario,
+    discretisation: str = "converged",
+    contact: str = "linear",
+    history: bool = False,
+    params: ModelParameters | None = None,
+    solver: str = "fast",
+) -> SimulationResult:
+    """Simulate the half car passing over the corrugated rail of `scenario`.
+
+    Raises `ValueError` for bad input before any work, and `SimulationError` when the
+    run diverges.
+    """
+    params = params or ModelParameters()
+    scenario.validate(params.vehicle)
+    validate_options(discretisation, contact)
+    if solver not in SOLVERS:
+        raise ValueError(f"solver = {solver!r} is unknown; allowed: {', '.join(SOLVERS)}")
+    start = time.perf_counter()
+    choice = choose_discretisation(
+        discretisation, scenario.depth_m, scenario.wavelength_m, scenario.speed_m_per_s,
+        params.rail,
+    )
+    system = build_system(params, scenario, choice.elements_per_bay, contact)
+    dt, n_steps = choice.steps(system.duration_s)
+    try:
+        result = SOLVERS[solver](system, dt, n_steps)
+    except (DivergenceError, ConvergenceError) as error:
+        raise SimulationError(f"{scenario} ({discretisation}, {contact}): {error}") from error
+    if not result.is_finite():
+        raise SimulationError(f"{scenario} ({discretisation}, {contact}): non-finite state")
+    static = static_rail_deflection_m(params, scenario, choice.elements_per_bay, contact)
+    metrics = metrics_from_history(
+        result, system, static, choice.elements_per_bay, time.perf_counter() - start
+    )
+    if not all(np.isfinite(v) for v in metrics.values()):
+        raise SimulationError(f"{scenario} ({discretisation}, {contact}): non-finite metrics")
+    return SimulationResult(
+        scenario=scenario, metrics=metrics, history=history_frame(result) if history else None
+    )

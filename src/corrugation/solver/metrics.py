@@ -1,0 +1,83 @@
+"""The scalar metrics of one run (MODEL.md, outputs) and its optional time histories."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from corrugation.model.system import SETTLING_DISTANCE_M, TrackSystem
+from corrugation.solver.history import History
+
+__all__ = ["METRIC_NAMES", "history_frame", "metrics_from_history"]
+
+METRIC_NAMES = (
+    "rail_disp_max_mm",
+    "rail_disp_mid_max_mm",
+    "static_rail_disp_mm",
+    "contact_force_max_kN",
+    "contact_force_min_kN",
+    "dynamic_factor",
+    "contact_loss",
+    "wheel_disp_max_mm",
+    "carbody_acc_max_ms2",
+    "dt_s",
+    "elements_per_bay",
+    "n_steps",
+    "wall_s",
+)
+
+
+def settled(history: History, system: TrackSystem) -> np.ndarray:
+    """Mask of the samples after the first 3 m of travel (the settling distance)."""
+    travelled = history.vehicle_position_m - system.start_position_m
+    return travelled >= SETTLING_DISTANCE_M - 1e-12
+
+
+def metrics_from_history(
+    history: History,
+    system: TrackSystem,
+    static_rail_disp_m: float,
+    elements_per_bay: int,
+    wall_s: float,
+) -> dict[str, float | int | bool]:
+    """Every metric of MODEL.md, extremes taken after the settling distance."""
+    keep = settled(history, system)
+    force = history.contact_force_n[keep]
+    if system.law == "linear":
+        lost = bool((force < 0.0).any())
+    else:
+        lost = bool((force <= 0.0).any())  # a wheel in the air carries exactly zero
+    force_max = float(force.max())
+    dt = float(history.time_s[1] - history.time_s[0])
+    return {
+        "rail_disp_max_mm": 1e3 * float(history.rail_under_wheel_m[keep].max()),
+        "rail_disp_mid_max_mm": 1e3 * float(history.rail_mid_m[keep].max()),
+        "static_rail_disp_mm": 1e3 * static_rail_disp_m,
+        "contact_force_max_kN": 1e-3 * force_max,
+        "contact_force_min_kN": 1e-3 * float(force.min()),
+        "dynamic_factor": force_max / system.static_wheel_load_n,
+        "contact_loss": lost,
+        "wheel_disp_max_mm": 1e3 * float(history.wheel_disp_m[keep].max()),
+        "carbody_acc_max_ms2": float(np.abs(history.carbody_acc_m_per_s2[keep]).max()),
+        "dt_s": dt,
+        "elements_per_bay": int(elements_per_bay),
+        "n_steps": int(history.time_s.size - 1),
+        "wall_s": float(wall_s),
+    }
+
+
+def history_frame(history: History) -> pd.DataFrame:
+    """The time histories as a table: time, position, mid-rail and per-wheel columns."""
+    columns = {
+        "time_s": history.time_s,
+        "vehicle_position_m": history.vehicle_position_m,
+        "rail_mid_disp_mm": 1e3 * history.rail_mid_m,
+    }
+    for i in range(4):
+        columns[f"contact_force_{i + 1}_kN"] = 1e-3 * history.contact_force_n[:, i]
+    for i in range(4):
+        columns[f"rail_disp_wheel_{i + 1}_mm"] = 1e3 * history.rail_under_wheel_m[:, i]
+    for i in range(4):
+        columns[f"wheel_disp_{i + 1}_mm"] = 1e3 * history.wheel_disp_m[:, i]
+    columns["carbody_acc_ms2"] = history.carbody_acc_m_per_s2
+    return pd.DataFrame(columns)

@@ -1,0 +1,121 @@
+"""The plain reference solver: assemble the coupled matrices and solve every step.
+
+This is the paper's method, written to be obviously correct rather than fast: at each
+step the contact springs (or Hertz tangents) are assembled into the full sparse
+matrix and the whole system is solved. The fast solver must agree with it.
+
+Both solvers integrate the vehicle's departure from its static equilibrium at the
+start: the soft secondary suspension settles the car body by about 1.3 m, and in
+absolute coordinates that metre-scale value would drown the body's 1e-4 m/s²
+accelerations (from Newmark's `a0 (z_new - z)`, `a0 ~ 1e8`) in rounding.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse.linalg as spla
+
+from corrugation.model.contact import contact_force
+from corrugation.model.system import TrackSystem
+from corrugation.solver.history import History, newmark_constants
+from corrugation.solver.static import (
+    external_load,
+    full_matrices,
+    solve_contact_newton,
+    static_equilibrium,
+)
+
+__all__ = ["newmark_linear", "solve_reference"]
+
+NEWTON_TOLERANCE_M = 1e-16
+
+
+def newmark_linear(mass, damping, stiffness, load, y0, v0, dt, n_steps):
+    """Newmark average acceleration for `M ÿ + C ẏ + K y = f(t)` with constant matrices.
+
+    `load(t)` returns the load vector. Returns displacements, shape `(n_steps+1, n)`.
+    """
+    a = newmark_constants(dt).as_array
+    mass, damping, stiffness = (np.atleast_2d(m) for m in (mass, damping, stiffness))
+    y, v = np.atleast_1d(np.asarray(y0, float)), np.atleast_1d(np.asarray(v0, float))
+    acc = np.linalg.solve(mass, load(0.0) - damping @ v - stiffness @ y)
+    effective = stiffness + a[0] * mass + a[1] * damping
+    out = [y.copy()]
+    for n in range(1, n_steps + 1):
+        rhs = load(n * dt) + mass @ (a[0] * y + a[2] * v + a[3] * acc)
+        rhs += damping @ (a[1] * y + a[4] * v + a[5] * acc)
+        y_new = np.linalg.solve(effective, rhs)
+        acc_new = a[0] * (y_new - y) - a[2] * v - a[3] * acc
+        v = v + a[6] * acc + a[7] * acc_new
+        y, acc = y_new, acc_new
+        out.append(y.copy())
+    return np.array(out)
+
+
+def solve_reference(system: TrackSystem, dt: float, n_steps: int) -> History:
+    """Integrate the coupled system from static equilibrium over `n_steps` of `dt`."""
+    a = newmark_constants(dt).as_array
+    m, c, k = full_matrices(system)
+    f = external_load(system)
+    effective = (k + a[0] * m + a[1] * c).tocsr()
+    kh = system.contact_stiffness_n_per_m
+    y_static, force = static_equilibrium(system)
+    shift = np.zeros_like(y_static)
+    shift[system.n_rail_dof :] = y_static[system.n_rail_dof :]
+    f = f - k @ shift
+    y = y_static - shift
+    v = np.zeros_like(y)
+    acc = np.zeros_like(y)  # at rest in static equilibrium
+    n_r, mid = system.n_rail_dof, system.mid_dof
+    rec = _Recorder(n_steps + 1)
+    rec.store(0, 0.0, system, y + shift, force, acc, n_r, mid)
+    for n in range(1, n_steps + 1):
+        t = n * dt
+        x = system.wheel_positions(t)
+        b = system.contact_matrix(x)
+        r = system.roughness(x) - b.T @ shift
+        rhs = f + m @ (a[0] * y + a[2] * v + a[3] * acc) + c @ (a[1] * y + a[4] * v + a[5] * acc)
+        if system.law == "linear":
+            y_new = spla.spsolve((effective + kh * (b @ b.T)).tocsc(), rhs + kh * (b @ r))
+        else:
+            y_new = solve_contact_newton(effective, rhs, b, r, system, y, NEWTON_TOLERANCE_M)
+        force, _ = contact_force(b.T @ y_new - r, system.law, kh, system.hertz_coefficient)
+        acc_new = a[0] * (y_new - y) - a[2] * v - a[3] * acc
+        v = v + a[6] * acc + a[7] * acc_new
+        y, acc = y_new, acc_new
+        rec.store(n, t, system, y + shift, force, acc, n_r, mid)
+    return rec.history(system)
+
+
+class _Recorder:
+    """Fills the history arrays step by step."""
+
+    def __init__(self, n: int):
+        self.t = np.empty(n)
+        self.mid = np.empty(n)
+        self.under = np.empty((n, 4))
+        self.force = np.empty((n, 4))
+        self.wheel = np.empty((n, 4))
+        self.acc = np.empty(n)
+
+    def store(self, n, t, system, y, force, acc, n_r, mid):
+        first, shapes = system.wheel_interpolation(system.wheel_positions(t))
+        q = y[:n_r]
+        self.t[n] = t
+        self.mid[n] = q[mid]
+        self.under[n] = [shapes[i] @ q[first[i] : first[i] + 4] for i in range(4)]
+        self.force[n] = force
+        self.wheel[n] = y[n_r + 6 : n_r + 10]
+        self.acc[n] = acc[n_r]
+
+    def history(self, system: TrackSystem) -> History:
+        return History(
+            time_s=self.t,
+            vehicle_position_m=system.start_position_m + system.speed_m_per_s * self.t,
+            rail_mid_m=self.mid,
+            rail_under_wheel_m=self.under,
+            contact_force_n=self.force,
+            wheel_disp_m=self.wheel,
+            carbody_acc_m_per_s2=self.acc,
+        )
+
