@@ -6,7 +6,7 @@ The public API is `Scenario` and `simulate`; see README.md.
 from importlib.metadata import PackageNotFoundError, version
 
 from corrugation.scenario import ModelParameters, Scenario
-from corrugation.simulate import SimulationError, SimulationResult, simulate
+from corrugation.simulate import MODEL_VERSION, SimulationError, SimulationResult, simulate
 
 try:
     __version__ = version("corrugation")
@@ -14,6 +14,7 @@ except PackageNotFoundError:  # running from a source tree that is not installed
     __version__ = "0+unknown"
 
 __all__ = [
+    "MODEL_VERSION",
     "ModelParameters",
     "Scenario",
     "SimulationError",

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields, replace
 
 from corrugation.model.contact import CONTACT_LAWS, ContactParameters
 from corrugation.model.rail import RailParameters
@@ -24,6 +24,35 @@ class ModelParameters:
     supports: SupportParameters = field(default_factory=SupportParameters)
     vehicle: VehicleParameters = field(default_factory=VehicleParameters)
     contact: ContactParameters = field(default_factory=ContactParameters)
+
+    @classmethod
+    def from_dict(cls, overrides: dict | None) -> ModelParameters:
+        """Defaults with `overrides` applied, e.g. `{"supports": {"stiffness_n_per_m": 2e7}}`.
+
+        Unknown groups or fields, and non-numeric values, raise `ValueError`.
+        """
+        params = cls()
+        for group, values in (overrides or {}).items():
+            if group not in {f.name for f in fields(cls)}:
+                allowed = ", ".join(f.name for f in fields(cls))
+                raise ValueError(f"params.{group} is unknown; allowed groups: {allowed}")
+            current = getattr(params, group)
+            known = {f.name for f in fields(current)}
+            for name, value in (values or {}).items():
+                if name not in known:
+                    raise ValueError(
+                        f"params.{group}.{name} is unknown; allowed: {', '.join(sorted(known))}"
+                    )
+                optional = name == "linear_stiffness_n_per_m" and value is None
+                if not optional and (
+                    isinstance(value, bool)
+                    or not isinstance(value, int | float)
+                    or not math.isfinite(value)
+                    or value <= 0
+                ):
+                    raise ValueError(f"params.{group}.{name} = {value!r} must be a number > 0")
+            params = replace(params, **{group: replace(current, **(values or {}))})
+        return params
 
 
 @dataclass(frozen=True)

@@ -16,7 +16,11 @@ from corrugation.solver.newmark import DivergenceError, solve_fast
 from corrugation.solver.reference import solve_reference
 from corrugation.solver.static import ConvergenceError, static_equilibrium
 
-__all__ = ["SimulationError", "SimulationResult", "simulate"]
+__all__ = ["MODEL_VERSION", "SimulationError", "SimulationResult", "simulate"]
+
+# Part of every run's content hash (run_id): bump it whenever a change to the physics or
+# the discretisation rule changes any result, so that cached runs are not reused.
+MODEL_VERSION = "1"
 
 SOLVERS = {"fast": solve_fast, "reference": solve_reference}
 

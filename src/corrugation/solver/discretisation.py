@@ -72,3 +72,23 @@ def choose_discretisation(
         dt_target_s=1.0 / (STEPS_PER_PERIOD * f_max),
         elements_per_bay=max(MIN_ELEMENTS_PER_BAY, math.ceil(per_bay - 1e-9)),
     )
+
+
+def run_size(
+    name: str, depth_m: float, wavelength_m: float, speed_m_per_s: float, rail: RailParameters,
+    travel_m: float,
+) -> dict[str, int | float]:
+    """Steps, DOF and the solver's working memory for one run, without running it.
+
+    The fast solver holds the dense inverse of the rail's effective matrix (n_dof² floats)
+    and ~16 history channels per step.
+    """
+    choice = choose_discretisation(name, depth_m, wavelength_m, speed_m_per_s, rail)
+    _, n_steps = choice.steps(travel_m / speed_m_per_s)
+    n_dof = 2 * (rail.n_bays * choice.elements_per_bay + 1)
+    return {
+        "n_steps": n_steps,
+        "elements_per_bay": choice.elements_per_bay,
+        "n_dof": n_dof,
+        "memory_bytes": 8 * (n_dof**2 + 16 * (n_steps + 1)),
+    }

@@ -1,0 +1,90 @@
+"""Atomic, versioned files: no reader ever sees half a file or a foreign schema."""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import tempfile
+from collections.abc import Iterator
+from pathlib import Path
+
+import pandas as pd
+import pyarrow as pa
+import pyarrow.parquet as pq
+
+__all__ = [
+    "SCHEMA_VERSION",
+    "SchemaVersionError",
+    "atomic_path",
+    "read_parquet_checked",
+    "write_parquet_atomic",
+]
+
+# Bump when the layout of any table the pipeline writes changes incompatibly.
+SCHEMA_VERSION = "1"
+_KEY = b"corrugation_schema_version"
+
+
+class SchemaVersionError(ValueError):
+    """A table written by another schema version, or not by this project at all."""
+
+
+@contextlib.contextmanager
+def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
+    """Yield a temporary path beside `path`; rename it onto `path` only on success.
+
+    The temporary file is fsynced before the rename, and removed if the block raises.
+    """
+    target = Path(path)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+    os.close(fd)
+    tmp_path = Path(tmp)
+    try:
+        yield tmp_path
+        with open(tmp_path, "rb+") as handle:
+            os.fsync(handle.fileno())
+        os.replace(tmp_path, target)
+    except BaseException:
+        tmp_path.unlink(missing_ok=True)
+        raise
+
+
+def write_parquet_atomic(frame: pd.DataFrame, path: str | os.PathLike, kind: str) -> None:
+    """Write `frame` as Parquet, tagged with the schema version and its `kind`."""
+    table = pa.Table.from_pandas(frame, preserve_index=False)
+    meta = dict(table.schema.metadata or {})
+    meta[_KEY] = SCHEMA_VERSION.encode()
+    meta[b"corrugation_kind"] = kind.encode()
+    table = table.replace_schema_metadata(meta)
+    with atomic_path(path) as tmp:
+        pq.write_table(table, tmp)
+
+
+def read_parquet_checked(
+    path: str | os.PathLike, kind: str, columns: list[str] | None = None
+) -> pd.DataFrame:
+    """Read a table written by `write_parquet_atomic`, refusing other versions or kinds.
+
+    A truncated or corrupt file raises `SchemaVersionError` naming the file.
+    """
+    try:
+        table = pq.read_table(path)
+    except (pa.ArrowInvalid, OSError) as error:
+        raise SchemaVersionError(f"{path}: unreadable Parquet file ({error})") from error
+    meta = table.schema.metadata or {}
+    found = meta.get(_KEY, b"").decode() or "none"
+    if found != SCHEMA_VERSION:
+        raise SchemaVersionError(
+            f"{path}: written with schema version {found}, this version reads "
+            f"{SCHEMA_VERSION}; delete the results directory or use a matching version"
+        )
+    found_kind = meta.get(b"corrugation_kind", b"").decode()
+    if found_kind != kind:
+        raise SchemaVersionError(f"{path}: holds a {found_kind!r} table, expected {kind!r}")
+    frame = table.to_pandas()
+    if columns is not None:
+        missing = [c for c in columns if c not in frame.columns]
+        if missing:
+            raise SchemaVersionError(f"{path}: missing columns {missing}")
+    return frame
