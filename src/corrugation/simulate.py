@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pandas as pd
 
-from corrugation.model.system import build_system
+from corrugation.model.system import TrackSystem, build_system
 from corrugation.scenario import ModelParameters, Scenario, validate_options
 from corrugation.solver.discretisation import choose_discretisation
 from corrugation.solver.metrics import history_frame, metrics_from_history
@@ -38,9 +38,9 @@ class SimulationResult:
     history: pd.DataFrame | None = None
 
 
-def static_rail_deflection_m(params, scenario, elements_per_bay: int, contact: str) -> float:
+def static_rail_deflection_m(system: TrackSystem) -> float:
     """Largest `w(x_i)` over the wheels, smooth rail, static, at the start position."""
-    system = build_system(params, scenario, elements_per_bay, contact, smooth=True)
+    system = replace(system, depth_m=0.0)
     y, _ = static_equilibrium(system)
     first, shapes = system.wheel_interpolation(system.wheel_positions(0.0))
     q = y[: system.n_rail_dof]
@@ -78,7 +78,7 @@ def simulate(
         raise SimulationError(f"{scenario} ({discretisation}, {contact}): {error}") from error
     if not result.is_finite():
         raise SimulationError(f"{scenario} ({discretisation}, {contact}): non-finite state")
-    static = static_rail_deflection_m(params, scenario, choice.elements_per_bay, contact)
+    static = static_rail_deflection_m(system)
     metrics = metrics_from_history(
         result, system, static, choice.elements_per_bay, time.perf_counter() - start
     )

@@ -86,13 +86,8 @@ class TrackSystem:
         return sp.csr_matrix((vals, (rows, cols)), shape=(n_r + 10, 4))
 
 
-def build_system(
-    params, scenario, elements_per_bay: int, law: str, smooth: bool = False
-) -> TrackSystem:
-    """Assemble the system for `scenario` (a `Scenario`) with model `params`.
-
-    `smooth=True` drops the corrugation (for the static reference deflection).
-    """
+def build_system(params, scenario, elements_per_bay: int, law: str) -> TrackSystem:
+    """Assemble the system for `scenario` (a `Scenario`) with model `params`."""
     mesh = RailMesh(params.rail, elements_per_bay)
     m_r, k_r = rail_matrices(mesh)
     k_s, c_s = support_matrices(mesh, params.supports)
@@ -120,7 +115,7 @@ def build_system(
         contact_stiffness_n_per_m=linearised_stiffness(params.contact, p0),
         hertz_coefficient=params.contact.hertz_coefficient_m_per_n23,
         static_wheel_load_n=p0,
-        depth_m=0.0 if smooth else scenario.depth_m,
+        depth_m=scenario.depth_m,
         wavelength_m=scenario.wavelength_m,
         speed_m_per_s=scenario.speed_m_per_s,
         start_position_m=start,

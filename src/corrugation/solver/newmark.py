@@ -23,6 +23,7 @@ __all__ = ["DivergenceError", "solve_fast"]
 LAW_CODES = {"linear": 0, "hertz": 1}
 NEWTON_TOLERANCE_M = 1e-16
 HALF_BANDWIDTH = 3
+INFLUENCE_TOLERANCE = 1e-17
 
 
 class DivergenceError(RuntimeError):
@@ -38,42 +39,85 @@ def lower_band(matrix, half_bandwidth: int = HALF_BANDWIDTH) -> np.ndarray:
     return dense_diagonals
 
 
-@nb.njit(cache=True, fastmath=False)
-def _band_solve(chol, inv_diag, b, out):
-    """Solve `L Lᵀ x = b` with `L` in lower band storage (`chol[k, i] = L[i+k, i]`)."""
+def ldl_band(band: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """`A = L D Lᵀ` with unit `L` in lower band storage (`unit[k, i] = L[i+k, i]`)."""
+    chol = sla.cholesky_banded(band, lower=True)
+    unit = chol / chol[0][None, :]
+    for k in range(1, HALF_BANDWIDTH + 1):  # column i of L scaled by its diagonal
+        unit[k, : chol.shape[1] - k] = chol[k, : chol.shape[1] - k] / chol[0, : chol.shape[1] - k]
+    return unit, 1.0 / chol[0] ** 2
+
+
+@nb.njit(cache=True)
+def _band_solve(unit, inv_d, b, out):
+    """Solve `L D Lᵀ x = b` (half-bandwidth 3, n >= 4) into `out`.
+
+    Each row's dependence on the previous one is a single multiply-add, kept last and
+    in registers: the sweeps are latency bound, not flop bound.
+    """
     n = b.size
-    for i in range(n):
-        s = b[i]
-        for k in range(1, HALF_BANDWIDTH + 1):
-            if i - k >= 0:
-                s -= chol[k, i - k] * out[i - k]
-        out[i] = s * inv_diag[i]
-    for i in range(n - 1, -1, -1):
-        s = out[i]
-        for k in range(1, HALF_BANDWIDTH + 1):
-            if i + k < n:
-                s -= chol[k, i] * out[i + k]
-        out[i] = s * inv_diag[i]
+    l1, l2, l3 = unit[1], unit[2], unit[3]
+    y3 = b[0]
+    y2 = b[1] - l1[0] * y3
+    y1 = b[2] - l2[0] * y3 - l1[1] * y2
+    out[0], out[1], out[2] = y3, y2, y1
+    for i in range(3, n):
+        s = b[i] - l3[i - 3] * y3 - l2[i - 2] * y2 - l1[i - 1] * y1
+        out[i] = s
+        y3, y2, y1 = y2, y1, s
+    m = n - 1
+    x3 = out[m] * inv_d[m]
+    x2 = out[m - 1] * inv_d[m - 1] - l1[m - 1] * x3
+    x1 = out[m - 2] * inv_d[m - 2] - l2[m - 2] * x3 - l1[m - 2] * x2
+    out[m], out[m - 1], out[m - 2] = x3, x2, x1
+    for i in range(n - 4, -1, -1):
+        s = out[i] * inv_d[i] - l3[i] * x3 - l2[i] * x2 - l1[i] * x1
+        out[i] = s
+        x3, x2, x1 = x2, x1, s
+
+
+@nb.njit(cache=True)
+def band_inverse(unit, inv_d):
+    """Dense `A⁻¹` column by column from the band factors (A is symmetric)."""
+    n = inv_d.size
+    inverse = np.empty((n, n))
+    e = np.zeros(n)
+    col = np.empty(n)
+    for j in range(n):
+        e[j] = 1.0
+        _band_solve(unit, inv_d, e, col)
+        inverse[j, :] = col
+        e[j] = 0.0
+    return inverse
 
 
 @nb.njit(cache=True)
 def _band_matvec(band, x, out):
-    """`out = A x` for symmetric `A` in lower band storage."""
+    """`out = A x` for symmetric `A` in lower band storage (half-bandwidth 3)."""
     n = x.size
+    d0, d1, d2, d3 = band[0], band[1], band[2], band[3]
     for i in range(n):
-        out[i] = band[0, i] * x[i]
-    for k in range(1, HALF_BANDWIDTH + 1):
-        for i in range(n - k):
-            out[i + k] += band[k, i] * x[i]
-            out[i] += band[k, i] * x[i + k]
+        s = d0[i] * x[i]
+        if i >= 1:
+            s += d1[i - 1] * x[i - 1]
+        if i >= 2:
+            s += d2[i - 2] * x[i - 2]
+        if i >= 3:
+            s += d3[i - 3] * x[i - 3]
+        if i + 1 < n:
+            s += d1[i] * x[i + 1]
+        if i + 2 < n:
+            s += d2[i] * x[i + 2]
+        if i + 3 < n:
+            s += d3[i] * x[i + 3]
+        out[i] = s
 
 
 @nb.njit(cache=True)
-def _solve_small(a, b):
-    """Gaussian elimination with partial pivoting for the 4x4 contact systems."""
-    n = b.size
-    m = a.copy()
-    x = b.copy()
+def _solve_small(m, x):
+    """Solve `m y = x` in place (`x` becomes `y`, `m` is destroyed): Gaussian
+    elimination with partial pivoting, for the 4x4 contact systems."""
+    n = x.size
     for col in range(n):
         piv = col
         for r in range(col + 1, n):
@@ -93,15 +137,12 @@ def _solve_small(a, b):
         for c in range(r + 1, n):
             s -= m[r, c] * x[c]
         x[r] = s / m[r, r]
-    return x
 
 
 @nb.njit(cache=True)
-def _contact_law(delta, law, kh, g):
-    n = delta.size
-    force = np.empty(n)
-    tangent = np.empty(n)
-    for i in range(n):
+def _contact_law(delta, law, kh, g, force, tangent):
+    """Contact forces and tangents into `force`, `tangent` (see model/contact.py)."""
+    for i in range(delta.size):
         if law == 0:
             force[i] = kh * delta[i]
             tangent[i] = kh
@@ -112,15 +153,14 @@ def _contact_law(delta, law, kh, g):
         else:
             force[i] = 0.0
             tangent[i] = 0.0
-    return force, tangent
 
 
 @nb.njit(cache=True)
 def _time_loop(
-    n_steps, dt, coeffs, rail_mass_band, rail_damping_diag, chol, inv_diag, rail_inverse,
+    n_steps, dt, coeffs, rail_mass_band, rail_damping_diag, unit, inv_d, rail_inverse,
     veh_mass, veh_damping, veh_inverse, veh_load, z_static, q, qd, qdd, z, zd, zdd,
     x0, speed, offsets, element_length, n_elements, depth, wavelength, law, kh, g, mid,
-    out_mid, out_under, out_force, out_wheel, out_acc, max_newton, tol,
+    out_mid, out_under, out_force, out_wheel, out_acc, max_newton, tol, window,
 ):
     a0, a1, a2, a3, a4, a5, a6, a7 = coeffs
     n_r = q.size
@@ -134,7 +174,14 @@ def _time_loop(
     delta0 = np.empty(4)
     flex = np.empty((4, 4))
     rhs_v = np.empty(10)
+    hv = np.empty(10)
+    gv = np.empty(10)
+    u_v = np.empty(10)
     delta = np.empty(4)
+    force = np.empty(4)
+    tangent = np.empty(4)
+    step = np.empty(4)
+    jac = np.empty((4, 4))
     for i in range(4):  # previous compressions start Newton
         delta[i] = z_static[6 + i] + z[6 + i] - out_under[0, i] - 0.5 * depth * (
             1.0 - np.cos(2.0 * np.pi * (x0 + offsets[i]) / wavelength)
@@ -161,22 +208,26 @@ def _time_loop(
         _band_matvec(rail_mass_band, h, rhs_r)
         for j in range(n_r):
             rhs_r[j] += rail_damping_diag[j] * (a1 * q[j] + a4 * qd[j] + a5 * qdd[j])
+        for k in range(10):
+            hv[k] = a0 * z[k] + a2 * zd[k] + a3 * zdd[k]
+            gv[k] = a1 * z[k] + a4 * zd[k] + a5 * zdd[k]
         for j in range(10):
             s = veh_load[j]
             for k in range(10):
-                s += veh_mass[j, k] * (a0 * z[k] + a2 * zd[k] + a3 * zdd[k])
-                s += veh_damping[j, k] * (a1 * z[k] + a4 * zd[k] + a5 * zdd[k])
+                s += veh_mass[j, k] * hv[k] + veh_damping[j, k] * gv[k]
             rhs_v[j] = s
-        _band_solve(chol, inv_diag, rhs_r, u_r)
+        for j in range(10):
+            s = 0.0
+            for k in range(10):
+                s += veh_inverse[j, k] * rhs_v[k]
+            u_v[j] = s
+        _band_solve(unit, inv_d, rhs_r, u_r)
         # Condense onto the four contact compressions.
         for i in range(4):
             w = 0.0
             for k in range(4):
                 w += shapes[i, k] * u_r[first[i] + k]
-            zw = 0.0
-            for k in range(10):
-                zw += veh_inverse[6 + i, k] * rhs_v[k]
-            delta0[i] = z_static[6 + i] + zw - w - rough[i]
+            delta0[i] = z_static[6 + i] + u_v[6 + i] - w - rough[i]
         for i in range(4):
             for j in range(4):
                 s = 0.0
@@ -185,26 +236,24 @@ def _time_loop(
                         s += shapes[i, p] * rail_inverse[first[i] + p, first[j] + r] * shapes[j, r]
                 flex[i, j] = s + veh_inverse[6 + i, 6 + j]
         if law == 0:
-            mat = flex.copy()
             for i in range(4):
-                mat[i, i] += 1.0 / kh
-            force = _solve_small(mat, delta0)
-            for i in range(4):
-                delta[i] = force[i] / kh
+                for j in range(4):
+                    jac[i, j] = flex[i, j]
+                jac[i, i] += 1.0 / kh
+                force[i] = delta0[i]
+            _solve_small(jac, force)
         else:
             converged = False
             for _ in range(max_newton):
-                force, tangent = _contact_law(delta, law, kh, g)
-                resid = np.empty(4)
-                jac = np.empty((4, 4))
+                _contact_law(delta, law, kh, g, force, tangent)
                 for i in range(4):
                     s = delta[i] - delta0[i]
                     for j in range(4):
                         s += flex[i, j] * force[j]
                         jac[i, j] = flex[i, j] * tangent[j]
                     jac[i, i] += 1.0
-                    resid[i] = -s
-                step = _solve_small(jac, resid)
+                    step[i] = -s
+                _solve_small(jac, step)
                 worst = 0.0
                 for i in range(4):
                     delta[i] += step[i]
@@ -214,21 +263,26 @@ def _time_loop(
                     break
             if not converged:
                 return n
-            force, tangent = _contact_law(delta, law, kh, g)
-        # Correct the rail and vehicle with the contact forces.
+            _contact_law(delta, law, kh, g, force, tangent)
+        # Correct the rail with the contact forces: q = u + A⁻¹ Nᵀ P, over the window
+        # where the rows of A⁻¹ are not negligible.
+        for j in range(n_r):
+            q_new[j] = u_r[j]
         for i in range(4):
+            lo = max(first[i] - window, 0)
+            hi = min(first[i] + 4 + window, n_r)
             for k in range(4):
-                rhs_r[first[i] + k] += shapes[i, k] * force[i]
-        _band_solve(chol, inv_diag, rhs_r, q_new)
+                c = shapes[i, k] * force[i]
+                row = rail_inverse[first[i] + k]
+                for j in range(lo, hi):
+                    q_new[j] += c * row[j]
         for j in range(n_r):
             acc = a0 * (q_new[j] - q[j]) - a2 * qd[j] - a3 * qdd[j]
             qd[j] += a6 * qdd[j] + a7 * acc
             qdd[j] = acc
             q[j] = q_new[j]
         for j in range(10):
-            s = 0.0
-            for k in range(10):
-                s += veh_inverse[j, k] * rhs_v[k]
+            s = u_v[j]
             for i in range(4):
                 s -= veh_inverse[j, 6 + i] * force[i]
             acc = a0 * (s - z[j]) - a2 * zd[j] - a3 * zdd[j]
@@ -252,6 +306,21 @@ def _time_loop(
     return 0
 
 
+def influence_half_width(inverse: np.ndarray, tolerance: float = INFLUENCE_TOLERANCE) -> int:
+    """DOFs beyond which every row of `A⁻¹` has fallen below `tolerance` of its peak.
+
+    `A = K + a0 M + a1 C` is dominated by `a0 M` (`a0 = 4/Δt²`), so its inverse decays
+    like `exp(-|x|/ℓ)` with `ℓ ~ (EI Δt² / 4 m̄)^(1/4)`, a few centimetres to decimetres:
+    a load's one-step influence is local, and dropping what lies below 1e-17 of the
+    peak changes nothing at double precision.
+    """
+    n = inverse.shape[0]
+    peak = np.abs(inverse).max(axis=1, keepdims=True)
+    significant = np.abs(inverse) > tolerance * peak
+    offsets = np.abs(np.arange(n)[None, :] - np.arange(n)[:, None])
+    return int(np.max(np.where(significant, offsets, 0)))
+
+
 def solve_fast(system: TrackSystem, dt: float, n_steps: int) -> History:
     """Integrate the coupled system from static equilibrium over `n_steps` of `dt`."""
     coeffs = newmark_constants(dt).as_array
@@ -259,10 +328,8 @@ def solve_fast(system: TrackSystem, dt: float, n_steps: int) -> History:
     effective_rail = (
         system.rail_stiffness + coeffs[0] * system.rail_mass + coeffs[1] * system.rail_damping
     )
-    band = lower_band(effective_rail)
-    chol = sla.cholesky_banded(band, lower=True)
-    inv_diag = 1.0 / chol[0]
-    rail_inverse = sla.cho_solve_banded((chol, True), np.eye(n_r))
+    unit, inv_d = ldl_band(lower_band(effective_rail))
+    rail_inverse = band_inverse(unit, inv_d)
     effective_vehicle = (
         system.vehicle_stiffness
         + coeffs[0] * system.vehicle_mass
@@ -287,7 +354,7 @@ def solve_fast(system: TrackSystem, dt: float, n_steps: int) -> History:
     out_acc[0] = 0.0
     failed_at = _time_loop(
         n_steps, dt, coeffs, lower_band(system.rail_mass),
-        np.ascontiguousarray(system.rail_damping.diagonal()), chol, inv_diag, rail_inverse,
+        np.ascontiguousarray(system.rail_damping.diagonal()), unit, inv_d, rail_inverse,
         system.vehicle_mass, system.vehicle_damping, veh_inverse, vehicle_load, z_static,
         q, np.zeros(n_r), np.zeros(n_r), np.zeros(10), np.zeros(10), np.zeros(10),
         system.start_position_m, system.speed_m_per_s, system.wheel_offsets_m,
@@ -295,7 +362,7 @@ def solve_fast(system: TrackSystem, dt: float, n_steps: int) -> History:
         system.wavelength_m, LAW_CODES[system.law], system.contact_stiffness_n_per_m,
         system.hertz_coefficient, system.mid_dof,
         out_mid, out_under, out_force, out_wheel, out_acc, NEWTON_MAX_ITERATIONS,
-        NEWTON_TOLERANCE_M,
+        NEWTON_TOLERANCE_M, influence_half_width(rail_inverse),
     )
     if failed_at:
         raise DivergenceError(

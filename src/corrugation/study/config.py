@@ -1,0 +1,246 @@
+"""The checks a study's config must pass before any job runs.
+
+The schema (`workflow/schemas/config.schema.yaml`) catches typos, missing keys and
+wrong types; `check_config` then checks what a schema cannot say: names that exist for
+the chosen model, ranges that are not empty or reversed, values inside the simulator's
+limits, powers of two, and runs that fit the per-run `budget`. Every error is one line
+naming the key, its value and what is allowed.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+from corrugation.scenario import ModelParameters, Scenario
+from corrugation.solver.metrics import METRIC_NAMES
+from corrugation.study.space import DISTRIBUTIONS
+
+__all__ = [
+    "MODEL_INPUTS",
+    "MODEL_METRICS",
+    "ConfigError",
+    "check_config",
+    "design_settings",
+    "format_schema_error",
+    "model_parameters",
+]
+
+MODEL_INPUTS = {
+    "vehicle_track": ("depth_mm", "wavelength_m", "axle_load_t", "speed_kmh"),
+    "ishigami": ("x1", "x2", "x3"),
+}
+# What one run returns: every metric of the simulator, or the Ishigami function's `y`.
+MODEL_METRICS = {"vehicle_track": METRIC_NAMES, "ishigami": ("y", "wall_s")}
+# Timing is not a result: it changes from run to run.
+NOT_OUTPUTS = ("wall_s",)
+DESIGN_KEYS = ("model", "fixed", "parameters", "base", "designs", "shard_size")
+
+
+class ConfigError(ValueError):
+    """A config that the pipeline refuses; the message names the key, value and allowed."""
+
+
+def design_settings(config: dict) -> dict:
+    """The part of the config that decides the design table (and so every shard)."""
+    return {key: config[key] for key in DESIGN_KEYS if key in config}
+
+
+def model_parameters(config: dict) -> ModelParameters:
+    """The study's `fixed.params` as `ModelParameters`, or `ConfigError`."""
+    try:
+        return ModelParameters.from_dict(config["fixed"]["params"])
+    except ValueError as error:
+        raise ConfigError(f"config fixed.{error}") from error
+
+
+def format_schema_error(error) -> str:
+    """One line for a `jsonschema.ValidationError`: the key, its value, what is allowed."""
+    where = ".".join(str(p) for p in error.absolute_path) or "(top level)"
+    value = error.instance
+    if error.validator == "additionalProperties":
+        allowed = ", ".join(error.schema.get("properties", {})) or "none"
+        known = set(error.schema.get("properties", {}))
+        extra = ", ".join(repr(k) for k in value if k not in known)
+        return f"config {where}: unknown key {extra}; allowed keys: {allowed}"
+    if error.validator == "required":
+        return f"config {where}: {error.message}"
+    if error.validator in ("enum", "propertyNames"):
+        enum = error.schema.get("enum") or _property_name_enum(error)
+        if error.validator == "propertyNames":
+            return f"config {where}: unknown name; {error.message}; allowed: {enum}"
+        return f"config {where} = {value!r} is not allowed; allowed: {', '.join(map(str, enum))}"
+    return f"config {where} = {_short(value)}: {error.message}"
+
+
+def _property_name_enum(error) -> str:
+    names = error.schema.get("propertyNames", {})
+    return ", ".join(names.get("enum", [])) or "see the schema"
+
+
+def _short(value, limit: int = 80) -> str:
+    text = repr(value)
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def check_config(config: dict) -> None:
+    """Raise `ConfigError` for the first problem a schema cannot catch.
+
+    `config` must already have passed the schema (with its defaults filled).
+    """
+    params = model_parameters(config)
+    _check_names(config)
+    _check_ranges(config)
+    _check_designs(config)
+    _check_histories(config)
+    if config["model"] == "vehicle_track":
+        _check_limits(config, params)
+        _check_budget(config, params)
+
+
+def _check_names(config: dict) -> None:
+    model = config["model"]
+    inputs = MODEL_INPUTS[model]
+    allowed = ", ".join(inputs)
+    where_names = {"parameters": config["parameters"], "base": config["base"]}
+    designs = config["designs"]
+    if "oat" in designs:
+        where_names["designs.oat.levels"] = designs["oat"]["levels"]
+    if "grid" in designs:
+        where_names["designs.grid.factors"] = designs["grid"]["factors"]
+    for where, names in where_names.items():
+        for name in names:
+            if name not in inputs:
+                raise ConfigError(
+                    f"config {where}.{name}: no such parameter for model {model}; "
+                    f"allowed: {allowed}"
+                )
+    missing = [name for name in inputs if name not in config["base"]]
+    if missing:
+        raise ConfigError(
+            f"config base: missing {', '.join(missing)}; base must give every input of "
+            f"model {model} ({allowed})"
+        )
+    metrics = [m for m in MODEL_METRICS[model] if m not in NOT_OUTPUTS]
+    for output in config["outputs"]:
+        if output not in metrics:
+            raise ConfigError(
+                f"config outputs: {output!r} is not a metric of model {model}; "
+                f"allowed: {', '.join(metrics)}"
+            )
+
+
+def _check_ranges(config: dict) -> None:
+    for name, spec in config["parameters"].items():
+        lo, hi = spec["min"], spec["max"]
+        where = f"config parameters.{name}"
+        if not (math.isfinite(lo) and math.isfinite(hi)):
+            raise ConfigError(f"{where} = [{lo}, {hi}] must be finite")
+        if lo >= hi:
+            raise ConfigError(
+                f"{where} = [{lo}, {hi}] is empty or reversed; min must be < max"
+            )
+        dist = spec.get("distribution", "uniform")
+        if dist not in DISTRIBUTIONS:
+            raise ConfigError(
+                f"{where}.distribution = {dist!r}; allowed: {', '.join(DISTRIBUTIONS)}"
+            )
+        if dist == "loguniform" and lo <= 0:
+            raise ConfigError(f"{where}.min = {lo} must be > 0 for a loguniform distribution")
+
+
+def _check_designs(config: dict) -> None:
+    designs = config["designs"]
+    if "sobol" in designs:
+        n = designs["sobol"]["n"]
+        if n < 2 or n & (n - 1):
+            lower = 2 ** max(1, int(math.log2(n)))
+            raise ConfigError(
+                f"config designs.sobol.n = {n} must be a power of two >= 2 "
+                f"(Sobol' sequences balance only then); e.g. {lower} or {2 * lower}"
+            )
+    if "morris" in designs:
+        levels = designs["morris"]["levels"]
+        if levels < 2 or levels % 2:
+            raise ConfigError(
+                f"config designs.morris.levels = {levels} must be even and >= 2 "
+                "(e.g. 4): odd levels bias the elementary effects"
+            )
+    if "grid" in designs:
+        for name, values in designs["grid"]["factors"].items():
+            if len(set(values)) != len(values):
+                raise ConfigError(
+                    f"config designs.grid.factors.{name} = {values} repeats a value"
+                )
+
+
+def _check_histories(config: dict) -> None:
+    histories = config["histories"]
+    if histories and config["model"] != "vehicle_track":
+        raise ConfigError(
+            f"config histories: model {config['model']} has no time histories; "
+            "remove the key or use model vehicle_track"
+        )
+    names = [entry["name"] for entry in histories]
+    for name in names:
+        if names.count(name) > 1:
+            raise ConfigError(f"config histories: name {name!r} is used twice; names must be unique")
+
+
+def _scenario_error(values: dict, params: ModelParameters) -> str | None:
+    try:
+        Scenario(**values).validate(params.vehicle)
+    except ValueError as error:
+        return str(error)
+    return None
+
+
+def _check_limits(config: dict, params: ModelParameters) -> None:
+    """Every value a design can produce must be a valid `Scenario`."""
+    for where, box in _boxes(config):
+        for corner in _corners(box):
+            problem = _scenario_error(corner, params)
+            if problem is not None:
+                raise ConfigError(f"config {where}: {problem}")
+
+
+def _boxes(config: dict) -> list[tuple[str, dict]]:
+    """(config key, {input: [values]}) for every set of runs; the extremes of each list
+    are the extremes the design can produce (others held at base)."""
+    base = {name: [value] for name, value in config["base"].items()}
+    boxes = [("base", base)]
+    for name, spec in config["parameters"].items():
+        boxes.append((f"parameters.{name}", base | {name: [spec["min"], spec["max"]]}))
+    designs = config["designs"]
+    for name, values in designs.get("oat", {}).get("levels", {}).items():
+        boxes.append((f"designs.oat.levels.{name}", base | {name: values}))
+    factors = designs.get("grid", {}).get("factors", {})
+    if factors:
+        boxes.append(("designs.grid.factors", base | factors))
+    if {"sobol", "morris"} & set(designs):
+        ranges = {n: [s["min"], s["max"]] for n, s in config["parameters"].items()}
+        boxes.append(("parameters", base | ranges))
+    for i, entry in enumerate(config["histories"]):
+        point = {name: [entry[name]] for name in base}
+        boxes.append((f"histories[{i}] ({entry['name']})", point))
+    return boxes
+
+
+def _corners(box: dict) -> list[dict]:
+    names = list(box)
+    extremes = [sorted({min(box[n]), max(box[n])}) for n in names]
+    return [dict(zip(names, combo, strict=True)) for combo in itertools.product(*extremes)]
+
+
+def _check_budget(config: dict, params: ModelParameters) -> None:
+    """The converged discretisation's steps and memory grow towards short wavelengths
+    and (for steps) low speeds, monotonically, so a box's corners bound all its runs."""
+    from corrugation.study.budget import over_budget
+
+    budget = config["budget"]
+    fixed = config["fixed"]
+    for where, box in _boxes(config):
+        for corner in _corners(box):
+            problem = over_budget(corner, fixed["discretisation"], params, budget)
+            if problem is not None:
+                raise ConfigError(f"config {where}: {problem}")

@@ -1,0 +1,163 @@
+"""Critical speeds from the speed x wavelength grid, and the constant-frequency fit.
+
+Corrugation of wavelength `λ` passed at speed `v` excites the track at `f = v / λ`; the
+response peaks when `f` meets the wheel-on-track resonance `f_res`, so the critical
+speed grows in proportion to the wavelength: `v_cr = f_res λ` (the paper's Fig. 6).
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+
+import numpy as np
+import pandas as pd
+
+from corrugation.study.io import read_parquet_checked, write_parquet_atomic
+from corrugation.study.sensitivity import failed_runs_mask
+
+__all__ = [
+    "KMH_PER_MS",
+    "critical_speed_table",
+    "grid_other_factors",
+    "parabola_vertex",
+    "peak_on_grid",
+    "resonance_fit_table",
+    "write_critical_speed_tables",
+]
+
+log = logging.getLogger(__name__)
+
+KMH_PER_MS = 3.6
+SPEED = "speed_kmh"
+WAVELENGTH = "wavelength_m"
+
+
+def grid_other_factors(factors: list[str]) -> list[str]:
+    """The grid's factors besides speed and wavelength, in config order.
+
+    Raises if `speed_kmh` is not a factor: without it there is no speed to maximise over.
+    """
+    if SPEED not in factors:
+        raise ValueError(f"designs.grid.factors = {list(factors)} must include {SPEED!r}")
+    return [name for name in factors if name not in (SPEED, WAVELENGTH)]
+
+
+def parabola_vertex(x: np.ndarray, y: np.ndarray) -> tuple[float, float]:
+    """Vertex of the parabola through three points `(x_k, y_k)` (any spacing).
+
+    With `y = a x^2 + b x + c` through the points, the vertex is `x_v = -b / (2a)`,
+    `y_v = c - b^2 / (4a)`; it is clipped to `[x_0, x_2]`. A straight line (`a = 0`)
+    returns the middle point.
+    """
+    a, b, c = np.polyfit(np.asarray(x, float), np.asarray(y, float), 2)
+    if a == 0.0 or not np.isfinite(a):
+        return float(x[1]), float(y[1])
+    x_vertex = float(np.clip(-b / (2.0 * a), x[0], x[2]))
+    return x_vertex, float(np.polyval([a, b, c], x_vertex))
+
+
+def peak_on_grid(speed_kmh: np.ndarray, response: np.ndarray) -> tuple[float, float, bool]:
+    """The speed and value of the largest response, and whether it lies on the grid's end.
+
+    An interior maximum is refined by `parabola_vertex` through it and its neighbours; a
+    maximum at the first or last speed is returned as it is, flagged `on_edge`.
+    """
+    order = np.argsort(speed_kmh)
+    speed, value = np.asarray(speed_kmh, float)[order], np.asarray(response, float)[order]
+    i = int(np.argmax(value))
+    if i == 0 or i == len(value) - 1:
+        return float(speed[i]), float(value[i]), True
+    v_cr, r_cr = parabola_vertex(speed[i - 1 : i + 2], value[i - 1 : i + 2])
+    return v_cr, r_cr, False
+
+
+def critical_speed_table(
+    rows: pd.DataFrame, outputs: list[str], other_factors: list[str]
+) -> pd.DataFrame:
+    """One critical speed per output, wavelength and combination of `other_factors`.
+
+    `resonance_frequency_hz = (v_cr / 3.6) / λ`. Failed runs (`status != "ok"` or a
+    non-finite response) are left out of the speed line they belong to.
+    """
+    keys = [WAVELENGTH, *other_factors]
+    records = []
+    for output in outputs:
+        ok = rows[~failed_runs_mask(rows, [output])]
+        for key, line in ok.groupby(keys, sort=True):
+            v_cr, r_cr, on_edge = peak_on_grid(line[SPEED].to_numpy(), line[output].to_numpy())
+            values = dict(zip(keys, key, strict=True))
+            records.append(
+                {
+                    "output": output,
+                    **values,
+                    "speed_critical_kmh": v_cr,
+                    "response_critical": r_cr,
+                    "resonance_frequency_hz": v_cr / KMH_PER_MS / values[WAVELENGTH],
+                    "on_edge": on_edge,
+                    "n_speeds": len(line),
+                }
+            )
+    columns = [
+        "output",
+        *keys,
+        "speed_critical_kmh",
+        "response_critical",
+        "resonance_frequency_hz",
+        "on_edge",
+        "n_speeds",
+    ]
+    return pd.DataFrame.from_records(records, columns=columns)
+
+
+def _fit_through_origin(wavelength_m: np.ndarray, speed_kmh: np.ndarray) -> dict:
+    """Least squares `v = f λ` through the origin: `f = Σ λ v / Σ λ²` (v in m/s)."""
+    speed_ms = speed_kmh / KMH_PER_MS
+    if wavelength_m.size == 0:
+        return {"f_res_hz": np.nan, "residual_rms_kmh": np.nan, "n_points": 0}
+    f_res = float(np.sum(wavelength_m * speed_ms) / np.sum(wavelength_m**2))
+    residual_kmh = KMH_PER_MS * (speed_ms - f_res * wavelength_m)
+    return {
+        "f_res_hz": f_res,
+        "residual_rms_kmh": float(np.sqrt(np.mean(residual_kmh**2))),
+        "n_points": int(wavelength_m.size),
+    }
+
+
+def resonance_fit_table(critical: pd.DataFrame, other_factors: list[str]) -> pd.DataFrame:
+    """`f_res` per output and combination of `other_factors`, from interior maxima only."""
+    keys = ["output", *other_factors]
+    records = []
+    for key, group in critical.groupby(keys, sort=True):
+        interior = group[~group["on_edge"].astype(bool)]
+        fit = _fit_through_origin(
+            interior[WAVELENGTH].to_numpy(float), interior["speed_critical_kmh"].to_numpy(float)
+        )
+        records.append({**dict(zip(keys, key, strict=True)), **fit})
+    return pd.DataFrame.from_records(
+        records, columns=[*keys, "f_res_hz", "residual_rms_kmh", "n_points"]
+    )
+
+
+def write_critical_speed_tables(
+    results_path: str | os.PathLike,
+    critical_path: str | os.PathLike,
+    fit_path: str | os.PathLike,
+    *,
+    factors: list[str],
+    outputs: list[str],
+) -> None:
+    """Read the results table, write `critical_speed.parquet` and `critical_speed_fit.parquet`."""
+    results = read_parquet_checked(results_path, "results")
+    rows = results[results["design"] == "grid"]
+    if rows.empty:
+        raise ValueError("results hold no rows with design = 'grid'")
+    n_failed = int(failed_runs_mask(rows, outputs).sum())
+    log.info("grid design: %d runs, %d ok, %d failed", len(rows), len(rows) - n_failed, n_failed)
+    other = grid_other_factors(list(factors))
+    critical = critical_speed_table(rows, outputs, other)
+    fit = resonance_fit_table(critical, other)
+    write_parquet_atomic(critical, critical_path, "critical_speed")
+    write_parquet_atomic(fit, fit_path, "critical_speed_fit")
+    log.info("critical speeds:\n%s", critical.to_string(index=False))
+    log.info("constant-frequency fit:\n%s", fit.to_string(index=False))

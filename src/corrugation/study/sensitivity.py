@@ -1,0 +1,385 @@
+"""Sobol' and Morris sensitivity indices of the study's outputs (SALib, unit cube).
+
+Every function takes the results table (`docs/pipeline.md`) as a DataFrame and knows
+nothing of Snakemake. The design's rows, ordered by `design_index`, are SALib's sample
+order: for Sobol' (Saltelli's scheme) one block of `2D + 2` rows per base sample
+(`A, AB_1..AB_D, BA_1..BA_D, B`), or `D + 2` without second-order indices; for Morris one
+trajectory of `D + 1` rows each.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import warnings
+
+import numpy as np
+import pandas as pd
+from SALib.analyze import morris as salib_morris
+from SALib.analyze import sobol as salib_sobol
+
+from corrugation.study.io import read_parquet_checked, write_parquet_atomic
+from corrugation.study.space import parameter_names, to_unit, unit_problem
+
+__all__ = [
+    "CONF_LEVEL",
+    "NUM_RESAMPLES",
+    "IncompleteDesignError",
+    "complete_sobol_rows",
+    "design_rows",
+    "failed_runs_mask",
+    "log_failures",
+    "morris_table",
+    "sobol_block_size",
+    "sobol_convergence_table",
+    "sobol_table",
+    "write_morris_table",
+    "write_sobol_tables",
+]
+
+log = logging.getLogger(__name__)
+
+CONF_LEVEL = 0.95
+# Bootstrap resamples for the confidence intervals: SALib's default of 100 leaves the
+# interval's own half-width uncertain by about 7 %; 500 brings that near 3 %.
+NUM_RESAMPLES = 500
+SOBOL_COLUMNS = ["output", "index", "parameter", "parameter_2", "value", "conf_95", "n"]
+CONVERGENCE_COLUMNS = ["output", "index", "parameter", "n", "value", "conf_95"]
+MORRIS_COLUMNS = [
+    "output",
+    "parameter",
+    "mu",
+    "mu_star",
+    "sigma",
+    "mu_star_conf_95",
+    "trajectories",
+]
+
+
+class IncompleteDesignError(ValueError):
+    """A design whose runs did not all succeed, analysed without permission."""
+
+
+def design_rows(results: pd.DataFrame, design: str) -> pd.DataFrame:
+    """The rows of one design in SALib's sample order (by `design_index`)."""
+    rows = results[results["design"] == design].sort_values("design_index")
+    if rows.empty:
+        found = sorted(results["design"].unique())
+        raise ValueError(f"results hold no rows with design = {design!r}; found: {found}")
+    return rows.reset_index(drop=True)
+
+
+def failed_runs_mask(rows: pd.DataFrame, outputs: list[str]) -> np.ndarray:
+    """True for runs that failed: `status != "ok"` or a non-finite value of any output."""
+    missing = [name for name in outputs if name not in rows.columns]
+    if missing:
+        raise ValueError(f"outputs {missing} are not columns of the results table")
+    values = rows[outputs].to_numpy(dtype=float)
+    return (rows["status"].to_numpy() != "ok") | ~np.isfinite(values).all(axis=1)
+
+
+def sobol_block_size(num_vars: int, second_order: bool) -> int:
+    """Rows per base sample in Saltelli's scheme: `2D + 2`, or `D + 2` without S2."""
+    return 2 * num_vars + 2 if second_order else num_vars + 2
+
+
+def _check_sample_layout(rows: pd.DataFrame, block: int, design: str) -> None:
+    index = rows["design_index"].to_numpy()
+    if not np.array_equal(index, np.arange(len(rows))):
+        raise ValueError(f"{design} design_index is not 0..{len(rows) - 1} without gaps")
+    if len(rows) % block:
+        raise ValueError(
+            f"{design} design has {len(rows)} rows, not a multiple of its block size {block}"
+        )
+
+
+def complete_sobol_rows(
+    rows: pd.DataFrame,
+    parameters: dict,
+    outputs: list[str],
+    *,
+    second_order: bool,
+    allow_incomplete: bool = False,
+) -> tuple[pd.DataFrame, int]:
+    """The Sobol' rows with every base-sample block that holds a failed run removed.
+
+    Returns the kept rows, with a `base_sample` column (`design_index // block`), and
+    the number of failed runs. Raises `IncompleteDesignError` when a run failed and
+    `allow_incomplete` is false: the estimators need every row of a block.
+    """
+    block = sobol_block_size(len(parameters), second_order)
+    _check_sample_layout(rows, block, "sobol")
+    failed = failed_runs_mask(rows, outputs)
+    n_failed = int(failed.sum())
+    if n_failed and not allow_incomplete:
+        raise IncompleteDesignError(
+            f"{n_failed} of {len(rows)} Sobol runs failed (status != 'ok' or an output is "
+            "not finite); Sobol indices need every run. Fix the failures, or set "
+            "allow_incomplete_sobol: true to drop the base samples that hold them"
+        )
+    base_sample = rows["design_index"].to_numpy() // block
+    bad = np.unique(base_sample[failed])
+    kept = rows.assign(base_sample=base_sample)[~np.isin(base_sample, bad)]
+    if kept.empty:
+        raise IncompleteDesignError("every Sobol base sample holds a failed run; nothing left")
+    if n_failed:
+        log.warning(
+            "%d Sobol runs failed: dropped %d of %d base samples",
+            n_failed,
+            bad.size,
+            len(rows) // block,
+        )
+    return kept.reset_index(drop=True), n_failed
+
+
+def _first_order_layout(y: np.ndarray, num_vars: int) -> np.ndarray:
+    """Drop the `BA_j` rows of each `2D + 2` block, leaving the `D + 2` layout."""
+    blocks = y.reshape(-1, 2 * num_vars + 2)
+    return np.hstack([blocks[:, : num_vars + 1], blocks[:, -1:]]).ravel()
+
+
+def _analyze_sobol(
+    problem: dict, y: np.ndarray, second_order: bool, seed: int | None, num_resamples: int
+) -> dict:
+    """SALib's Sobol' analysis; an output constant over the sample has NaN indices."""
+    d = problem["num_vars"]
+    if np.ptp(y) == 0.0:
+        nan = np.full(d, np.nan)
+        return {"S1": nan, "S1_conf": nan, "ST": nan, "ST_conf": nan}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        return salib_sobol.analyze(
+            problem,
+            y,
+            calc_second_order=second_order,
+            num_resamples=num_resamples,
+            conf_level=CONF_LEVEL,
+            seed=seed,
+        )
+
+
+def _sobol_records(si: dict, names: list[str], output: str, n: int) -> list[dict]:
+    records = []
+    for index in ("S1", "ST"):
+        for j, name in enumerate(names):
+            records.append(
+                {
+                    "output": output,
+                    "index": index,
+                    "parameter": name,
+                    "parameter_2": "",
+                    "value": float(si[index][j]),
+                    "conf_95": float(si[f"{index}_conf"][j]),
+                    "n": n,
+                }
+            )
+    if "S2" in si:
+        for j, name in enumerate(names):
+            for k in range(j + 1, len(names)):
+                records.append(
+                    {
+                        "output": output,
+                        "index": "S2",
+                        "parameter": name,
+                        "parameter_2": names[k],
+                        "value": float(si["S2"][j, k]),
+                        "conf_95": float(si["S2_conf"][j, k]),
+                        "n": n,
+                    }
+                )
+    return records
+
+
+def sobol_table(
+    results: pd.DataFrame,
+    parameters: dict,
+    outputs: list[str],
+    *,
+    second_order: bool,
+    seed: int | None,
+    allow_incomplete: bool = False,
+    num_resamples: int = NUM_RESAMPLES,
+) -> pd.DataFrame:
+    """First-order, total and (optionally) second-order Sobol' indices of every output.
+
+    Saltelli et al. (2010) estimators, as in `SALib.analyze.sobol.analyze`:
+    `S1_j = mean(f(B) (f(AB_j) - f(A))) / V`, `ST_j = mean((f(A) - f(AB_j))^2) / (2V)`;
+    `conf_95` is the half-width of the 95 % bootstrap interval (`seed` fixes it).
+    """
+    rows = design_rows(results, "sobol")
+    kept, _ = complete_sobol_rows(
+        rows, parameters, outputs, second_order=second_order, allow_incomplete=allow_incomplete
+    )
+    problem = unit_problem(parameters)
+    n = int(kept["base_sample"].nunique())
+    records = []
+    for output in outputs:
+        y = kept[output].to_numpy(dtype=float)
+        si = _analyze_sobol(problem, y, second_order, seed, num_resamples)
+        records += _sobol_records(si, parameter_names(parameters), output, n)
+    return pd.DataFrame.from_records(records, columns=SOBOL_COLUMNS)
+
+
+def convergence_sizes(n: int, n_min: int = 8) -> list[int]:
+    """Base-sample sizes `2^k` from `n_min` (or `n`, if smaller) up to `n`."""
+    sizes = [2**k for k in range(int(np.log2(max(n_min, 1))), int(np.log2(n)) + 1)]
+    return [size for size in sizes if size <= n] or [n]
+
+
+def sobol_convergence_table(
+    results: pd.DataFrame,
+    parameters: dict,
+    outputs: list[str],
+    *,
+    second_order: bool,
+    seed: int | None,
+    allow_incomplete: bool = False,
+    n_min: int = 8,
+    num_resamples: int = NUM_RESAMPLES,
+) -> pd.DataFrame:
+    """S1 and ST from the first `n = 2^k` base samples of the same runs.
+
+    A Sobol' sequence's power-of-two prefixes are balanced samples of their own, so the
+    first `n` base samples (the first `n (2D + 2)` rows) are a design of size `n`. With
+    `allow_incomplete`, `n` counts the complete base samples left in that prefix.
+    """
+    rows = design_rows(results, "sobol")
+    kept, _ = complete_sobol_rows(
+        rows, parameters, outputs, second_order=second_order, allow_incomplete=allow_incomplete
+    )
+    problem = unit_problem(parameters)
+    names = parameter_names(parameters)
+    n_design = len(rows) // sobol_block_size(len(names), second_order)
+    records = []
+    for size in convergence_sizes(n_design, n_min):
+        prefix = kept[kept["base_sample"] < size]
+        n_used = int(prefix["base_sample"].nunique())
+        if n_used < 2:
+            continue
+        for output in outputs:
+            y = prefix[output].to_numpy(dtype=float)
+            if second_order:
+                y = _first_order_layout(y, len(names))
+            si = _analyze_sobol(problem, y, False, seed, num_resamples)
+            records += _sobol_records(si, names, output, n_used)
+    frame = pd.DataFrame.from_records(records, columns=SOBOL_COLUMNS)
+    return frame[CONVERGENCE_COLUMNS].reset_index(drop=True)
+
+
+def _complete_trajectories(rows: pd.DataFrame, outputs: list[str], num_vars: int):
+    size = num_vars + 1
+    _check_sample_layout(rows, size, "morris")
+    trajectory = rows["design_index"].to_numpy() // size
+    failed = failed_runs_mask(rows, outputs)
+    bad = np.unique(trajectory[failed])
+    if failed.any():
+        log.warning(
+            "%d Morris runs failed: dropped %d of %d trajectories",
+            int(failed.sum()),
+            bad.size,
+            len(rows) // size,
+        )
+    kept = rows[~np.isin(trajectory, bad)]
+    if kept.empty:
+        raise IncompleteDesignError("every Morris trajectory holds a failed run; nothing left")
+    return kept, len(rows) // size - bad.size
+
+
+def morris_table(
+    results: pd.DataFrame,
+    parameters: dict,
+    outputs: list[str],
+    *,
+    num_levels: int,
+    seed: int | None,
+    num_resamples: int = NUM_RESAMPLES,
+) -> pd.DataFrame:
+    """Morris elementary-effect statistics of every output, in the unit cube.
+
+    The elementary effect of parameter `i` is `EE_i = (f(u + Δ e_i) - f(u)) / Δ` with
+    `u` the unit-cube point and `Δ = p / (2 (p - 1))` for `p = num_levels`; `mu`,
+    `mu_star` and `sigma` are the mean, mean absolute value and standard deviation of
+    `EE_i` over the trajectories. A trajectory holding a failed run is dropped whole.
+    """
+    names = parameter_names(parameters)
+    rows = design_rows(results, "morris")
+    kept, n_trajectories = _complete_trajectories(rows, outputs, len(names))
+    x_unit = to_unit(kept, parameters)
+    problem = unit_problem(parameters)
+    records = []
+    for output in outputs:
+        y = kept[output].to_numpy(dtype=float)
+        si = salib_morris.analyze(
+            problem,
+            x_unit,
+            y,
+            num_resamples=num_resamples,
+            conf_level=CONF_LEVEL,
+            num_levels=num_levels,
+            seed=seed,
+        )
+        for j, name in enumerate(names):
+            records.append(
+                {
+                    "output": output,
+                    "parameter": name,
+                    "mu": float(si["mu"][j]),
+                    "mu_star": float(si["mu_star"][j]),
+                    "sigma": float(si["sigma"][j]),
+                    "mu_star_conf_95": float(si["mu_star_conf"][j]),
+                    "trajectories": n_trajectories,
+                }
+            )
+    return pd.DataFrame.from_records(records, columns=MORRIS_COLUMNS)
+
+
+def log_failures(results: pd.DataFrame, design: str, outputs: list[str]) -> int:
+    """Log, and return, how many runs of `design` failed."""
+    rows = results[results["design"] == design]
+    n_failed = int(failed_runs_mask(rows, outputs).sum())
+    log.info("%s design: %d runs, %d ok, %d failed", design, len(rows), len(rows) - n_failed,
+             n_failed)
+    return n_failed
+
+
+def write_sobol_tables(
+    results_path: str | os.PathLike,
+    sobol_path: str | os.PathLike,
+    convergence_path: str | os.PathLike,
+    *,
+    parameters: dict,
+    outputs: list[str],
+    second_order: bool,
+    seed: int | None,
+    allow_incomplete: bool = False,
+) -> None:
+    """Read the results table, write `sobol.parquet` and `sobol_convergence.parquet`."""
+    results = read_parquet_checked(results_path, "results")
+    log_failures(results, "sobol", outputs)
+    options = {
+        "second_order": second_order,
+        "seed": seed,
+        "allow_incomplete": allow_incomplete,
+    }
+    indices = sobol_table(results, parameters, outputs, **options)
+    convergence = sobol_convergence_table(results, parameters, outputs, **options)
+    write_parquet_atomic(indices, sobol_path, "sobol")
+    write_parquet_atomic(convergence, convergence_path, "sobol_convergence")
+    log.info("Sobol indices:\n%s", indices.to_string(index=False))
+
+
+def write_morris_table(
+    results_path: str | os.PathLike,
+    morris_path: str | os.PathLike,
+    *,
+    parameters: dict,
+    outputs: list[str],
+    num_levels: int,
+    seed: int | None,
+) -> None:
+    """Read the results table, write `morris.parquet`."""
+    results = read_parquet_checked(results_path, "results")
+    log_failures(results, "morris", outputs)
+    table = morris_table(results, parameters, outputs, num_levels=num_levels, seed=seed)
+    write_parquet_atomic(table, morris_path, "morris")
+    log.info("Morris statistics:\n%s", table.to_string(index=False))
