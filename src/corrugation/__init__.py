@@ -6,7 +6,7 @@ The public API is `Scenario` and `simulate`; see README.md.
 from importlib.metadata import PackageNotFoundError, version
 
 from corrugation.scenario import ModelParameters, Scenario
-from corrugation.simulate import MODEL_VERSION, SimulationError, SimulationResult, simulate
+from corrugation.simulation import MODEL_VERSION, SimulationError, SimulationResult, simulate
 
 try:
     __version__ = version("corrugation")

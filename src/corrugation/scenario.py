@@ -103,8 +103,7 @@ class Scenario:
 def validate_options(discretisation: str, contact: str) -> None:
     """Reject unknown discretisation or contact names."""
     if discretisation not in DISCRETISATIONS:
-        raise ValueError(
-            f"discretisation = {discretisation!r} is unknown; allowed: {', '.join(DISCRETISATIONS)}"
-        )
+        allowed = ", ".join(DISCRETISATIONS)
+        raise ValueError(f"discretisation = {discretisation!r} is unknown; allowed: {allowed}")
     if contact not in CONTACT_LAWS:
         raise ValueError(f"contact = {contact!r} is unknown; allowed: {', '.join(CONTACT_LAWS)}")

@@ -117,10 +117,16 @@ def vehicle_matrices(
     )
     lc, lt = vehicle.half_bogie_distance_m, vehicle.half_wheelbase_m
     k = _coupling_matrix(
-        half * vehicle.secondary_stiffness_n_per_m, half * vehicle.primary_stiffness_n_per_m, lc, lt
+        half * vehicle.secondary_stiffness_n_per_m,
+        half * vehicle.primary_stiffness_n_per_m,
+        lc,
+        lt,
     )
     c = _coupling_matrix(
-        half * vehicle.secondary_damping_n_s_per_m, half * vehicle.primary_damping_n_s_per_m, lc, lt
+        half * vehicle.secondary_damping_n_s_per_m,
+        half * vehicle.primary_damping_n_s_per_m,
+        lc,
+        lt,
     )
     gravity = np.zeros(10)
     gravity[TRANSLATION_DOFS] = mass[TRANSLATION_DOFS] * GRAVITY_M_PER_S2

@@ -57,7 +57,11 @@ def highest_frequency_hz(
 
 def bending_wavelength_m(frequency_hz: float, rail: RailParameters) -> float:
     omega = 2.0 * math.pi * frequency_hz
-    return 2.0 * math.pi * (rail.bending_stiffness_n_m2 / (rail.mass_per_length_kg_per_m * omega**2)) ** 0.25
+    return (
+        2.0
+        * math.pi
+        * (rail.bending_stiffness_n_m2 / (rail.mass_per_length_kg_per_m * omega**2)) ** 0.25
+    )
 
 
 def choose_discretisation(
@@ -67,7 +71,9 @@ def choose_discretisation(
     if name == "paper":
         return Discretisation(PAPER_DT_S, 1)
     f_max = highest_frequency_hz(depth_m, wavelength_m, speed_m_per_s, rail)
-    per_bay = rail.sleeper_spacing_m * ELEMENTS_PER_BENDING_WAVE / bending_wavelength_m(f_max, rail)
+    per_bay = (
+        rail.sleeper_spacing_m * ELEMENTS_PER_BENDING_WAVE / bending_wavelength_m(f_max, rail)
+    )
     return Discretisation(
         dt_target_s=1.0 / (STEPS_PER_PERIOD * f_max),
         elements_per_bay=max(MIN_ELEMENTS_PER_BAY, math.ceil(per_bay - 1e-9)),
@@ -75,7 +81,11 @@ def choose_discretisation(
 
 
 def run_size(
-    name: str, depth_m: float, wavelength_m: float, speed_m_per_s: float, rail: RailParameters,
+    name: str,
+    depth_m: float,
+    wavelength_m: float,
+    speed_m_per_s: float,
+    rail: RailParameters,
     travel_m: float,
 ) -> dict[str, int | float]:
     """Steps, DOF and the solver's working memory for one run, without running it.

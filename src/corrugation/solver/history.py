@@ -58,6 +58,11 @@ class History:
     def is_finite(self) -> bool:
         return all(
             np.isfinite(a).all()
-            for a in (self.rail_mid_m, self.rail_under_wheel_m, self.contact_force_n,
-                      self.wheel_disp_m, self.carbody_acc_m_per_s2)
+            for a in (
+                self.rail_mid_m,
+                self.rail_under_wheel_m,
+                self.contact_force_n,
+                self.wheel_disp_m,
+                self.carbody_acc_m_per_s2,
+            )
         )

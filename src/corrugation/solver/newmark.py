@@ -157,10 +157,44 @@ def _contact_law(delta, law, kh, g, force, tangent):
 
 @nb.njit(cache=True)
 def _time_loop(
-    n_steps, dt, coeffs, rail_mass_band, rail_damping_diag, unit, inv_d, rail_inverse,
-    veh_mass, veh_damping, veh_inverse, veh_load, z_static, q, qd, qdd, z, zd, zdd,
-    x0, speed, offsets, element_length, n_elements, depth, wavelength, law, kh, g, mid,
-    out_mid, out_under, out_force, out_wheel, out_acc, max_newton, tol, window,
+    n_steps,
+    dt,
+    coeffs,
+    rail_mass_band,
+    rail_damping_diag,
+    unit,
+    inv_d,
+    rail_inverse,
+    veh_mass,
+    veh_damping,
+    veh_inverse,
+    veh_load,
+    z_static,
+    q,
+    qd,
+    qdd,
+    z,
+    zd,
+    zdd,
+    x0,
+    speed,
+    offsets,
+    element_length,
+    n_elements,
+    depth,
+    wavelength,
+    law,
+    kh,
+    g,
+    mid,
+    out_mid,
+    out_under,
+    out_force,
+    out_wheel,
+    out_acc,
+    max_newton,
+    tol,
+    window,
 ):
     a0, a1, a2, a3, a4, a5, a6, a7 = coeffs
     n_r = q.size
@@ -183,8 +217,11 @@ def _time_loop(
     step = np.empty(4)
     jac = np.empty((4, 4))
     for i in range(4):  # previous compressions start Newton
-        delta[i] = z_static[6 + i] + z[6 + i] - out_under[0, i] - 0.5 * depth * (
-            1.0 - np.cos(2.0 * np.pi * (x0 + offsets[i]) / wavelength)
+        delta[i] = (
+            z_static[6 + i]
+            + z[6 + i]
+            - out_under[0, i]
+            - 0.5 * depth * (1.0 - np.cos(2.0 * np.pi * (x0 + offsets[i]) / wavelength))
         )
     two_pi = 2.0 * np.pi
     for n in range(1, n_steps + 1):
@@ -353,16 +390,44 @@ def solve_fast(system: TrackSystem, dt: float, n_steps: int) -> History:
     out_wheel[0] = z_static[6:]
     out_acc[0] = 0.0
     failed_at = _time_loop(
-        n_steps, dt, coeffs, lower_band(system.rail_mass),
-        np.ascontiguousarray(system.rail_damping.diagonal()), unit, inv_d, rail_inverse,
-        system.vehicle_mass, system.vehicle_damping, veh_inverse, vehicle_load, z_static,
-        q, np.zeros(n_r), np.zeros(n_r), np.zeros(10), np.zeros(10), np.zeros(10),
-        system.start_position_m, system.speed_m_per_s, system.wheel_offsets_m,
-        system.mesh.element_length_m, system.mesh.n_elements, system.depth_m,
-        system.wavelength_m, LAW_CODES[system.law], system.contact_stiffness_n_per_m,
-        system.hertz_coefficient, system.mid_dof,
-        out_mid, out_under, out_force, out_wheel, out_acc, NEWTON_MAX_ITERATIONS,
-        NEWTON_TOLERANCE_M, influence_half_width(rail_inverse),
+        n_steps,
+        dt,
+        coeffs,
+        lower_band(system.rail_mass),
+        np.ascontiguousarray(system.rail_damping.diagonal()),
+        unit,
+        inv_d,
+        rail_inverse,
+        system.vehicle_mass,
+        system.vehicle_damping,
+        veh_inverse,
+        vehicle_load,
+        z_static,
+        q,
+        np.zeros(n_r),
+        np.zeros(n_r),
+        np.zeros(10),
+        np.zeros(10),
+        np.zeros(10),
+        system.start_position_m,
+        system.speed_m_per_s,
+        system.wheel_offsets_m,
+        system.mesh.element_length_m,
+        system.mesh.n_elements,
+        system.depth_m,
+        system.wavelength_m,
+        LAW_CODES[system.law],
+        system.contact_stiffness_n_per_m,
+        system.hertz_coefficient,
+        system.mid_dof,
+        out_mid,
+        out_under,
+        out_force,
+        out_wheel,
+        out_acc,
+        NEWTON_MAX_ITERATIONS,
+        NEWTON_TOLERANCE_M,
+        influence_half_width(rail_inverse),
     )
     if failed_at:
         raise DivergenceError(

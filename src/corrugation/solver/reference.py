@@ -118,4 +118,3 @@ class _Recorder:
             wheel_disp_m=self.wheel,
             carbody_acc_m_per_s2=self.acc,
         )
-

@@ -20,6 +20,7 @@ class ConvergenceError(RuntimeError):
 
 def full_matrices(system: TrackSystem) -> tuple[sp.csr_matrix, sp.csr_matrix, sp.csr_matrix]:
     """Block-diagonal `(M, C, K)` of rail and vehicle, without the contact springs."""
+
     def block(rail, vehicle):
         return sp.block_diag([rail, sp.csr_matrix(vehicle)], format="csr")
 

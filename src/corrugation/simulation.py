@@ -67,7 +67,10 @@ def simulate(
         raise ValueError(f"solver = {solver!r} is unknown; allowed: {', '.join(SOLVERS)}")
     start = time.perf_counter()
     choice = choose_discretisation(
-        discretisation, scenario.depth_m, scenario.wavelength_m, scenario.speed_m_per_s,
+        discretisation,
+        scenario.depth_m,
+        scenario.wavelength_m,
+        scenario.speed_m_per_s,
         params.rail,
     )
     system = build_system(params, scenario, choice.elements_per_bay, contact)

@@ -1,0 +1,130 @@
+"""The `corrugation` command: one simulation from the shell."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+from corrugation import __version__
+from corrugation.model.contact import CONTACT_LAWS
+from corrugation.scenario import DISCRETISATIONS, MAX_SPEED_KMH, Scenario
+
+__all__ = ["main"]
+
+UNITS = {
+    "rail_disp_max_mm": "mm",
+    "rail_disp_mid_max_mm": "mm",
+    "static_rail_disp_mm": "mm",
+    "contact_force_max_kN": "kN",
+    "contact_force_min_kN": "kN",
+    "dynamic_factor": "-",
+    "contact_loss": "",
+    "wheel_disp_max_mm": "mm",
+    "carbody_acc_max_ms2": "m/s²",
+    "dt_s": "s",
+    "elements_per_bay": "",
+    "n_steps": "",
+    "wall_s": "s",
+}
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="corrugation",
+        description="Vehicle-track dynamics over corrugated rail (a half car on a "
+        "discretely supported Euler-Bernoulli rail, MODEL.md).",
+    )
+    parser.add_argument("--version", action="version", version=f"corrugation {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True)
+    sim = sub.add_parser(
+        "simulate",
+        help="run one simulation and print its metrics",
+        description="Run one simulation and print its metrics. Default study ranges: depth "
+        "0.05-1.0 mm, wavelength 0.05-1.0 m, axle load 10-22 t, speed 50-200 km/h.",
+    )
+    sim.add_argument(
+        "--depth-mm",
+        type=float,
+        required=True,
+        help="corrugation depth, peak to trough, mm (>= 0; 0 is a smooth rail)",
+    )
+    sim.add_argument(
+        "--wavelength-m", type=float, required=True, help="corrugation wavelength, m (> 0)"
+    )
+    sim.add_argument(
+        "--axle-load-t",
+        type=float,
+        default=14.875,
+        help="axle load, tonnes (> 2.5 t; default 14.875, the paper's car)",
+    )
+    sim.add_argument(
+        "--speed-kmh",
+        type=float,
+        required=True,
+        help=f"train speed, km/h (0 < v <= {MAX_SPEED_KMH:g})",
+    )
+    sim.add_argument(
+        "--discretisation",
+        default="converged",
+        choices=DISCRETISATIONS,
+        help="time step and mesh: 'converged' (default) or the paper's",
+    )
+    sim.add_argument(
+        "--contact",
+        default="linear",
+        choices=CONTACT_LAWS,
+        help="contact law: 'linear' (the paper's, default) or 'hertz'",
+    )
+    sim.add_argument("--json", action="store_true", help="print one JSON object of metrics")
+    sim.add_argument(
+        "--history",
+        metavar="FILE.parquet",
+        help="also write the time histories to this Parquet file",
+    )
+    return parser
+
+
+def _table(metrics: dict) -> str:
+    width = max(len(k) for k in metrics)
+    lines = []
+    for name, value in metrics.items():
+        shown = f"{value:.6g}" if isinstance(value, float) else str(value)
+        lines.append(f"{name:<{width}}  {shown:>12}  {UNITS.get(name, '')}")
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
+    from corrugation.simulation import SimulationError, simulate  # numba loads only here
+
+    scenario = Scenario(
+        depth_mm=args.depth_mm,
+        wavelength_m=args.wavelength_m,
+        axle_load_t=args.axle_load_t,
+        speed_kmh=args.speed_kmh,
+    )
+    try:
+        result = simulate(
+            scenario,
+            discretisation=args.discretisation,
+            contact=args.contact,
+            history=args.history is not None,
+        )
+    except ValueError as error:
+        print(f"corrugation: error: {error}", file=sys.stderr)
+        return 2
+    except SimulationError as error:
+        print(f"corrugation: simulation failed: {error}", file=sys.stderr)
+        return 1
+    if args.history:
+        result.history.to_parquet(args.history, index=False)
+    if args.json:
+        print(json.dumps(result.metrics))
+    else:
+        print(_table(result.metrics))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,74 @@
+"""The `converged` discretisation: halving Δt and the element length changes every
+reported extreme by less than MODEL.md's tolerance at the 16 corners of the default
+design space (depth 0.05-1 mm, λ 0.05-1 m, 10-22 t, 50-200 km/h).
+
+With Hertz contact, a wheel that leaves the rail and lands again repeatedly
+(1 mm at λ = 0.05 m and 200 km/h) is a vibro-impact motion: its extremes depend on the
+exact impact sequence and change by ~4 % from one refinement to the next, down to
+320 steps per period and 16 elements per bay. There the bound is IMPACT_TOLERANCE
+times MODEL.md's (docs/model.md says so); everywhere the wheel stays on the rail, and
+for every linear run, it is MODEL.md's own."""
+
+import itertools
+
+import numpy as np
+import pytest
+
+from corrugation import ModelParameters, Scenario
+from corrugation.model.system import build_system
+from corrugation.simulation import static_rail_deflection_m
+from corrugation.solver.discretisation import choose_discretisation
+from corrugation.solver.metrics import metrics_from_history
+from corrugation.solver.newmark import solve_fast
+
+EXTREMES = (
+    "rail_disp_max_mm",
+    "rail_disp_mid_max_mm",
+    "contact_force_max_kN",
+    "contact_force_min_kN",
+    "wheel_disp_max_mm",
+    "carbody_acc_max_ms2",
+)
+IMPACT_TOLERANCE = 5.0
+CORNERS = list(itertools.product([0.05, 1.0], [0.05, 1.0], [10.0, 22.0], [50.0, 200.0]))
+
+
+def run(scenario, law, refine):
+    params = ModelParameters()
+    choice = choose_discretisation(
+        "converged", scenario.depth_m, scenario.wavelength_m, scenario.speed_m_per_s, params.rail
+    )
+    per_bay = choice.elements_per_bay * refine
+    system = build_system(params, scenario, per_bay, law)
+    dt, n_steps = choice.steps(system.duration_s)
+    history = solve_fast(system, dt / refine, n_steps * refine)
+    return metrics_from_history(history, system, static_rail_deflection_m(system), per_bay, 0.0)
+
+
+def change_in_tolerances(coarse, fine, static_load_kn):
+    """Each extreme's change as a fraction of its MODEL.md tolerance (< 1 passes)."""
+    out = {}
+    for name in EXTREMES:
+        diff = abs(coarse[name] - fine[name])
+        if name == "contact_force_min_kN":
+            out[name] = diff / (0.01 * max(abs(fine[name]), static_load_kn))
+        elif name == "carbody_acc_max_ms2":
+            out[name] = diff / max(0.05 * abs(fine[name]), 1e-3)
+        else:
+            out[name] = diff / (0.01 * abs(fine[name]))
+    return out
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("law", ["linear", "hertz"])
+@pytest.mark.parametrize(("depth", "wavelength", "axle", "speed"), CORNERS)
+def test_halving_step_and_element_changes_extremes_within_tolerance(
+    depth, wavelength, axle, speed, law
+):
+    scenario = Scenario(depth, wavelength, axle, speed)
+    coarse, fine = run(scenario, law, 1), run(scenario, law, 2)
+    changes = change_in_tolerances(coarse, fine, axle * 9.81 / 2)
+    worst = max(changes, key=changes.get)
+    bound = IMPACT_TOLERANCE if law == "hertz" and fine["contact_loss"] else 1.0
+    assert changes[worst] < bound, f"{worst}: {changes[worst]:.2f} of its tolerance"
+    assert np.isfinite(list(coarse.values())).all()

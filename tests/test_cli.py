@@ -1,0 +1,108 @@
+"""The `corrugation` command line."""
+
+import json
+import subprocess
+import sys
+
+import pandas as pd
+import pytest
+
+from corrugation.cli import main
+
+
+def test_json_output_is_one_object_of_metrics(capsys):
+    code = main(
+        [
+            "simulate",
+            "--depth-mm",
+            "0.5",
+            "--wavelength-m",
+            "0.2",
+            "--axle-load-t",
+            "14",
+            "--speed-kmh",
+            "100",
+            "--json",
+        ]
+    )
+    assert code == 0
+    metrics = json.loads(capsys.readouterr().out)
+    assert metrics["elements_per_bay"] == 2
+    assert 1.9 < metrics["rail_disp_max_mm"] < 2.5
+
+
+def test_table_output_has_units_and_history_is_written(tmp_path, capsys):
+    path = tmp_path / "h.parquet"
+    code = main(
+        [
+            "simulate",
+            "--depth-mm",
+            "0.5",
+            "--wavelength-m",
+            "0.2",
+            "--speed-kmh",
+            "100",
+            "--discretisation",
+            "paper",
+            "--contact",
+            "hertz",
+            "--history",
+            str(path),
+        ]
+    )
+    assert code == 0
+    out = capsys.readouterr().out
+    assert "rail_disp_max_mm" in out and " mm" in out and " kN" in out
+    assert len(pd.read_parquet(path)) > 100
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--depth-mm", "-1"], "depth_mm = -1.0 must be >= 0"),
+        (["--speed-kmh", "600"], "speed_kmh = 600.0 must be in (0, 500]"),
+        (["--axle-load-t", "1"], "axle_load_t = 1.0 must exceed 2.5 t"),
+    ],
+)
+def test_bad_input_is_one_line_and_exit_code_2(args, message, capsys):
+    base = {"--depth-mm": "0.5", "--wavelength-m": "0.2", "--speed-kmh": "100"}
+    base.update(dict(zip(args[::2], args[1::2], strict=True)))
+    argv = ["simulate"] + [x for kv in base.items() for x in kv]
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and message in err
+
+
+def test_console_script_version_and_help():
+    version = subprocess.run(
+        [sys.executable, "-m", "corrugation.cli", "--version"],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    assert version.stdout.startswith("corrugation ")
+    helptext = subprocess.run(
+        [sys.executable, "-m", "corrugation.cli", "simulate", "--help"],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
+    for unit in ("mm", "km/h", "tonnes", "0 < v <= 500"):
+        assert unit in helptext
+    bad = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "corrugation.cli",
+            "simulate",
+            "--depth-mm",
+            "nan",
+            "--wavelength-m",
+            "0.2",
+            "--speed-kmh",
+            "100",
+        ],
+        capture_output=True,
+        text=True,
+    )
+    assert bad.returncode == 2 and "depth_mm = nan must be finite" in bad.stderr
