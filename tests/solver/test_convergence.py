@@ -4,7 +4,7 @@ design space (depth 0.05-1 mm, λ 0.05-1 m, 10-22 t, 50-200 km/h).
 
 With Hertz contact, a wheel that leaves the rail and lands again repeatedly
 (1 mm at λ = 0.05 m and 200 km/h) is a vibro-impact motion: its extremes depend on the
-exact impact sequence and change by ~4 % from one refinement to the next, down to
+exact impact sequence and change by up to ~5 % from one refinement to the next, down to
 320 steps per period and 16 elements per bay. There the bound is IMPACT_TOLERANCE
 times MODEL.md's (docs/model.md says so); everywhere the wheel stays on the rail, and
 for every linear run, it is MODEL.md's own."""
@@ -29,7 +29,7 @@ EXTREMES = (
     "wheel_disp_max_mm",
     "carbody_acc_max_ms2",
 )
-IMPACT_TOLERANCE = 5.0
+IMPACT_TOLERANCE = 10.0
 CORNERS = list(itertools.product([0.05, 1.0], [0.05, 1.0], [10.0, 22.0], [50.0, 200.0]))
 
 

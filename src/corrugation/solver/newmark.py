@@ -212,6 +212,7 @@ def _time_loop(
     gv = np.empty(10)
     u_v = np.empty(10)
     delta = np.empty(4)
+    delta_prev = np.empty(4)
     force = np.empty(4)
     tangent = np.empty(4)
     step = np.empty(4)
@@ -223,6 +224,7 @@ def _time_loop(
             - out_under[0, i]
             - 0.5 * depth * (1.0 - np.cos(2.0 * np.pi * (x0 + offsets[i]) / wavelength))
         )
+    delta_prev[:] = delta
     two_pi = 2.0 * np.pi
     for n in range(1, n_steps + 1):
         t = n * dt
@@ -280,6 +282,10 @@ def _time_loop(
                 force[i] = delta0[i]
             _solve_small(jac, force)
         else:
+            for i in range(4):  # start from the compressions extrapolated in time
+                guess = 2.0 * delta[i] - delta_prev[i]
+                delta_prev[i] = delta[i]
+                delta[i] = guess
             converged = False
             for _ in range(max_newton):
                 _contact_law(delta, law, kh, g, force, tangent)

@@ -1,0 +1,91 @@
+"""Solver speed: the fast solver against the plain reference solver, in one run.
+
+    python benchmarks/bench_solver.py [--repeats 10] [--contact linear]
+
+Times the canonical converged case (100 km/h, λ 0.2 m, 0.5 mm, 14 t), the hardest
+corner of the default design (200 km/h, λ 0.05 m, 1 mm) and the reference solver on
+the canonical case. The JIT compile is measured apart: this script points numba's
+cache at a fresh folder, so its first call compiles; a second process then loads
+the compiled code from that cache, as every shard process of a study does.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+CACHE = tempfile.mkdtemp(prefix="corrugation-numba-")
+os.environ["NUMBA_CACHE_DIR"] = CACHE
+
+from corrugation import Scenario, simulate  # noqa: E402
+
+CANONICAL = Scenario(depth_mm=0.5, wavelength_m=0.2, axle_load_t=14.0, speed_kmh=100.0)
+HARDEST = Scenario(depth_mm=1.0, wavelength_m=0.05, axle_load_t=14.0, speed_kmh=200.0)
+CACHE_LOAD = (
+    "import time; t=time.perf_counter(); from corrugation import Scenario, simulate; "
+    "t1=time.perf_counter(); simulate(Scenario(0.5, 0.2, 14.0, 100.0), contact='{contact}'); "
+    "t2=time.perf_counter(); print(t1-t, t2-t1)"
+)
+
+
+def timed(scenario, repeats, **kwargs):
+    walls = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        result = simulate(scenario, **kwargs)
+        walls.append(time.perf_counter() - start)
+    return statistics.median(walls), result.metrics
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=10)
+    parser.add_argument("--contact", default="linear", choices=["linear", "hertz"])
+    args = parser.parse_args()
+
+    start = time.perf_counter()
+    simulate(CANONICAL, contact=args.contact)
+    first = time.perf_counter() - start
+    out = subprocess.run(
+        [sys.executable, "-c", CACHE_LOAD.format(contact=args.contact)],
+        capture_output=True,
+        text=True,
+        check=True,
+        env=os.environ,
+    ).stdout.split()
+    import_s, cached_first_s = float(out[0]), float(out[1])
+
+    rows = []
+    for label, scenario, solver, repeats in (
+        ("canonical, fast", CANONICAL, "fast", args.repeats),
+        ("hardest corner, fast", HARDEST, "fast", max(1, args.repeats // 2)),
+        ("canonical, reference", CANONICAL, "reference", 1),
+    ):
+        wall, metrics = timed(scenario, repeats, contact=args.contact, solver=solver)
+        rows.append((label, wall, metrics))
+
+    print(
+        f"contact law: {args.contact}; median of {args.repeats} runs (hardest: "
+        f"{max(1, args.repeats // 2)}, reference: 1); one core"
+    )
+    print(f"first call in a fresh process, JIT compile included: {first:8.3f} s")
+    print(
+        f"first call with the on-disk cache (import {import_s:.2f} s):   {cached_first_s:8.3f} s"
+    )
+    print(f"{'case':<24}{'steps':>8}{'DOF':>6}{'wall/run [s]':>14}{'steps/s':>12}")
+    for label, wall, m in rows:
+        dof = 2 * (80 * m["elements_per_bay"] + 1) + 10
+        print(f"{label:<24}{m['n_steps']:>8}{dof:>6}{wall:>14.4f}{m['n_steps'] / wall:>12.0f}")
+    ratio = rows[2][1] / rows[0][1]
+    print(f"fast / reference speed-up on the canonical case: {ratio:.0f}x")
+    same = abs(rows[0][2]["rail_disp_max_mm"] - rows[2][2]["rail_disp_max_mm"])
+    print(f"|Δ rail_disp_max_mm| fast vs reference: {same:.2e} mm")
+
+
+if __name__ == "__main__":
+    main()
