@@ -1,0 +1,44 @@
+"""Figures and the study report (HTML and PDF) from the pipeline's tables."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from corrugation.report.content import ReportContent, read_content
+from corrugation.report.html import write_html
+from corrugation.report.pdf import write_pdf
+from corrugation.study.io import atomic_path
+
+__all__ = ["write_report", "write_report_tables"]
+
+
+def write_report_tables(content: ReportContent, out_dir: str | os.PathLike) -> list[Path]:
+    """Every table the report shows as `<key>.csv` in `out_dir` (for `snakemake --report`)."""
+    entries = [content.summary, content.failed_runs, *content.tables]
+    entries += [e for e in (content.seeds, content.versions) if e is not None]
+    paths = []
+    for entry in entries:
+        path = Path(out_dir) / f"{entry.key}.csv"
+        with atomic_path(path) as tmp:
+            entry.frame.to_csv(tmp, index=False)
+        paths.append(path)
+    return paths
+
+
+def write_report(
+    config: dict,
+    results_path: str | os.PathLike,
+    table_paths: dict[str, str | os.PathLike],
+    figure_dir: str | os.PathLike | None,
+    html_path: str | os.PathLike,
+    pdf_path: str | os.PathLike,
+    tables_dir: str | os.PathLike | None = None,
+) -> ReportContent:
+    """Write `report.html`, `report.pdf` and (if `tables_dir`) the tables as CSV."""
+    content = read_content(config, results_path, table_paths, figure_dir)
+    write_html(content, html_path)
+    write_pdf(content, pdf_path)
+    if tables_dir is not None:
+        write_report_tables(content, tables_dir)
+    return content

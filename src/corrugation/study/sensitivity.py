@@ -132,12 +132,6 @@ def complete_sobol_rows(
     return kept.reset_index(drop=True), n_failed
 
 
-def _first_order_layout(y: np.ndarray, num_vars: int) -> np.ndarray:
-    """Drop the `BA_j` rows of each `2D + 2` block, leaving the `D + 2` layout."""
-    blocks = y.reshape(-1, 2 * num_vars + 2)
-    return np.hstack([blocks[:, : num_vars + 1], blocks[:, -1:]]).ravel()
-
-
 def _analyze_sobol(
     problem: dict, y: np.ndarray, second_order: bool, seed: int | None, num_resamples: int
 ) -> dict:
@@ -145,7 +139,10 @@ def _analyze_sobol(
     d = problem["num_vars"]
     if np.ptp(y) == 0.0:
         nan = np.full(d, np.nan)
-        return {"S1": nan, "S1_conf": nan, "ST": nan, "ST_conf": nan}
+        si = {"S1": nan, "S1_conf": nan, "ST": nan, "ST_conf": nan}
+        if second_order:
+            si["S2"] = si["S2_conf"] = np.full((d, d), np.nan)
+        return si
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
         return salib_sobol.analyze(
@@ -258,11 +255,10 @@ def sobol_convergence_table(
             continue
         for output in outputs:
             y = prefix[output].to_numpy(dtype=float)
-            if second_order:
-                y = _first_order_layout(y, len(names))
-            si = _analyze_sobol(problem, y, False, seed, num_resamples)
+            si = _analyze_sobol(problem, y, second_order, seed, num_resamples)
             records += _sobol_records(si, names, output, n_used)
     frame = pd.DataFrame.from_records(records, columns=SOBOL_COLUMNS)
+    frame = frame[frame["index"] != "S2"]
     return frame[CONVERGENCE_COLUMNS].reset_index(drop=True)
 
 
@@ -337,8 +333,9 @@ def log_failures(results: pd.DataFrame, design: str, outputs: list[str]) -> int:
     """Log, and return, how many runs of `design` failed."""
     rows = results[results["design"] == design]
     n_failed = int(failed_runs_mask(rows, outputs).sum())
-    log.info("%s design: %d runs, %d ok, %d failed", design, len(rows), len(rows) - n_failed,
-             n_failed)
+    log.info(
+        "%s design: %d runs, %d ok, %d failed", design, len(rows), len(rows) - n_failed, n_failed
+    )
     return n_failed
 
 

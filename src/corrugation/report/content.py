@@ -1,0 +1,300 @@
+"""What the study report says, gathered once and rendered twice (HTML and PDF).
+
+`collect_content` reads the pipeline's tables and figures into a `ReportContent`; the
+tables in it are already formatted as strings, so both renderers show the same numbers.
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+import json
+import os
+import platform
+from dataclasses import dataclass, field
+from importlib.metadata import PackageNotFoundError, version
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import yaml
+
+from corrugation import MODEL_VERSION
+from corrugation.report.figures import describe_figure, figure_sort_key
+from corrugation.study.io import read_parquet_checked
+
+__all__ = [
+    "VERSIONED_PACKAGES",
+    "FigureEntry",
+    "ReportContent",
+    "TableEntry",
+    "collect_content",
+    "failed_runs_table",
+    "format_table",
+    "package_versions",
+    "run_statistics",
+    "study_seeds",
+]
+
+VERSIONED_PACKAGES = (
+    "corrugation",
+    "numpy",
+    "scipy",
+    "numba",
+    "SALib",
+    "pandas",
+    "pyarrow",
+    "matplotlib",
+    "snakemake",
+    "jinja2",
+    "pyyaml",
+)
+KNOWN_INPUTS = ("depth_mm", "wavelength_m", "axle_load_t", "speed_kmh", "x1", "x2", "x3")
+
+
+@dataclass(frozen=True)
+class TableEntry:
+    """A titled table of strings, with a note on how to read it."""
+
+    key: str
+    title: str
+    frame: pd.DataFrame
+    note: str = ""
+
+
+@dataclass(frozen=True)
+class FigureEntry:
+    name: str
+    title: str
+    caption: str
+    png_path: Path
+
+
+@dataclass(frozen=True)
+class ReportContent:
+    study: str
+    model: str
+    generated_utc: str
+    summary: TableEntry
+    failed_runs: TableEntry
+    n_failed: int
+    figures: list[FigureEntry] = field(default_factory=list)
+    tables: list[TableEntry] = field(default_factory=list)
+    seeds: TableEntry | None = None
+    versions: TableEntry | None = None
+    config_yaml: str = ""
+
+
+def format_table(frame: pd.DataFrame, digits: int = 4) -> pd.DataFrame:
+    """Every cell as a string: floats to `digits` significant figures, NaN as "–"."""
+
+    def cell(value) -> str:
+        if isinstance(value, bool | np.bool_):
+            return "yes" if value else "no"
+        if isinstance(value, float | np.floating):
+            return "–" if not np.isfinite(value) else f"{value:.{digits}g}"
+        return str(value)
+
+    return frame.map(cell) if not frame.empty else frame.astype(str)
+
+
+def _input_columns(results: pd.DataFrame, config: dict) -> list[str]:
+    names = [*config.get("parameters", {}), *config.get("base", {}), *KNOWN_INPUTS]
+    return [name for name in dict.fromkeys(names) if name in results.columns]
+
+
+def _statistics_row(label: str, rows: pd.DataFrame) -> dict:
+    ok = rows["status"] == "ok"
+    cached = rows["cached"].astype(bool) if "cached" in rows else pd.Series(False, rows.index)
+    wall_s = rows["wall_s"] if "wall_s" in rows else pd.Series(np.nan, rows.index)
+    return {
+        "design": label,
+        "runs": len(rows),
+        "ok": int(ok.sum()),
+        "failed": int((~ok).sum()),
+        "cached": int(cached.sum()),
+        "computed": int((~cached).sum()),
+        "cpu_time_s": float(np.nansum(wall_s.to_numpy(float))),
+    }
+
+
+def run_statistics(results: pd.DataFrame) -> pd.DataFrame:
+    """Runs, ok, failed, cached (reused), computed and CPU time (sum of `wall_s`) per design.
+
+    The last row, `all (unique runs)`, counts each `run_id` once: a run shared by two
+    designs (e.g. the OAT base point) is simulated once.
+    """
+    rows = [_statistics_row(d, g) for d, g in results.groupby("design", sort=True)]
+    unique = results.drop_duplicates("run_id") if "run_id" in results else results
+    rows.append(_statistics_row("all (unique runs)", unique))
+    return pd.DataFrame(rows)
+
+
+def failed_runs_table(results: pd.DataFrame, config: dict) -> pd.DataFrame:
+    """The failed runs: id, design, position in it, inputs and the error message."""
+    failed = results[results["status"] != "ok"]
+    columns = ["run_id", "design", "design_index", *_input_columns(results, config), "error"]
+    return failed[[c for c in columns if c in failed.columns]].reset_index(drop=True)
+
+
+def study_seeds(config: dict) -> pd.DataFrame:
+    """Every seed that fixes the study's numbers: samplers and bootstrap intervals."""
+    designs = config.get("designs", {})
+    rows = []
+    if "sobol" in designs:
+        seed = designs["sobol"].get("seed")
+        rows += [
+            {"what": "Sobol' sample (SALib.sample.sobol, scrambled)", "seed": seed},
+            {"what": "Sobol' bootstrap confidence intervals", "seed": seed},
+        ]
+    if "morris" in designs:
+        seed = designs["morris"].get("seed")
+        rows += [
+            {"what": "Morris trajectories (SALib.sample.morris)", "seed": seed},
+            {"what": "Morris bootstrap confidence interval of μ*", "seed": seed},
+        ]
+    return pd.DataFrame(rows, columns=["what", "seed"])
+
+
+def package_versions() -> pd.DataFrame:
+    """Python, the platform and the installed version of every package the results use."""
+    rows = [{"package": "python", "version": platform.python_version()}]
+    for name in VERSIONED_PACKAGES:
+        try:
+            found = version(name)
+        except PackageNotFoundError:
+            found = "not installed"
+        rows.append({"package": name, "version": found})
+    rows.append({"package": "corrugation MODEL_VERSION", "version": str(MODEL_VERSION)})
+    rows.append({"package": "platform", "version": platform.platform()})
+    return pd.DataFrame(rows)
+
+
+def config_yaml(config: dict) -> str:
+    """The study's config as YAML, in its own key order (via JSON: plain types only)."""
+    plain = json.loads(json.dumps(config, default=str))
+    return yaml.safe_dump(plain, sort_keys=False, allow_unicode=True)
+
+
+def _sobol_wide(sobol: pd.DataFrame) -> pd.DataFrame:
+    """S1 and ST side by side, each with its 95 % half-width."""
+    first = sobol[sobol["index"].isin(["S1", "ST"])]
+    wide = first.pivot_table(
+        index=["output", "parameter"],
+        columns="index",
+        values=["value", "conf_95"],
+        sort=False,
+    )
+    out = pd.DataFrame(
+        {
+            "S1": wide[("value", "S1")],
+            "S1 ±95 %": wide[("conf_95", "S1")],
+            "ST": wide[("value", "ST")],
+            "ST ±95 %": wide[("conf_95", "ST")],
+        }
+    ).reset_index()
+    n = first.groupby(["output", "parameter"], sort=False)["n"].first().to_numpy()
+    return out.assign(N=n)
+
+
+def _analysis_tables(tables: dict[str, pd.DataFrame]) -> list[TableEntry]:
+    entries = []
+    if "sobol" in tables:
+        sobol = tables["sobol"]
+        entries.append(
+            TableEntry(
+                "sobol",
+                "Sobol' indices",
+                format_table(_sobol_wide(sobol)),
+                "First-order (S1) and total (ST) indices with the half-width of their 95 % "
+                "bootstrap interval; N is the number of base samples used.",
+            )
+        )
+        second = sobol[sobol["index"] == "S2"]
+        if not second.empty:
+            frame = second[["output", "parameter", "parameter_2", "value", "conf_95", "n"]]
+            frame = frame.rename(columns={"value": "S2", "conf_95": "S2 ±95 %", "n": "N"})
+            entries.append(
+                TableEntry("sobol_s2", "Second-order Sobol' indices", format_table(frame))
+            )
+    if "morris" in tables:
+        entries.append(
+            TableEntry(
+                "morris",
+                "Morris elementary effects",
+                format_table(tables["morris"]),
+                "μ, μ* and σ of the elementary effects in unit-cube steps (output units per "
+                "full parameter range); mu_star_conf_95 is the 95 % bootstrap half-width.",
+            )
+        )
+    if "critical_speed" in tables:
+        entries.append(
+            TableEntry(
+                "critical_speed",
+                "Critical speeds",
+                format_table(tables["critical_speed"]),
+                "Speed of the largest response per wavelength, refined by a parabola; "
+                "on_edge rows peak at the end of the speed grid and are not refined.",
+            )
+        )
+    if "critical_speed_fit" in tables:
+        entries.append(
+            TableEntry(
+                "critical_speed_fit",
+                "Constant-frequency fit of the critical speed",
+                format_table(tables["critical_speed_fit"]),
+                "Least squares v_cr = f_res·λ through the origin over interior maxima.",
+            )
+        )
+    return entries
+
+
+def _figure_entries(figure_dir: str | os.PathLike | None) -> list[FigureEntry]:
+    if figure_dir is None:
+        return []
+    entries = []
+    for path in sorted(Path(figure_dir).glob("*.png"), key=lambda p: figure_sort_key(p.stem)):
+        title, caption = describe_figure(path.stem)
+        entries.append(FigureEntry(path.stem, title, caption, path))
+    return entries
+
+
+def collect_content(
+    config: dict,
+    results: pd.DataFrame,
+    tables: dict[str, pd.DataFrame],
+    figure_dir: str | os.PathLike | None,
+) -> ReportContent:
+    """Everything the report shows, from the tables in memory and the figures on disk."""
+    failed = failed_runs_table(results, config)
+    now = dt.datetime.now(dt.UTC).strftime("%Y-%m-%d %H:%M UTC")
+    return ReportContent(
+        study=str(config.get("study", "")),
+        model=str(config.get("model", "")),
+        generated_utc=now,
+        summary=TableEntry(
+            "run_statistics",
+            "Runs",
+            format_table(run_statistics(results)),
+            "cached: reused from the run cache; computed: simulated for this study; "
+            "cpu_time_s: the sum of the runs' wall_s (cached runs: when first computed).",
+        ),
+        failed_runs=TableEntry("failed_runs", "Failed runs", format_table(failed)),
+        n_failed=len(failed),
+        figures=_figure_entries(figure_dir),
+        tables=_analysis_tables(tables),
+        seeds=TableEntry("seeds", "Seeds", format_table(study_seeds(config))),
+        versions=TableEntry("versions", "Versions", format_table(package_versions())),
+        config_yaml=config_yaml(config),
+    )
+
+
+def read_content(
+    config: dict,
+    results_path: str | os.PathLike,
+    table_paths: dict[str, str | os.PathLike],
+    figure_dir: str | os.PathLike | None,
+) -> ReportContent:
+    """`collect_content` from the files the pipeline wrote."""
+    results = read_parquet_checked(results_path, "results")
+    tables = {kind: read_parquet_checked(path, kind) for kind, path in table_paths.items()}
+    return collect_content(config, results, tables, figure_dir)

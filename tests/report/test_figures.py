@@ -1,0 +1,106 @@
+"""Figures from synthetic tables: each drawn when, and only when, its data exists."""
+
+from __future__ import annotations
+
+import pandas as pd
+import pytest
+
+from corrugation.report.figures import (
+    FIGURE_FORMATS,
+    FIGURE_KINDS,
+    describe_figure,
+    figure_sort_key,
+    make_figures,
+    quantity_label,
+)
+from corrugation.study.io import read_parquet_checked, write_parquet_atomic
+
+# One worker builds the synthetic study (session fixtures) once for all of them.
+pytestmark = pytest.mark.xdist_group("synthetic_study")
+
+EXPECTED = {
+    "history_rail_under_wheel",
+    "history_rail_mid",
+    "history_contact_force",
+    "oat_axle_load_t",
+    "oat_speed_kmh",
+    "critical_speed",
+    "grid_rail_disp_max_mm",
+    "grid_contact_force_max_kN",
+    "grid_dynamic_factor",
+    "contact_loss_by_design",
+    "contact_loss_grid",
+    "sobol_indices",
+    "sobol_s2",
+    "sobol_convergence",
+    "morris",
+}
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+
+
+def test_every_figure_in_every_format(figure_dir):
+    names = {p.stem for p in figure_dir.glob("*.png")}
+    assert names == EXPECTED
+    for name in EXPECTED:
+        for fmt in FIGURE_FORMATS:
+            assert (figure_dir / f"{name}.{fmt}").stat().st_size > 5000, (name, fmt)
+        assert (figure_dir / f"{name}.png").read_bytes()[:8] == PNG_SIGNATURE
+        assert (figure_dir / f"{name}.pdf").read_bytes()[:5] == b"%PDF-"
+        assert b"<svg" in (figure_dir / f"{name}.svg").read_bytes()[:2000]
+    assert not list(figure_dir.glob(".*.tmp"))  # atomic writes leave nothing behind
+
+
+def test_only_figures_whose_data_exists(synthetic_study, tmp_path):
+    config = dict(synthetic_study["config"], histories=[])
+    config["designs"] = {"sobol": config["designs"]["sobol"]}
+    results = read_parquet_checked(synthetic_study["results"], "results")
+    sobol_only = tmp_path / "results.parquet"
+    write_parquet_atomic(results[results["design"] == "sobol"], sobol_only, "results")
+    tables = {k: v for k, v in synthetic_study["tables"].items() if k.startswith("sobol")}
+    written = make_figures(config, sobol_only, tables, {}, tmp_path / "figures")
+    names = {p.stem for p in written}
+    assert names == {"sobol_indices", "sobol_s2", "sobol_convergence", "contact_loss_by_design"}
+
+
+def test_ishigami_study_without_contact_metrics(tmp_path):
+    config = {"outputs": ["y"], "designs": {"morris": {}}, "histories": []}
+    morris = pd.DataFrame(
+        {
+            "output": "y",
+            "parameter": ["x1", "x2", "x3"],
+            "mu": [1.0, 0.0, 0.5],
+            "mu_star": [2.0, 1.0, 0.5],
+            "sigma": [0.5, 0.1, 1.5],
+            "mu_star_conf_95": [0.2, 0.1, 0.3],
+            "trajectories": 10,
+        }
+    )
+    results = pd.DataFrame({"design": ["morris"], "status": ["ok"], "sweep": [""], "y": [1.0]})
+    write_parquet_atomic(results, tmp_path / "results.parquet", "results")
+    write_parquet_atomic(morris, tmp_path / "morris.parquet", "morris")
+    written = make_figures(
+        config,
+        tmp_path / "results.parquet",
+        {"morris": tmp_path / "morris.parquet"},
+        {},
+        tmp_path / "figures",
+    )
+    assert {p.name for p in written} == {"morris.png", "morris.svg", "morris.pdf"}
+
+
+def test_every_figure_is_described_and_ordered():
+    for name in EXPECTED:
+        title, caption = describe_figure(name)
+        assert title and len(caption) > 40
+    assert describe_figure("oat_speed_kmh")[0].endswith("speed v")
+    assert describe_figure("contact_loss_grid")[0] == FIGURE_KINDS["contact_loss_grid"][0]
+    order = sorted(EXPECTED, key=figure_sort_key)
+    assert order[0] == "history_rail_under_wheel" and order[-1] == "morris"
+    with pytest.raises(ValueError, match="no entry in FIGURE_KINDS"):
+        describe_figure("mystery")
+
+
+def test_axis_labels_carry_units():
+    assert quantity_label("speed_kmh") == "train speed v (km/h)"
+    assert quantity_label("contact_force_max_kN").endswith("(kN)")
+    assert quantity_label("unknown_metric") == "unknown_metric (–)"
