@@ -12,7 +12,9 @@ from __future__ import annotations
 import itertools
 import math
 
-from corrugation.scenario import ModelParameters, Scenario
+from corrugation.model.system import build_system
+from corrugation.scenario import MAX_SPEED_KMH, ModelParameters, Scenario
+from corrugation.solver.discretisation import run_size
 from corrugation.solver.metrics import METRIC_NAMES
 from corrugation.study.space import DISTRIBUTIONS
 
@@ -24,6 +26,8 @@ __all__ = [
     "design_settings",
     "format_schema_error",
     "model_parameters",
+    "over_budget",
+    "run_cost",
 ]
 
 MODEL_INPUTS = {
@@ -56,26 +60,22 @@ def model_parameters(config: dict) -> ModelParameters:
 
 def format_schema_error(error) -> str:
     """One line for a `jsonschema.ValidationError`: the key, its value, what is allowed."""
-    where = ".".join(str(p) for p in error.absolute_path) or "(top level)"
+    path = ".".join(str(p) for p in error.absolute_path)
+    where = f" {path}" if path else ""
     value = error.instance
     if error.validator == "additionalProperties":
         allowed = ", ".join(error.schema.get("properties", {})) or "none"
         known = set(error.schema.get("properties", {}))
         extra = ", ".join(repr(k) for k in value if k not in known)
-        return f"config {where}: unknown key {extra}; allowed keys: {allowed}"
+        return f"config{where}: unknown key {extra}; allowed keys: {allowed}"
     if error.validator == "required":
-        return f"config {where}: {error.message}"
-    if error.validator in ("enum", "propertyNames"):
-        enum = error.schema.get("enum") or _property_name_enum(error)
-        if error.validator == "propertyNames":
-            return f"config {where}: unknown name; {error.message}; allowed: {enum}"
-        return f"config {where} = {value!r} is not allowed; allowed: {', '.join(map(str, enum))}"
-    return f"config {where} = {_short(value)}: {error.message}"
-
-
-def _property_name_enum(error) -> str:
-    names = error.schema.get("propertyNames", {})
-    return ", ".join(names.get("enum", [])) or "see the schema"
+        return f"config{where}: {error.message}"
+    if error.validator == "enum":
+        allowed = ", ".join(map(str, error.schema["enum"]))
+        if "propertyNames" in error.schema_path:
+            return f"config{where}: unknown name {value!r}; allowed: {allowed}"
+        return f"config{where} = {value!r} is not allowed; allowed: {allowed}"
+    return f"config{where} = {_short(value)}: {error.message}"
 
 
 def _short(value, limit: int = 80) -> str:
@@ -137,9 +137,7 @@ def _check_ranges(config: dict) -> None:
         if not (math.isfinite(lo) and math.isfinite(hi)):
             raise ConfigError(f"{where} = [{lo}, {hi}] must be finite")
         if lo >= hi:
-            raise ConfigError(
-                f"{where} = [{lo}, {hi}] is empty or reversed; min must be < max"
-            )
+            raise ConfigError(f"{where} = [{lo}, {hi}] is empty or reversed; min must be < max")
         dist = spec.get("distribution", "uniform")
         if dist not in DISTRIBUTIONS:
             raise ConfigError(
@@ -151,6 +149,13 @@ def _check_ranges(config: dict) -> None:
 
 def _check_designs(config: dict) -> None:
     designs = config["designs"]
+    for name in ("sobol", "morris"):
+        if name in designs and not config["parameters"]:
+            raise ConfigError(
+                f"config designs.{name} samples the ranges of `parameters`, but none are "
+                f"given; add e.g. parameters: {{{MODEL_INPUTS[config['model']][0]}: "
+                "{min: ..., max: ...}}"
+            )
     if "sobol" in designs:
         n = designs["sobol"]["n"]
         if n < 2 or n & (n - 1):
@@ -169,9 +174,7 @@ def _check_designs(config: dict) -> None:
     if "grid" in designs:
         for name, values in designs["grid"]["factors"].items():
             if len(set(values)) != len(values):
-                raise ConfigError(
-                    f"config designs.grid.factors.{name} = {values} repeats a value"
-                )
+                raise ConfigError(f"config designs.grid.factors.{name} = {values} repeats a value")
 
 
 def _check_histories(config: dict) -> None:
@@ -184,7 +187,9 @@ def _check_histories(config: dict) -> None:
     names = [entry["name"] for entry in histories]
     for name in names:
         if names.count(name) > 1:
-            raise ConfigError(f"config histories: name {name!r} is used twice; names must be unique")
+            raise ConfigError(
+                f"config histories: name {name!r} is used twice; names must be unique"
+            )
 
 
 def _scenario_error(values: dict, params: ModelParameters) -> str | None:
@@ -235,12 +240,85 @@ def _corners(box: dict) -> list[dict]:
 def _check_budget(config: dict, params: ModelParameters) -> None:
     """The converged discretisation's steps and memory grow towards short wavelengths
     and (for steps) low speeds, monotonically, so a box's corners bound all its runs."""
-    from corrugation.study.budget import over_budget
-
-    budget = config["budget"]
-    fixed = config["fixed"]
+    travel = travel_m(params)
+    discretisation = config["fixed"]["discretisation"]
     for where, box in _boxes(config):
         for corner in _corners(box):
-            problem = over_budget(corner, fixed["discretisation"], params, budget)
+            problem = over_budget(corner, discretisation, params, config["budget"], travel)
             if problem is not None:
                 raise ConfigError(f"config {where}: {problem}")
+
+
+def travel_m(params: ModelParameters) -> float:
+    """How far the vehicle travels in every run (the rail length less the margins)."""
+    try:
+        return build_system(params, Scenario(), 2, "linear").travel_m
+    except ValueError as error:
+        raise ConfigError(f"config fixed.params: {error}") from error
+
+
+def run_cost(values: dict, discretisation: str, params: ModelParameters, travel: float) -> dict:
+    """`run_size` of one scenario: steps and working memory (MiB)."""
+    size = run_size(
+        discretisation,
+        values["depth_mm"] / 1000.0,
+        values["wavelength_m"],
+        values["speed_kmh"] / 3.6,
+        params.rail,
+        travel,
+    )
+    return {"n_steps": size["n_steps"], "memory_mb": size["memory_bytes"] / 2**20}
+
+
+def _fits(values, discretisation, params, budget, travel) -> bool:
+    cost = run_cost(values, discretisation, params, travel)
+    return cost["n_steps"] <= budget["max_steps"] and cost["memory_mb"] <= budget["max_memory_mb"]
+
+
+def over_budget(
+    values: dict, discretisation: str, params: ModelParameters, budget: dict, travel: float
+) -> str | None:
+    """None if one run at `values` fits `budget`, else a line saying what would fit."""
+    if _fits(values, discretisation, params, budget, travel):
+        return None
+    cost = run_cost(values, discretisation, params, travel)
+    at = ", ".join(f"{k} = {v:g}" for k, v in values.items())
+    message = (
+        f"a run at {at} needs {cost['n_steps']} steps and {cost['memory_mb']:.0f} MiB, over "
+        f"budget.max_steps = {budget['max_steps']} / budget.max_memory_mb = "
+        f"{budget['max_memory_mb']:g}"
+    )
+    return f"{message}; {_suggestion(values, discretisation, params, budget, travel)}"
+
+
+def _suggestion(values, discretisation, params, budget, travel) -> str:
+    def fits(name, x):
+        return _fits(values | {name: x}, discretisation, params, budget, travel)
+
+    if fits("wavelength_m", 1e3):
+        low, high = values["wavelength_m"], 1e3
+        for _ in range(60):
+            mid = math.sqrt(low * high)
+            low, high = (low, mid) if fits("wavelength_m", mid) else (mid, high)
+        return (
+            f"the smallest wavelength_m that fits at speed_kmh = {values['speed_kmh']:g} is "
+            f"{_round_up(high):g} (or raise the budget)"
+        )
+    for bound in (MAX_SPEED_KMH, 1e-3):
+        if fits("speed_kmh", bound):
+            low, high = sorted((values["speed_kmh"], bound))
+            for _ in range(60):
+                mid = 0.5 * (low + high)
+                if fits("speed_kmh", mid) == (bound > values["speed_kmh"]):
+                    high = mid
+                else:
+                    low = mid
+            word = "smallest" if bound > values["speed_kmh"] else "largest"
+            return f"the {word} speed_kmh that fits is {high if word == 'smallest' else low:.4g}"
+    return "no wavelength or speed fits; raise the budget"
+
+
+def _round_up(x: float) -> float:
+    """Up to three significant figures, so that the suggested value itself fits."""
+    scale = 10 ** (math.floor(math.log10(x)) - 2)
+    return math.ceil(x / scale - 1e-9) * scale

@@ -1,0 +1,173 @@
+"""The design table: one row per run, every input, and the run's content hash.
+
+Four designs, each around the config's `base` (inputs a design does not vary stay there):
+`oat` (one-at-a-time sweeps), `grid` (full factorial), `sobol` (Saltelli's scheme on a
+scrambled Sobol' sequence, SALib) and `morris` (elementary-effect trajectories, SALib).
+SALib samples the unit cube (`space.unit_problem`); `space.from_unit` maps the samples.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import itertools
+import json
+
+import numpy as np
+import pandas as pd
+from SALib.sample import morris as morris_sample
+from SALib.sample import sobol as sobol_sample
+
+from corrugation import MODEL_VERSION
+from corrugation.study.config import MODEL_INPUTS, model_parameters
+from corrugation.study.space import from_unit, unit_problem
+
+__all__ = [
+    "DESIGNS",
+    "build_design",
+    "grid_design",
+    "morris_design",
+    "oat_design",
+    "run_id",
+    "run_settings",
+    "sobol_design",
+]
+
+DESIGNS = ("oat", "grid", "sobol", "morris")
+RUN_ID_CHARS = 16
+
+
+def _canonical(value):
+    """Floats as `repr(float(x))`, so 0.5, 0.50 and 1/2 hash alike; dict keys sorted."""
+    if isinstance(value, bool) or value is None or isinstance(value, str):
+        return value
+    if isinstance(value, int | float | np.floating | np.integer):
+        return repr(float(value))
+    if isinstance(value, dict):
+        return {str(k): _canonical(v) for k, v in sorted(value.items())}
+    if isinstance(value, list | tuple):
+        return [_canonical(v) for v in value]
+    raise TypeError(f"cannot hash {value!r} of type {type(value).__name__}")
+
+
+def run_settings(config: dict) -> dict:
+    """What every run of the study shares and its result depends on.
+
+    The model parameters enter in full (defaults included), so an override that
+    restates a default hashes like no override at all.
+    """
+    if config["model"] == "ishigami":
+        return {"model": "ishigami"}
+    params = dataclasses.asdict(model_parameters(config))
+    return {
+        "model": config["model"],
+        "model_version": MODEL_VERSION,
+        "discretisation": config["fixed"]["discretisation"],
+        "contact": config["fixed"]["contact"],
+        "params": params,
+    }
+
+
+def run_id(inputs: dict, settings: dict) -> str:
+    """sha256 (hex, 16 chars) of the inputs and the shared settings, canonically:
+    the JSON of `{"inputs": {name: repr(float(value))}, "settings": ...}`, keys sorted."""
+    return _run_ids([inputs], settings)[0]
+
+
+def _run_ids(rows: list[dict], settings: dict) -> list[str]:
+    # The settings' JSON is the same for every row: build it once, splice in the inputs.
+    settings_text = json.dumps(_canonical(settings), sort_keys=True)
+    ids = []
+    for inputs in rows:
+        # What json.dumps would write: a float's repr never needs escaping.
+        pairs = ", ".join(f'"{k}": "{float(v)!r}"' for k, v in sorted(inputs.items()))
+        inputs_text = f"{{{pairs}}}"
+        text = f'{{"inputs": {inputs_text}, "settings": {settings_text}}}'
+        ids.append(hashlib.sha256(text.encode()).hexdigest()[:RUN_ID_CHARS])
+    return ids
+
+
+def _frame(rows: pd.DataFrame, base: dict, names: tuple) -> pd.DataFrame:
+    """`rows` with every input column (those it lacks at `base`) in model order."""
+    out = pd.DataFrame(index=range(len(rows)))
+    for name in names:
+        values = (
+            rows[name].to_numpy(dtype=float) if name in rows else np.full(len(rows), base[name])
+        )
+        out[name] = np.asarray(values, dtype=np.float64)
+    return out
+
+
+def oat_design(levels: dict, base: dict, names: tuple) -> pd.DataFrame:
+    """Each input of `levels` swept over its values, the others at `base`."""
+    parts = []
+    for name, values in levels.items():
+        part = _frame(pd.DataFrame({name: values}), base, names)
+        part.insert(0, "sweep", name)
+        parts.append(part)
+    return pd.concat(parts, ignore_index=True)
+
+
+def grid_design(factors: dict, base: dict, names: tuple) -> pd.DataFrame:
+    """The full factorial of `factors` (the last varying fastest), others at `base`."""
+    combos = list(itertools.product(*factors.values()))
+    frame = _frame(pd.DataFrame(combos, columns=list(factors)), base, names)
+    frame.insert(0, "sweep", "")
+    return frame
+
+
+def sobol_design(
+    parameters: dict, base: dict, names: tuple, n: int, second_order: bool, seed: int
+) -> pd.DataFrame:
+    """Saltelli's sample: `n (2D + 2)` rows with second order, else `n (D + 2)`."""
+    unit = sobol_sample.sample(
+        unit_problem(parameters), n, calc_second_order=second_order, scramble=True, seed=seed
+    )
+    frame = _frame(from_unit(unit, parameters), base, names)
+    frame.insert(0, "sweep", "")
+    return frame
+
+
+def morris_design(
+    parameters: dict, base: dict, names: tuple, trajectories: int, levels: int, seed: int
+) -> pd.DataFrame:
+    """`trajectories (D + 1)` rows of Morris trajectories on a `levels`-point grid."""
+    unit = morris_sample.sample(
+        unit_problem(parameters), trajectories, num_levels=levels, seed=seed
+    )
+    frame = _frame(from_unit(unit, parameters), base, names)
+    frame.insert(0, "sweep", "")
+    return frame
+
+
+def _design_frames(config: dict) -> dict[str, pd.DataFrame]:
+    names = MODEL_INPUTS[config["model"]]
+    base, parameters, designs = config["base"], config["parameters"], config["designs"]
+    builders = {
+        "oat": lambda d: oat_design(d["levels"], base, names),
+        "grid": lambda d: grid_design(d["factors"], base, names),
+        "sobol": lambda d: sobol_design(
+            parameters, base, names, d["n"], d["second_order"], d["seed"]
+        ),
+        "morris": lambda d: morris_design(
+            parameters, base, names, d["trajectories"], d["levels"], d["seed"]
+        ),
+    }
+    return {name: builders[name](designs[name]) for name in DESIGNS if name in designs}
+
+
+def build_design(config: dict) -> pd.DataFrame:
+    """Every run of the study in design order: `run_id`, `design`, `design_index`,
+    `sweep`, then the inputs (no `shard` yet: see `shards.sharded_design`)."""
+    names = MODEL_INPUTS[config["model"]]
+    settings = run_settings(config)
+    parts = []
+    for design, frame in _design_frames(config).items():
+        frame.insert(0, "design_index", np.arange(len(frame), dtype=np.int64))
+        frame.insert(0, "design", design)
+        parts.append(frame)
+    table = pd.concat(parts, ignore_index=True)
+    rows = table[list(names)].to_dict("records")
+    ids = _run_ids(rows, settings)
+    table.insert(0, "run_id", ids)
+    return table.astype({"run_id": str, "design": str, "sweep": str})

@@ -1,0 +1,376 @@
+"""The stages of a study after the design, each a function of files: shard, gather, history.
+
+Nothing here knows of Snakemake; `workflow/scripts/*.py` call these with the paths and
+settings of one job. Every table goes through `corrugation.study.io` (atomic, versioned).
+
+A run that raises is recorded (`status = "failed"`, its `error`) and the shard goes on.
+Test-only fault hook: the environment variable `CORRUGATION_FAULT_INJECT` (see
+`parse_faults`) makes chosen runs raise, sleep, or kill their shard process.
+"""
+
+from __future__ import annotations
+
+import math
+import operator
+import os
+import re
+import resource
+import signal
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TextIO
+
+import pandas as pd
+import pyarrow as pa
+import pyarrow.parquet as pq
+
+from corrugation import ModelParameters, Scenario, simulate
+from corrugation.study.cache import RunCache
+from corrugation.study.config import MODEL_INPUTS, MODEL_METRICS
+from corrugation.study.io import (
+    SCHEMA_VERSION,
+    SchemaVersionError,
+    read_parquet_checked,
+    write_parquet_atomic,
+)
+
+__all__ = [
+    "FAULT_ENV",
+    "DESIGN_COLUMNS",
+    "ShardFileError",
+    "StorageError",
+    "check_results_dir",
+    "footer_version",
+    "evaluate",
+    "gather",
+    "ishigami",
+    "metric_dtypes",
+    "parse_faults",
+    "read_shard",
+    "run_shard",
+    "write_history",
+]
+
+FAULT_ENV = "CORRUGATION_FAULT_INJECT"
+DESIGN_COLUMNS = ("run_id", "design", "design_index", "sweep")
+STATUS_COLUMNS = ("status", "error", "cached")
+ISHIGAMI_A = 7.0
+ISHIGAMI_B = 0.1
+
+
+class StorageError(OSError):
+    """A stage could not write its files (a full disk, a quota); nothing finished is lost."""
+
+
+class ShardFileError(RuntimeError):
+    """A shard file that cannot be read back; it has been removed so that it is rerun."""
+
+
+# ---------------------------------------------------------------- models
+
+
+def ishigami(x1: float, x2: float, x3: float, a: float = ISHIGAMI_A, b: float = ISHIGAMI_B):
+    """Ishigami & Homma (1990): `y = sin x1 + a sin² x2 + b x3⁴ sin x1`."""
+    return math.sin(x1) + a * math.sin(x2) ** 2 + b * x3**4 * math.sin(x1)
+
+
+def metric_dtypes(model: str) -> dict[str, str]:
+    """Column types of a model's metrics; nullable where a failed run leaves a gap."""
+    special = {"contact_loss": "boolean", "elements_per_bay": "Int64", "n_steps": "Int64"}
+    return {name: special.get(name, "float64") for name in MODEL_METRICS[model]}
+
+
+def evaluate(model: str, inputs: dict, fixed: dict, params: ModelParameters) -> dict:
+    """The metrics of one run (plain Python numbers), or an exception."""
+    start = time.perf_counter()
+    if model == "ishigami":
+        y = ishigami(inputs["x1"], inputs["x2"], inputs["x3"])
+        return {"y": float(y), "wall_s": time.perf_counter() - start}
+    result = simulate(
+        Scenario(**inputs),
+        discretisation=fixed["discretisation"],
+        contact=fixed["contact"],
+        params=params,
+    )
+    return dict(result.metrics)
+
+
+# ---------------------------------------------------------------- fault hook
+
+
+@dataclass(frozen=True)
+class Fault:
+    """One clause of `CORRUGATION_FAULT_INJECT`: what to do, and for which runs."""
+
+    action: str  # raise | crash | crash_once | delay | fsize
+    argument: str  # the flag file of crash_once, the seconds of delay, the bytes of fsize
+    name: str | None  # None: every run
+    op: str
+    value: float
+
+    def matches(self, inputs: dict) -> bool:
+        if self.name is None:
+            return True
+        return _OPERATORS[self.op](inputs[self.name], self.value)
+
+
+_OPERATORS = {"<": operator.lt, "<=": operator.le, "==": operator.eq, ">=": operator.ge,
+              ">": operator.gt}  # fmt: skip
+_CONDITION = re.compile(r"^(\w+)(<=|>=|==|<|>)([-+0-9.eE]+)$")
+_ACTIONS = ("raise", "crash", "crash_once", "delay", "fsize")
+
+
+def parse_faults(spec: str, inputs: tuple[str, ...]) -> list[Fault]:
+    """Parse `action[=argument]@condition` clauses separated by `;`.
+
+    `action`: `raise` (the run raises `RuntimeError`), `crash` (SIGKILL the shard
+    process), `crash_once=<flag file>` (crash unless the flag file exists, creating it
+    first: the retry then succeeds), `delay=<seconds>` (sleep before the run),
+    `fsize=<bytes>` (from this run on, the shard process cannot write a file beyond
+    that size, `RLIMIT_FSIZE`: a disk that fills up mid-shard).
+    `condition`: `always`, or `<input><op><number>` with op in `< <= == >= >`.
+    Example: `raise@x1>2.5;delay=0.05@always`.
+    """
+    faults = []
+    for clause in filter(None, (c.strip() for c in spec.split(";"))):
+        head, _, condition = clause.partition("@")
+        action, _, argument = head.partition("=")
+        if action not in _ACTIONS or not condition:
+            raise ValueError(
+                f"{FAULT_ENV} clause {clause!r}: expected action[=arg]@condition with "
+                f"action in {', '.join(_ACTIONS)}"
+            )
+        if condition == "always":
+            faults.append(Fault(action, argument, None, "", 0.0))
+            continue
+        match = _CONDITION.match(condition)
+        if match is None or match.group(1) not in inputs:
+            raise ValueError(
+                f"{FAULT_ENV} condition {condition!r}: expected 'always' or "
+                f"<input><op><number> with input in {', '.join(inputs)}"
+            )
+        faults.append(
+            Fault(action, argument, match.group(1), match.group(2), float(match.group(3)))
+        )
+    return faults
+
+
+def apply_faults(faults: list[Fault], inputs: dict) -> None:
+    """Do what the faults matching `inputs` say (raising, sleeping or dying)."""
+    for fault in faults:
+        if not fault.matches(inputs):
+            continue
+        if fault.action == "delay":
+            time.sleep(float(fault.argument))
+        elif fault.action == "fsize":
+            limit = int(fault.argument)
+            resource.setrlimit(
+                resource.RLIMIT_FSIZE, (limit, resource.getrlimit(resource.RLIMIT_FSIZE)[1])
+            )
+        elif fault.action == "raise":
+            raise RuntimeError(f"injected fault ({FAULT_ENV}) at {inputs}")
+        elif fault.action == "crash":
+            os.kill(os.getpid(), signal.SIGKILL)
+        elif fault.action == "crash_once" and not Path(fault.argument).exists():
+            Path(fault.argument).touch()
+            os.kill(os.getpid(), signal.SIGKILL)
+
+
+# ---------------------------------------------------------------- stages
+
+
+def _log(log: TextIO | None, line: str) -> None:
+    if log is not None:
+        print(line, file=log, flush=True)
+
+
+def _describe(inputs: dict) -> str:
+    return " ".join(f"{k}={v:.6g}" for k, v in inputs.items())
+
+
+def _shard_rows(design: pd.DataFrame, shard: int, model: str) -> pd.DataFrame:
+    rows = design.loc[design["shard"] == shard, ["run_id", *MODEL_INPUTS[model]]]
+    return rows.drop_duplicates("run_id")
+
+
+def _shard_frame(records: list[dict], model: str) -> pd.DataFrame:
+    columns = ["run_id", *MODEL_METRICS[model], *STATUS_COLUMNS]
+    frame = pd.DataFrame.from_records(records, columns=columns)
+    types = {"run_id": "str", **metric_dtypes(model)}
+    types |= {"status": "str", "error": "str", "cached": "bool"}
+    return frame.astype(types)
+
+
+def run_shard(
+    design_path: str | os.PathLike,
+    shard: int,
+    model: str,
+    fixed: dict,
+    cache_dir: str | os.PathLike,
+    output: str | os.PathLike,
+    log: TextIO | None = None,
+) -> dict:
+    """Run the distinct runs of one shard, reusing and filling the run cache.
+
+    Writes `runs/shard-XXXXX.parquet` (kind "shard"): `run_id`, the metrics, `status`,
+    `error`, `cached`. Returns counts: runs, computed, reused, failed. A file that cannot
+    be written (a full disk) raises `StorageError`; the runs finished before it are in
+    the cache, and a rerun reuses them.
+    """
+    design = read_parquet_checked(design_path, "design", [*DESIGN_COLUMNS, "shard"])
+    rows = _shard_rows(design, shard, model)
+    if rows.empty:
+        raise ValueError(f"shard {shard} has no runs in {design_path}")
+    faults = parse_faults(os.environ.get(FAULT_ENV, ""), MODEL_INPUTS[model])
+    counts = {"runs": len(rows), "computed": 0, "reused": 0, "failed": 0}
+    try:
+        records = _run_rows(rows, model, fixed, RunCache(cache_dir), faults, counts, log)
+        write_parquet_atomic(_shard_frame(records, model), output, "shard")
+    except OSError as error:
+        raise StorageError(
+            f"shard {shard}: cannot write ({error}); the {counts['computed']} runs it "
+            f"finished are in the cache {cache_dir} and a rerun reuses them"
+        ) from error
+    _log(log, f"shard {shard}: {counts['runs']} runs, {counts['computed']} computed, "
+              f"{counts['reused']} reused from the cache, {counts['failed']} failed")  # fmt: skip
+    return counts
+
+
+def _run_rows(rows, model, fixed, cache, faults, counts, log) -> list[dict]:
+    params = ModelParameters.from_dict(fixed.get("params"))
+    records = []
+    for i, (run_id, *values) in enumerate(rows.itertuples(index=False, name=None), start=1):
+        inputs = dict(zip(MODEL_INPUTS[model], map(float, values), strict=True))
+        record, outcome = _one_run(run_id, inputs, model, fixed, params, cache, faults)
+        counts[outcome] += 1
+        records.append(record)
+        status = record["error"] if outcome == "failed" else f"{record['wall_s']:.3f} s"
+        _log(log, f"[{i}/{len(rows)}] {run_id} {_describe(inputs)} {outcome}: {status}")
+    return records
+
+
+def _one_run(run_id, inputs, model, fixed, params, cache, faults) -> tuple[dict, str]:
+    cached = cache.get(run_id)
+    if cached is not None:
+        return {"run_id": run_id, **cached, "status": "ok", "error": "", "cached": True}, "reused"
+    try:
+        apply_faults(faults, inputs)
+        metrics = evaluate(model, inputs, fixed, params)
+    except Exception as error:  # any failure of one run is data, not the end of the shard
+        message = f"{type(error).__name__}: {error}".replace("\n", " ")
+        return {"run_id": run_id, "status": "failed", "error": message, "cached": False}, "failed"
+    cache.put(run_id, metrics)
+    return {"run_id": run_id, **metrics, "status": "ok", "error": "", "cached": False}, "computed"
+
+
+def footer_version(path: str | os.PathLike) -> str | None:
+    """The schema version in a Parquet file's footer ("none" if untagged), or None if
+    the footer cannot be read (a truncated or corrupt file)."""
+    try:
+        meta = pq.read_schema(path).metadata or {}
+    except (pa.ArrowInvalid, OSError):
+        return None
+    return meta.get(b"corrugation_schema_version", b"none").decode()
+
+
+def read_shard(path: str | os.PathLike, model: str) -> pd.DataFrame:
+    """A shard file, checked. A corrupt one is removed (`ShardFileError`) so that the
+    next run of the workflow recomputes it; a foreign version is refused, not removed."""
+    columns = ["run_id", *MODEL_METRICS[model], *STATUS_COLUMNS]
+    version = footer_version(path)
+    if version is not None and version != SCHEMA_VERSION:
+        return read_parquet_checked(path, "shard", columns)  # raises, naming the versions
+    try:
+        if version is None:
+            raise SchemaVersionError(f"{path}: unreadable Parquet footer")
+        return read_parquet_checked(path, "shard", columns)
+    except SchemaVersionError as error:
+        Path(path).unlink(missing_ok=True)
+        reason = " ".join(str(error).split())
+        raise ShardFileError(
+            f"{path} was corrupt ({reason}) and has been removed; run the workflow again "
+            "to recompute that shard (its finished runs come from the cache)"
+        ) from error
+
+
+def gather(
+    design_path: str | os.PathLike,
+    shard_paths: list[str],
+    model: str,
+    output: str | os.PathLike,
+    log: TextIO | None = None,
+) -> dict:
+    """`results.parquet`: the design's rows with each run's metrics and status."""
+    design = read_parquet_checked(design_path, "design", [*DESIGN_COLUMNS, "shard"])
+    runs = pd.concat([read_shard(p, model) for p in shard_paths], ignore_index=True)
+    if runs["run_id"].duplicated().any():
+        dup = runs.loc[runs["run_id"].duplicated(), "run_id"].iloc[0]
+        raise ValueError(f"run {dup} appears in more than one shard file")
+    missing = sorted(set(design["run_id"]) - set(runs["run_id"]))
+    if missing:
+        raise ValueError(
+            f"{len(missing)} runs of the design are in no shard file, e.g. {missing[0]}"
+        )
+    results = design.merge(runs, on="run_id", how="left", validate="many_to_one", sort=False)
+    write_parquet_atomic(results, output, "results")
+    counts = {
+        "rows": len(results),
+        "runs": len(runs),
+        "reused": int(runs["cached"].sum()),
+        "failed": int((runs["status"] == "failed").sum()),
+    }
+    counts["computed"] = counts["runs"] - counts["reused"] - counts["failed"]
+    _log(log, f"gathered {counts['rows']} rows: {counts['runs']} distinct runs, "
+              f"{counts['computed']} computed, {counts['reused']} reused from the cache, "
+              f"{counts['failed']} failed")  # fmt: skip
+    for row in runs.loc[runs["status"] == "failed"].itertuples():
+        _log(log, f"failed: {row.run_id}: {row.error}")
+    return counts
+
+
+def write_history(entry: dict, fixed: dict, output: str | os.PathLike) -> None:
+    """`histories/<name>.parquet`: the time histories of one run of the study's model."""
+    inputs = {name: float(entry[name]) for name in MODEL_INPUTS["vehicle_track"]}
+    result = simulate(
+        Scenario(**inputs),
+        discretisation=fixed["discretisation"],
+        contact=fixed["contact"],
+        params=ModelParameters.from_dict(fixed.get("params")),
+        history=True,
+    )
+    write_parquet_atomic(result.history, output, "history")
+
+
+def check_results_dir(
+    results_dir: str | os.PathLike, remove: bool = True
+) -> tuple[list[str], list[str]]:
+    """Read the footer of every table under `results_dir`; refuse (`SchemaVersionError`)
+    one written by another schema version.
+
+    Returns `(damaged, stale)`: the unreadable tables, and `results.parquet` if a damaged
+    table is not a history. With `remove`, both are deleted: Snakemake does not remake a
+    missing intermediate file while the final one is present, so the gathered table goes
+    too, and everything from the damaged table on is made again (runs from the cache).
+    """
+    root = Path(results_dir)
+    damaged = []
+    for path in sorted(root.rglob("*.parquet")):
+        found = footer_version(path)
+        if found is None:
+            damaged.append(str(path))
+        elif found != SCHEMA_VERSION:
+            raise SchemaVersionError(
+                f"{path} was written with schema version {found} and this version writes "
+                f"{SCHEMA_VERSION}; results of the two cannot be mixed: move or delete "
+                f"{results_dir} (or use another study name)"
+            )
+    gathered = root / "results.parquet"
+    upstream = [p for p in damaged if Path(p).parent != root / "histories"]
+    stale = (
+        [str(gathered)] if upstream and gathered.exists() and str(gathered) not in damaged else []
+    )
+    if remove:
+        for path in damaged + stale:
+            Path(path).unlink()
+    return damaged, stale

@@ -1,0 +1,71 @@
+"""Splitting a study's runs into shards: one simulate job each.
+
+Shards hold *distinct* runs: a `run_id` that appears in several rows (the OAT base
+point in every sweep, a point Morris trajectories share) goes to the shard of its first
+row, so two jobs never compute the same run. The shard count is a pure function of the
+config (it builds the design, which is cheap), so the DAG is known before any job runs.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from corrugation.study.design import build_design
+from corrugation.study.io import write_parquet_atomic
+
+__all__ = [
+    "assign_shards",
+    "shard_count",
+    "shard_count_for",
+    "shard_name",
+    "shard_paths",
+    "sharded_design",
+    "write_design",
+]
+
+
+def shard_count_for(n_distinct_runs: int, shard_size: int) -> int:
+    """`ceil(n / shard_size)`: the last shard may be short."""
+    if shard_size < 1:
+        raise ValueError(f"shard_size = {shard_size} must be >= 1")
+    return math.ceil(n_distinct_runs / shard_size)
+
+
+def assign_shards(run_ids: pd.Series, shard_size: int) -> np.ndarray:
+    """Shard of each row: distinct runs in order of first appearance, `shard_size` each."""
+    codes, _ = pd.factorize(run_ids, sort=False)
+    return (codes // shard_size).astype(np.int64)
+
+
+def sharded_design(config: dict) -> pd.DataFrame:
+    """The design table of docs/pipeline.md, `shard` column included."""
+    table = build_design(config)
+    table["shard"] = assign_shards(table["run_id"], config["shard_size"])
+    return table
+
+
+def write_design(config: dict, output: str | Path) -> pd.DataFrame:
+    """`design.parquet` (kind "design"): one row per run, `shard` included."""
+    table = sharded_design(config)
+    write_parquet_atomic(table, output, "design")
+    return table
+
+
+def shard_count(config: dict) -> int:
+    """How many simulate jobs the study has, from its config alone."""
+    n_distinct = build_design(config)["run_id"].nunique()
+    return shard_count_for(n_distinct, config["shard_size"])
+
+
+def shard_name(shard: int) -> str:
+    """`shard-00042`: five digits keep `ls` in order up to 100,000 shards."""
+    return f"shard-{shard:05d}"
+
+
+def shard_paths(results_dir: str | Path, n_shards: int) -> list[str]:
+    """`results/<study>/runs/shard-XXXXX.parquet` for every shard."""
+    return [str(Path(results_dir, "runs", f"{shard_name(i)}.parquet")) for i in range(n_shards)]

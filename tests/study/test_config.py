@@ -1,0 +1,322 @@
+"""Bad input is refused before any work, with one line naming the key, value and allowed.
+
+`validated` does what workflow/rules/common.smk does: the schema through
+`snakemake.utils.validate` (filling defaults), then `check_config`.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+import re
+from pathlib import Path
+
+import jsonschema
+import pytest
+from snakemake.exceptions import WorkflowError
+from snakemake.utils import validate
+
+from corrugation import ModelParameters
+from corrugation.study.config import (
+    ConfigError,
+    check_config,
+    design_settings,
+    format_schema_error,
+    over_budget,
+    travel_m,
+)
+
+SCHEMA = str(Path(__file__).resolve().parents[2] / "workflow" / "schemas" / "config.schema.yaml")
+
+
+def validated(config: dict) -> dict:
+    try:
+        validate(config, SCHEMA, set_default=True)
+    except WorkflowError as error:
+        assert isinstance(error.__context__, jsonschema.ValidationError)
+        raise ConfigError(format_schema_error(error.__context__)) from None
+    check_config(config)
+    return config
+
+
+def vehicle() -> dict:
+    return {
+        "study": "t",
+        "parameters": {
+            "depth_mm": {"min": 0.05, "max": 1.0},
+            "wavelength_m": {"min": 0.05, "max": 1.0, "distribution": "loguniform"},
+            "axle_load_t": {"min": 10.0, "max": 22.0},
+            "speed_kmh": {"min": 50.0, "max": 200.0},
+        },
+        "base": {"depth_mm": 0.5, "wavelength_m": 0.2, "axle_load_t": 14.875, "speed_kmh": 100.0},
+        "outputs": ["dynamic_factor"],
+        "designs": {
+            "oat": {"levels": {"depth_mm": [0.0, 1.0]}},
+            "grid": {"factors": {"wavelength_m": [0.2, 1.0], "speed_kmh": [50.0, 100.0]}},
+            "sobol": {"n": 8},
+            "morris": {"trajectories": 4},
+        },
+        "histories": [
+            {
+                "name": "h",
+                "depth_mm": 0.0,
+                "wavelength_m": 0.2,
+                "axle_load_t": 14.875,
+                "speed_kmh": 100.0,
+            }  # fmt: skip
+        ],
+    }
+
+
+def ishigami() -> dict:
+    return {
+        "study": "i",
+        "model": "ishigami",
+        "parameters": {n: {"min": -math.pi, "max": math.pi} for n in ("x1", "x2", "x3")},
+        "base": {"x1": 0.0, "x2": 0.0, "x3": 0.0},
+        "outputs": ["y"],
+        "designs": {"sobol": {"n": 8}},
+    }
+
+
+def with_change(config: dict, path: str, value) -> dict:
+    """`config` with the dotted `path` set to `value` (or deleted if value is DELETE)."""
+    config = copy.deepcopy(config)
+    *parents, last = path.split(".")
+    node = config
+    for key in parents:
+        node = node[int(key)] if isinstance(node, list) else node[key]
+    if value is DELETE:
+        del node[last]
+    else:
+        node[last] = value
+    return config
+
+
+DELETE = object()
+
+# (base config, dotted key, new value, what the message must say)
+BAD_INPUTS = [
+    # typos: unknown keys anywhere
+    (vehicle, "shard_sise", 10, "config: unknown key 'shard_sise'; allowed keys: study,"),
+    (vehicle, "designs.sobol.seeed", 1, "config designs.sobol: unknown key 'seeed'"),
+    (vehicle, "designs.sobl", {"n": 8}, "config designs: unknown key 'sobl'; allowed keys: oat"),
+    (vehicle, "fixed", {"contakt": "hertz"}, "config fixed: unknown key 'contakt'"),
+    (vehicle, "parameters.depth_mm.mx", 1.0, "config parameters.depth_mm: unknown key 'mx'"),
+    (vehicle, "budget", {"max_step": 10}, "config budget: unknown key 'max_step'"),
+    (vehicle, "fixed", {"params": {"rails": {}}}, "config fixed.params: unknown key 'rails'"),
+    (vehicle, "histories.0.speed", 1.0, "config histories.0: unknown key 'speed'"),
+    # missing required keys
+    (vehicle, "study", DELETE, "config: 'study' is a required property"),
+    (vehicle, "designs.sobol.n", DELETE, "config designs.sobol: 'n' is a required property"),
+    (vehicle, "histories.0.wavelength_m", DELETE, "'wavelength_m' is a required property"),
+    (vehicle, "parameters.speed_kmh.max", DELETE, "'max' is a required property"),
+    # wrong types
+    (vehicle, "shard_size", "ten", "config shard_size = 'ten': 'ten' is not of type 'integer'"),
+    (vehicle, "parameters.depth_mm.min", "0", "config parameters.depth_mm.min = '0': '0' is not"),
+    (vehicle, "designs.sobol.second_order", "yes", "designs.sobol.second_order = 'yes'"),
+    (vehicle, "outputs", "dynamic_factor", "config outputs = 'dynamic_factor': "),
+    # out of range for the schema, names not known
+    (vehicle, "shard_size", 0, "config shard_size = 0: 0 is less than the minimum of 1"),
+    (vehicle, "designs.morris.levels", 1, "config designs.morris.levels = 1: 1 is less than"),
+    (
+        vehicle,
+        "parameters.speed_kmh.distribution",
+        "normal",
+        "config parameters.speed_kmh.distribution = 'normal' is not allowed; allowed: uniform, "
+        "loguniform",
+    ),  # fmt: skip
+    (
+        vehicle,
+        "fixed",
+        {"contact": "hertzian"},
+        "config fixed.contact = 'hertzian' is not allowed",
+    ),
+    (vehicle, "fixed", {"discretisation": "fine"}, "= 'fine' is not allowed; allowed: converged,"),
+    (vehicle, "model", "fem", "config model = 'fem' is not allowed; allowed: vehicle_track, "),
+    (
+        vehicle,
+        "parameters.speed",
+        {"min": 1, "max": 2},
+        "config parameters: unknown name 'speed'; allowed: depth_mm,",
+    ),
+    (vehicle, "study", "my study", "config study = 'my study': 'my study' does not match"),
+    # names that do not exist for the model
+    (
+        vehicle,
+        "outputs",
+        ["max_force"],
+        "config outputs: 'max_force' is not a metric of model vehicle_track; allowed: "
+        "rail_disp_max_mm",
+    ),  # fmt: skip
+    (vehicle, "outputs", ["wall_s"], "'wall_s' is not a metric of model vehicle_track"),
+    (
+        vehicle,
+        "parameters.x1",
+        {"min": 0, "max": 1},
+        "config parameters.x1: no such parameter for model vehicle_track; allowed: depth_mm,",
+    ),  # fmt: skip
+    (ishigami, "base.depth_mm", 0.5, "config base.depth_mm: no such parameter for model ishigami"),
+    (vehicle, "base.speed_kmh", DELETE, "config base: missing speed_kmh"),
+    (vehicle, "fixed", {"params": {"rail": {"stiffnes": 1.0}}}, "params.rail.stiffnes is unknown"),
+    (
+        vehicle,
+        "fixed",
+        {"params": {"rail": {"length_m": 5.0}}},
+        "config fixed.params: rail length",
+    ),
+    # ranges reversed, empty, outside the simulator's limits
+    (
+        vehicle,
+        "parameters.depth_mm",
+        {"min": 1.0, "max": 0.5},
+        "config parameters.depth_mm = [1.0, 0.5] is empty or reversed; min must be < max",
+    ),  # fmt: skip
+    (vehicle, "parameters.speed_kmh", {"min": 80.0, "max": 80.0}, "= [80.0, 80.0] is empty"),
+    (
+        vehicle,
+        "parameters.depth_mm.min",
+        -0.1,
+        "config parameters.depth_mm: depth_mm = -0.1 must be >= 0",
+    ),  # fmt: skip
+    (
+        vehicle,
+        "parameters.wavelength_m",
+        {"min": 0.0, "max": 1.0},
+        "config parameters.wavelength_m: wavelength_m = 0.0 must be > 0",
+    ),  # fmt: skip
+    (
+        vehicle,
+        "parameters.wavelength_m",
+        {"min": 0.0, "max": 1.0, "distribution": "loguniform"},
+        "config parameters.wavelength_m.min = 0.0 must be > 0 for a loguniform",
+    ),  # fmt: skip
+    (vehicle, "parameters.speed_kmh.max", 600.0, "speed_kmh = 600.0 must be in (0, 500] km/h"),
+    (vehicle, "parameters.speed_kmh.min", 0.0, "speed_kmh = 0.0 must be in (0, 500] km/h"),
+    (vehicle, "parameters.axle_load_t.min", 2.0, "axle_load_t = 2.0 must exceed 2.5 t"),
+    (
+        vehicle,
+        "designs.oat.levels.speed_kmh",
+        [100.0, 501.0],
+        "config designs.oat.levels.speed_kmh: speed_kmh = 501.0",
+    ),  # fmt: skip
+    (
+        vehicle,
+        "designs.grid.factors.depth_mm",
+        [-1.0, 0.0],
+        "config designs.grid.factors: depth_mm = -1.0 must be >= 0",
+    ),  # fmt: skip
+    (vehicle, "histories.0.axle_load_t", 1.0, "config histories[0] (h): axle_load_t = 1.0"),
+    (vehicle, "base.wavelength_m", -0.2, "config base: wavelength_m = -0.2 must be > 0"),
+    # designs
+    (
+        vehicle,
+        "designs.sobol.n",
+        100,
+        "config designs.sobol.n = 100 must be a power of two >= 2 (Sobol' sequences balance only "
+        "then); e.g. 64 or 128",
+    ),  # fmt: skip
+    (
+        vehicle,
+        "designs.morris.levels",
+        3,
+        "config designs.morris.levels = 3 must be even and >= 2",
+    ),
+    (vehicle, "designs.grid.factors.speed_kmh", [50.0, 50.0], "speed_kmh = [50.0, 50.0] repeats"),
+    (vehicle, "parameters", {}, "config designs.sobol samples the ranges of `parameters`, but"),
+    (vehicle, "histories", vehicle()["histories"] * 2, "config histories: name 'h' is used twice"),
+    (
+        ishigami,
+        "histories",
+        [
+            {
+                "name": "h",
+                "depth_mm": 0.0,
+                "wavelength_m": 0.2,
+                "axle_load_t": 14.875,
+                "speed_kmh": 100.0,
+            }
+        ],
+        "config histories: model ishigami has no time histories",
+    ),  # fmt: skip
+    # the per-run budget
+    (
+        vehicle,
+        "parameters.wavelength_m.min",
+        0.001,
+        "config parameters.wavelength_m: a run at depth_mm = 0.5, wavelength_m = 0.001, "
+        "axle_load_t = 14.875, speed_kmh = 100 needs 1080000 steps",
+    ),  # fmt: skip
+    (vehicle, "budget", {"max_memory_mb": 0.5}, "over budget.max_steps = 200000 / budget."),
+]
+
+
+def test_the_valid_configs_pass_and_get_defaults():
+    config = validated(vehicle())
+    assert config["model"] == "vehicle_track"
+    assert config["fixed"] == {"discretisation": "converged", "contact": "hertz", "params": {}}
+    assert config["shard_size"] == 40
+    assert config["designs"]["sobol"] == {"n": 8, "second_order": False, "seed": 20261214}
+    assert config["designs"]["morris"]["levels"] == 4
+    assert config["budget"] == {"max_steps": 200000, "max_memory_mb": 2000}
+    assert validated(ishigami())["histories"] == []
+
+
+def test_the_repository_configs_pass():
+    import yaml
+
+    root = Path(SCHEMA).parents[2]
+    for name in ("config.yaml", "paper.yaml", "large.yaml"):
+        validated(yaml.safe_load((root / "config" / name).read_text()))
+
+
+@pytest.mark.parametrize(
+    ("make", "path", "value", "message"),
+    BAD_INPUTS,
+    ids=[f"{i:02d}-{case[1]}" for i, case in enumerate(BAD_INPUTS)],
+)
+def test_bad_input_is_refused_with_one_clear_line(make, path, value, message):
+    with pytest.raises(ConfigError) as caught:
+        validated(with_change(make(), path, value))
+    text = str(caught.value)
+    assert message in text
+    assert "\n" not in text and len(text) < 400
+
+
+def test_there_are_many_bad_inputs():
+    assert len(BAD_INPUTS) >= 45
+
+
+def test_the_budget_message_names_the_smallest_wavelength_that_fits():
+    config = with_change(vehicle(), "parameters.wavelength_m.min", 0.001)
+    config = with_change(config, "designs", {"sobol": {"n": 8}})
+    with pytest.raises(ConfigError) as caught:
+        validated(config)
+    text = str(caught.value)
+    found = re.search(r"the smallest wavelength_m that fits at speed_kmh = (\S+) is (\S+) ", text)
+    assert found, text
+    speed, wavelength = float(found.group(1)), float(found.group(2))
+    params = ModelParameters()
+    travel = travel_m(params)
+    corner = {"depth_mm": 0.05, "axle_load_t": 10.0, "speed_kmh": speed}
+    budget = {"max_steps": 200000, "max_memory_mb": 2000}
+    assert (
+        over_budget(corner | {"wavelength_m": wavelength}, "converged", params, budget, travel)
+        is None
+    )
+    assert over_budget(corner | {"wavelength_m": 0.99 * wavelength}, "converged", params, budget,
+                       travel) is not None  # fmt: skip
+    # n_steps = 40 * travel / wavelength (40 steps per excitation period)
+    assert wavelength == pytest.approx(40 * travel / 200000, rel=0.01)
+
+
+def test_the_paper_discretisation_is_not_budget_limited():
+    config = with_change(vehicle(), "parameters.wavelength_m.min", 0.001)
+    validated(with_change(config, "fixed", {"discretisation": "paper"}))
+
+
+def test_design_settings_leave_out_what_does_not_change_the_design():
+    config = validated(vehicle())
+    assert "outputs" not in design_settings(config)
+    assert "histories" not in design_settings(config)
+    assert design_settings(config)["shard_size"] == 40

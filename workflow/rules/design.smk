@@ -1,0 +1,11 @@
+rule design:
+    """One row per run of the study (docs/pipeline.md, design.parquet)."""
+    output:
+        f"{RESULTS}/design.parquet",
+    log:
+        f"{RESULTS}/logs/design.log",
+    localrule: True
+    params:
+        settings=design_settings(config),
+    script:
+        "../scripts/design.py"

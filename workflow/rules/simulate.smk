@@ -1,0 +1,49 @@
+rule simulate:
+    """One shard of distinct runs in one process; finished runs go to the run cache."""
+    input:
+        design=f"{RESULTS}/design.parquet",
+    output:
+        f"{RESULTS}/runs/shard-{{shard}}.parquet",
+    log:
+        f"{RESULTS}/logs/simulate/shard-{{shard}}.log",
+    benchmark:
+        f"{RESULTS}/benchmarks/simulate/shard-{{shard}}.tsv"
+    resources:
+        mem_mb=SIMULATE_MEM_MB,
+        runtime=SIMULATE_RUNTIME_MIN,
+    params:
+        shard=shard_number,
+        model=config["model"],
+        fixed=config["fixed"],
+        cache=CACHE,
+    script:
+        "../scripts/simulate.py"
+
+
+rule gather:
+    """Every design row with its run's metrics and status (results.parquet)."""
+    input:
+        design=f"{RESULTS}/design.parquet",
+        shards=SHARDS,
+    output:
+        f"{RESULTS}/results.parquet",
+    log:
+        f"{RESULTS}/logs/gather.log",
+    localrule: True
+    params:
+        model=config["model"],
+    script:
+        "../scripts/gather.py"
+
+
+rule history:
+    """The time histories of one `histories:` entry, with the study's fixed settings."""
+    output:
+        f"{RESULTS}/histories/{{name}}.parquet",
+    log:
+        f"{RESULTS}/logs/history/{{name}}.log",
+    params:
+        entry=history_entry,
+        fixed=config["fixed"],
+    script:
+        "../scripts/history.py"
