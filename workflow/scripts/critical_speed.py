@@ -1,16 +1,9 @@
 """rule critical_speed: critical_speed.parquet and critical_speed_fit.parquet."""
 
-import logging
-
 from corrugation.study.critical_speed import write_critical_speed_tables
+from corrugation.study.joblog import logged_job
 
-logging.basicConfig(
-    filename=snakemake.log[0],  # noqa: F821 (snakemake is injected)
-    filemode="w",
-    level=logging.INFO,
-    format="%(asctime)s %(levelname)s %(name)s: %(message)s",
-)
-try:
+with logged_job(snakemake.log[0], "critical_speed"):  # noqa: F821 (snakemake is injected)
     write_critical_speed_tables(
         snakemake.input.results,  # noqa: F821 (snakemake is injected)
         snakemake.output.critical,  # noqa: F821
@@ -18,6 +11,3 @@ try:
         factors=list(snakemake.params.factors),  # noqa: F821
         outputs=list(snakemake.params.outputs),  # noqa: F821
     )
-except Exception:
-    logging.exception("rule critical_speed failed")
-    raise

@@ -3,15 +3,10 @@
 import logging
 
 from corrugation.report.figures import make_figures
+from corrugation.study.joblog import logged_job
 
-logging.basicConfig(
-    filename=snakemake.log[0],  # noqa: F821 (snakemake is injected)
-    filemode="w",
-    level=logging.INFO,
-    format="%(asctime)s %(levelname)s %(name)s: %(message)s",
-)
 inputs = dict(snakemake.input.items())  # noqa: F821 (snakemake is injected)
-try:
+with logged_job(snakemake.log[0], "figures"):  # noqa: F821 (snakemake is injected)
     written = make_figures(
         snakemake.config,  # noqa: F821
         inputs["results"],
@@ -20,6 +15,3 @@ try:
         snakemake.output[0],  # noqa: F821
     )
     logging.info("wrote %d files:\n%s", len(written), "\n".join(map(str, written)))
-except Exception:
-    logging.exception("rule figures failed")
-    raise

@@ -3,15 +3,10 @@
 import logging
 
 from corrugation.report import write_report
+from corrugation.study.joblog import logged_job
 
-logging.basicConfig(
-    filename=snakemake.log[0],  # noqa: F821 (snakemake is injected)
-    filemode="w",
-    level=logging.INFO,
-    format="%(asctime)s %(levelname)s %(name)s: %(message)s",
-)
 inputs = dict(snakemake.input.items())  # noqa: F821 (snakemake is injected)
-try:
+with logged_job(snakemake.log[0], "report"):  # noqa: F821 (snakemake is injected)
     content = write_report(
         snakemake.config,  # noqa: F821
         inputs["results"],
@@ -27,6 +22,3 @@ try:
         len(content.tables),
         content.n_failed,
     )
-except Exception:
-    logging.exception("rule report failed")
-    raise

@@ -1,16 +1,9 @@
 """rule sobol: sobol.parquet and sobol_convergence.parquet from results.parquet."""
 
-import logging
-
+from corrugation.study.joblog import logged_job
 from corrugation.study.sensitivity import write_sobol_tables
 
-logging.basicConfig(
-    filename=snakemake.log[0],  # noqa: F821 (snakemake is injected)
-    filemode="w",
-    level=logging.INFO,
-    format="%(asctime)s %(levelname)s %(name)s: %(message)s",
-)
-try:
+with logged_job(snakemake.log[0], "sobol"):  # noqa: F821 (snakemake is injected)
     write_sobol_tables(
         snakemake.input.results,  # noqa: F821 (snakemake is injected)
         snakemake.output.sobol,  # noqa: F821
@@ -21,6 +14,3 @@ try:
         seed=snakemake.params.seed,  # noqa: F821
         allow_incomplete=snakemake.params.allow_incomplete,  # noqa: F821
     )
-except Exception:
-    logging.exception("rule sobol failed")
-    raise

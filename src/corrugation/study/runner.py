@@ -213,7 +213,7 @@ def run_shard(
 ) -> dict:
     """Run the distinct runs of one shard, reusing and filling the run cache.
 
-    Writes `runs/shard-XXXXX.parquet` (kind "shard"): `run_id`, the metrics, `status`,
+    Writes `runs/shard-NNNNN.parquet` (kind "shard"): `run_id`, the metrics, `status`,
     `error`, `cached`. Returns counts: runs, computed, reused, failed. A file that cannot
     be written (a full disk) raises `StorageError`; the runs finished before it are in
     the cache, and a rerun reuses them.

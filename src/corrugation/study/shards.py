@@ -67,5 +67,5 @@ def shard_name(shard: int) -> str:
 
 
 def shard_paths(results_dir: str | Path, n_shards: int) -> list[str]:
-    """`results/<study>/runs/shard-XXXXX.parquet` for every shard."""
+    """`results/<study>/runs/shard-NNNNN.parquet` for every shard."""
     return [str(Path(results_dir, "runs", f"{shard_name(i)}.parquet")) for i in range(n_shards)]
