@@ -11,20 +11,8 @@ from corrugation.cli import main
 
 
 def test_json_output_is_one_object_of_metrics(capsys):
-    code = main(
-        [
-            "simulate",
-            "--depth-mm",
-            "0.5",
-            "--wavelength-m",
-            "0.2",
-            "--axle-load-t",
-            "14",
-            "--speed-kmh",
-            "100",
-            "--json",
-        ]
-    )
+    args = "simulate --depth-mm 0.5 --wavelength-m 0.2 --axle-load-t 14 --speed-kmh 100 --json"
+    code = main(args.split())
     assert code == 0
     metrics = json.loads(capsys.readouterr().out)
     assert metrics["elements_per_bay"] == 2
@@ -33,23 +21,8 @@ def test_json_output_is_one_object_of_metrics(capsys):
 
 def test_table_output_has_units_and_history_is_written(tmp_path, capsys):
     path = tmp_path / "h.parquet"
-    code = main(
-        [
-            "simulate",
-            "--depth-mm",
-            "0.5",
-            "--wavelength-m",
-            "0.2",
-            "--speed-kmh",
-            "100",
-            "--discretisation",
-            "paper",
-            "--contact",
-            "hertz",
-            "--history",
-            str(path),
-        ]
-    )
+    args = "simulate --depth-mm 0.5 --wavelength-m 0.2 --speed-kmh 100 --discretisation paper"
+    code = main([*args.split(), "--contact", "hertz", "--history", str(path)])
     assert code == 0
     out = capsys.readouterr().out
     assert "rail_disp_max_mm" in out and " mm" in out and " kN" in out

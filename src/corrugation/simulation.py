@@ -42,9 +42,7 @@ def static_rail_deflection_m(system: TrackSystem) -> float:
     """Largest `w(x_i)` over the wheels, smooth rail, static, at the start position."""
     system = replace(system, depth_m=0.0)
     y, _ = static_equilibrium(system)
-    first, shapes = system.wheel_interpolation(system.wheel_positions(0.0))
-    q = y[: system.n_rail_dof]
-    return max(float(shapes[i] @ q[first[i] : first[i] + 4]) for i in range(4))
+    return float(system.rail_under_wheels(y[: system.n_rail_dof], 0.0).max())
 
 
 def simulate(

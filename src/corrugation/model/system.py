@@ -76,6 +76,11 @@ class TrackSystem:
             shapes[i] = shape_functions(local, self.mesh.element_length_m)
         return first, shapes
 
+    def rail_under_wheels(self, q_rail: np.ndarray, t_s: float) -> np.ndarray:
+        """The rail deflection under each wheel at time `t_s`, `w(x_i) = N(x_i) q_e`."""
+        first, shapes = self.wheel_interpolation(self.wheel_positions(t_s))
+        return np.array([shapes[i] @ q_rail[first[i] : first[i] + 4] for i in range(4)])
+
     def contact_matrix(self, x_wheels: np.ndarray) -> sp.csr_matrix:
         """`B` (n_dof x 4): column i maps the state to `b_iᵀ y = z_wi - w(x_i)`."""
         first, shapes = self.wheel_interpolation(x_wheels)

@@ -349,19 +349,29 @@ def _time_loop(
     return 0
 
 
+@nb.njit(cache=True)
 def influence_half_width(inverse: np.ndarray, tolerance: float = INFLUENCE_TOLERANCE) -> int:
     """DOFs beyond which every row of `A⁻¹` has fallen below `tolerance` of its peak.
 
     `A = K + a0 M + a1 C` is dominated by `a0 M` (`a0 = 4/Δt²`), so its inverse decays
-    like `exp(-|x|/ℓ)` with `ℓ ~ (EI Δt² / 4 m̄)^(1/4)`, a few centimetres to decimetres:
-    a load's one-step influence is local, and dropping what lies below 1e-17 of the
-    peak changes nothing at double precision.
+    away from the diagonal: a load's one-step influence is local, and dropping what lies
+    below 1e-17 of a row's peak changes nothing at double precision. Each row is scanned
+    from its ends inward, so the cost is the rows' lengths, with no n x n temporaries.
     """
     n = inverse.shape[0]
-    peak = np.abs(inverse).max(axis=1, keepdims=True)
-    significant = np.abs(inverse) > tolerance * peak
-    offsets = np.abs(np.arange(n)[None, :] - np.arange(n)[:, None])
-    return int(np.max(np.where(significant, offsets, 0)))
+    width = 0
+    for j in range(n):
+        row = inverse[j]
+        threshold = tolerance * np.abs(row).max()
+        for k in range(n - 1, j + width, -1):
+            if abs(row[k]) > threshold:
+                width = k - j
+                break
+        for k in range(0, j - width):
+            if abs(row[k]) > threshold:
+                width = j - k
+                break
+    return width
 
 
 def solve_fast(system: TrackSystem, dt: float, n_steps: int) -> History:
@@ -389,9 +399,8 @@ def solve_fast(system: TrackSystem, dt: float, n_steps: int) -> History:
     out_force = np.empty((n_steps + 1, 4))
     out_wheel = np.empty((n_steps + 1, 4))
     out_acc = np.empty(n_steps + 1)
-    first, shapes = system.wheel_interpolation(system.wheel_positions(0.0))
     out_mid[0] = q[system.mid_dof]
-    out_under[0] = [shapes[i] @ q[first[i] : first[i] + 4] for i in range(4)]
+    out_under[0] = system.rail_under_wheels(q, 0.0)
     out_force[0] = force
     out_wheel[0] = z_static[6:]
     out_acc[0] = 0.0

@@ -99,11 +99,10 @@ class _Recorder:
         self.acc = np.empty(n)
 
     def store(self, n, t, system, y, force, acc, n_r, mid):
-        first, shapes = system.wheel_interpolation(system.wheel_positions(t))
         q = y[:n_r]
         self.t[n] = t
         self.mid[n] = q[mid]
-        self.under[n] = [shapes[i] @ q[first[i] : first[i] + 4] for i in range(4)]
+        self.under[n] = system.rail_under_wheels(q, t)
         self.force[n] = force
         self.wheel[n] = y[n_r + 6 : n_r + 10]
         self.acc[n] = acc[n_r]

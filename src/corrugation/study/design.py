@@ -111,9 +111,7 @@ def oat_design(levels: dict, base: dict, names: tuple) -> pd.DataFrame:
 def grid_design(factors: dict, base: dict, names: tuple) -> pd.DataFrame:
     """The full factorial of `factors` (the last varying fastest), others at `base`."""
     combos = list(itertools.product(*factors.values()))
-    frame = _frame(pd.DataFrame(combos, columns=list(factors)), base, names)
-    frame.insert(0, "sweep", "")
-    return frame
+    return _frame(pd.DataFrame(combos, columns=list(factors)), base, names)
 
 
 def sobol_design(
@@ -123,9 +121,7 @@ def sobol_design(
     unit = sobol_sample.sample(
         unit_problem(parameters), n, calc_second_order=second_order, scramble=True, seed=seed
     )
-    frame = _frame(from_unit(unit, parameters), base, names)
-    frame.insert(0, "sweep", "")
-    return frame
+    return _frame(from_unit(unit, parameters), base, names)
 
 
 def morris_design(
@@ -135,9 +131,7 @@ def morris_design(
     unit = morris_sample.sample(
         unit_problem(parameters), trajectories, num_levels=levels, seed=seed
     )
-    frame = _frame(from_unit(unit, parameters), base, names)
-    frame.insert(0, "sweep", "")
-    return frame
+    return _frame(from_unit(unit, parameters), base, names)
 
 
 def _design_frames(config: dict) -> dict[str, pd.DataFrame]:
@@ -163,6 +157,8 @@ def build_design(config: dict) -> pd.DataFrame:
     settings = run_settings(config)
     parts = []
     for design, frame in _design_frames(config).items():
+        if "sweep" not in frame:  # only OAT rows name the parameter they sweep
+            frame.insert(0, "sweep", "")
         frame.insert(0, "design_index", np.arange(len(frame), dtype=np.int64))
         frame.insert(0, "design", design)
         parts.append(frame)
