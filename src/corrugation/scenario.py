@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, fields, replace
+from dataclasses import asdict, dataclass, field, fields, replace
 
 from corrugation.model.contact import CONTACT_LAWS, ContactParameters
 from corrugation.model.rail import RailParameters
@@ -53,6 +53,14 @@ class ModelParameters:
                     raise ValueError(f"params.{group}.{name} = {value!r} must be a number > 0")
             params = replace(params, **{group: replace(current, **(values or {}))})
         return params
+
+    def identity(self) -> dict:
+        """What a run's content hash covers of the parameters: `{group: {field: value}}`.
+
+        Two parameter sets that give the same results must give the same dict, so that
+        the run cache recognises them (e.g. a study factor held at its default).
+        """
+        return asdict(self)
 
 
 @dataclass(frozen=True)

@@ -11,6 +11,13 @@ $defs:
   input_name:
     description: Scenario fields for model vehicle_track, x1..x3 for model ishigami.
     enum: [depth_mm, wavelength_m, axle_load_t, speed_kmh, x1, x2, x3]
+  factor_name:
+    description: >
+      An input, or a model parameter written group.field as in fixed.params
+      (e.g. supports.stiffness_n_per_m); check_config checks that the field exists.
+    anyOf:
+      - {$ref: "#/$defs/input_name"}
+      - {type: string, pattern: "^[a-z][a-z0-9_]*[.][a-z][a-z0-9_]*$"}
   range:
     type: object
     additionalProperties: false
@@ -23,7 +30,7 @@ $defs:
         default: uniform
   values:
     type: array
-    items: {type: number}
+    items: {type: [number, string]}
     minItems: 1
   seed:
     type: integer
@@ -64,13 +71,13 @@ properties:
     description: the ranges Sobol' and Morris sample, name -> range
     type: object
     default: {}
-    propertyNames: {$ref: "#/$defs/input_name"}
+    propertyNames: {$ref: "#/$defs/factor_name"}
     additionalProperties: {$ref: "#/$defs/range"}
   base:
     description: the value of every input where a design does not vary it
     type: object
-    propertyNames: {$ref: "#/$defs/input_name"}
-    additionalProperties: {type: number}
+    propertyNames: {$ref: "#/$defs/factor_name"}
+    additionalProperties: {type: [number, string]}
   outputs:
     description: the metrics the analysis reports
     type: array
@@ -90,7 +97,7 @@ properties:
           levels:
             type: object
             minProperties: 1
-            propertyNames: {$ref: "#/$defs/input_name"}
+            propertyNames: {$ref: "#/$defs/factor_name"}
             additionalProperties: {$ref: "#/$defs/values"}
       grid:
         type: object
@@ -100,7 +107,7 @@ properties:
           factors:
             type: object
             minProperties: 1
-            propertyNames: {$ref: "#/$defs/input_name"}
+            propertyNames: {$ref: "#/$defs/factor_name"}
             additionalProperties: {$ref: "#/$defs/values"}
       sobol:
         type: object

@@ -99,7 +99,8 @@ def format_table(frame: pd.DataFrame, digits: int = 4) -> pd.DataFrame:
 
 def _input_columns(results: pd.DataFrame, config: dict) -> list[str]:
     names = [*config.get("parameters", {}), *config.get("base", {}), *KNOWN_INPUTS]
-    return [name for name in dict.fromkeys(names) if name in results.columns]
+    factors = [c for c in results.columns if "." in c]  # model-parameter factors
+    return [name for name in dict.fromkeys([*names, *factors]) if name in results.columns]
 
 
 def _statistics_row(label: str, rows: pd.DataFrame) -> dict:

@@ -20,6 +20,7 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from corrugation.study.critical_speed import KMH_PER_MS, grid_other_factors
+from corrugation.study.factors import factor_label, is_factor
 from corrugation.study.io import atomic_path, read_parquet_checked
 
 __all__ = [
@@ -165,18 +166,26 @@ FIGURE_ORDER = [
 ]
 
 
+def _quantity(name: str) -> tuple[str, str, str]:
+    """(label, short name, unit); a model-parameter factor's from its field name."""
+    if name in QUANTITIES or not is_factor(name):
+        return QUANTITIES.get(name, (name, name, "–"))
+    label, unit = factor_label(name)
+    return label, label, unit
+
+
 def quantity_label(name: str) -> str:
     """Axis label with unit: `"train speed v (km/h)"`; unknown names stand as they are."""
-    label, _, unit = QUANTITIES.get(name, (name, name, "–"))
+    label, _, unit = _quantity(name)
     return f"{label} ({unit})"
 
 
 def _quantity_unit(name: str) -> str:
-    return QUANTITIES.get(name, (name, name, "–"))[2]
+    return _quantity(name)[2]
 
 
 def _short_name(name: str) -> str:
-    return QUANTITIES.get(name, (name, name, "–"))[1]
+    return _quantity(name)[1]
 
 
 def _figure_kind(name: str) -> str:

@@ -16,6 +16,16 @@ from corrugation.model.system import build_system
 from corrugation.scenario import MAX_SPEED_KMH, ModelParameters, Scenario
 from corrugation.solver.discretisation import run_size
 from corrugation.solver.metrics import METRIC_NAMES
+from corrugation.study.factors import (
+    STRING,
+    check_factor_name,
+    check_factor_value,
+    factor_kind,
+    factor_value,
+    is_factor,
+    row_parameters,
+    split_row,
+)
 from corrugation.study.space import DISTRIBUTIONS
 
 __all__ = [
@@ -23,11 +33,13 @@ __all__ = [
     "MODEL_METRICS",
     "ConfigError",
     "check_config",
+    "design_base",
     "design_settings",
     "format_schema_error",
     "model_parameters",
     "over_budget",
     "run_cost",
+    "study_inputs",
 ]
 
 MODEL_INPUTS = {
@@ -58,6 +70,34 @@ def model_parameters(config: dict) -> ModelParameters:
         raise ConfigError(f"config fixed.{error}") from error
 
 
+def _named_inputs(config: dict) -> dict[str, dict]:
+    """Every place of the config that names inputs: {config key: {name: ...}}."""
+    named = {"parameters": config["parameters"], "base": config["base"]}
+    designs = config["designs"]
+    if "oat" in designs:
+        named["designs.oat.levels"] = designs["oat"]["levels"]
+    if "grid" in designs:
+        named["designs.grid.factors"] = designs["grid"]["factors"]
+    return named
+
+
+def study_inputs(config: dict) -> tuple[str, ...]:
+    """The design's input columns: the model's inputs, then every model-parameter
+    factor (`group.field`) in the order the config first names it."""
+    factors = [n for names in _named_inputs(config).values() for n in names if is_factor(n)]
+    return (*MODEL_INPUTS[config["model"]], *dict.fromkeys(factors))
+
+
+def design_base(config: dict) -> dict:
+    """`base`, with each factor it omits at the value of the study's model parameters."""
+    params = model_parameters(config)
+    base = dict(config["base"])
+    for name in study_inputs(config):
+        if name not in base:
+            base[name] = factor_value(name, params)
+    return base
+
+
 def format_schema_error(error) -> str:
     """One line for a `jsonschema.ValidationError`: the key, its value, what is allowed."""
     path = ".".join(str(p) for p in error.absolute_path)
@@ -75,6 +115,12 @@ def format_schema_error(error) -> str:
         if "propertyNames" in error.schema_path:
             return f"config{where}: unknown name {value!r}; allowed: {allowed}"
         return f"config{where} = {value!r} is not allowed; allowed: {allowed}"
+    if error.validator == "anyOf" and "propertyNames" in error.schema_path:
+        names = dict.fromkeys(n for inputs in MODEL_INPUTS.values() for n in inputs)
+        return (
+            f"config{where}: unknown name {value!r}; allowed: {', '.join(names)}, "
+            "or a model parameter written group.field (e.g. supports.stiffness_n_per_m)"
+        )
     return f"config{where} = {_short(value)}: {error.message}"
 
 
@@ -102,19 +148,18 @@ def _check_names(config: dict) -> None:
     model = config["model"]
     inputs = MODEL_INPUTS[model]
     allowed = ", ".join(inputs)
-    where_names = {"parameters": config["parameters"], "base": config["base"]}
-    designs = config["designs"]
-    if "oat" in designs:
-        where_names["designs.oat.levels"] = designs["oat"]["levels"]
-    if "grid" in designs:
-        where_names["designs.grid.factors"] = designs["grid"]["factors"]
-    for where, names in where_names.items():
+    fixed_params = config["fixed"]["params"]
+    for where, names in _named_inputs(config).items():
         for name in names:
-            if name not in inputs:
+            if is_factor(name) and model == "vehicle_track":
+                _check_factor(config, where, name, fixed_params)
+            elif name not in inputs:
                 raise ConfigError(
                     f"config {where}.{name}: no such parameter for model {model}; "
                     f"allowed: {allowed}"
                 )
+            elif where != "parameters":
+                _check_numbers(f"{where}.{name}", names[name])
     missing = [name for name in inputs if name not in config["base"]]
     if missing:
         raise ConfigError(
@@ -128,6 +173,57 @@ def _check_names(config: dict) -> None:
                 f"config outputs: {output!r} is not a metric of model {model}; "
                 f"allowed: {', '.join(metrics)}"
             )
+
+
+def _check_numbers(where: str, values) -> None:
+    """A scenario input's values are numbers (the schema also lets factors' strings in)."""
+    for value in values if isinstance(values, list) else [values]:
+        if isinstance(value, str):
+            raise ConfigError(
+                f"config {where} = {value!r} must be a number (if you wrote e.g. 1e9, YAML "
+                "reads it as a string: write 1.0e9)"
+            )
+
+
+def _check_factor(config: dict, where: str, name: str, fixed_params: dict) -> None:
+    """A model-parameter factor: a real field, set in one place, with sensible values."""
+    try:
+        group, field = check_factor_name(name)
+        kind = factor_kind(name)
+    except ValueError as error:
+        raise ConfigError(f"config {where}.{name}: {error}") from None
+    if field in (fixed_params.get(group) or {}):
+        raise ConfigError(
+            f"config {where}.{name}: also set in fixed.params.{group}.{field}; a value is "
+            "set in one place: remove one of them"
+        )
+    spec = _named_inputs(config)[where][name]
+    if where == "parameters":
+        if kind == STRING:
+            raise ConfigError(
+                f"config parameters.{name}: a {kind} field has no range to sample; vary it "
+                "in designs.oat.levels or designs.grid.factors"
+            )
+        values = {"min": spec["min"], "max": spec["max"]}
+    elif where == "base":
+        values = {"": spec}
+    else:
+        values = {f"[{i}]": value for i, value in enumerate(spec)}
+    for key, value in values.items():
+        label = f".{key}" if key and not key.startswith("[") else key
+        try:
+            check_factor_value(name, value)
+        except ValueError as error:
+            raise ConfigError(f"config {where}.{name}{label} {error}") from None
+    if (
+        where != "base"
+        and name not in config["base"]
+        and factor_value(name, model_parameters(config)) is None
+    ):
+        raise ConfigError(
+            f"config base.{name}: missing; this parameter has no fixed default "
+            "(it is computed per run), so a study that varies it must give its base"
+        )
 
 
 def _check_ranges(config: dict) -> None:
@@ -192,19 +288,22 @@ def _check_histories(config: dict) -> None:
             )
 
 
-def _scenario_error(values: dict, params: ModelParameters) -> str | None:
+def _corner_problem(corner: dict, config: dict) -> tuple[str | None, ModelParameters | None]:
+    """(what is wrong with one corner's scenario and parameters, or None; its parameters)."""
+    inputs, overrides = split_row(corner)
     try:
-        Scenario(**values).validate(params.vehicle)
+        params = row_parameters(config["fixed"]["params"], overrides)
+        Scenario(**inputs).validate(params.vehicle)
     except ValueError as error:
-        return str(error)
-    return None
+        return str(error), None
+    return None, params
 
 
 def _check_limits(config: dict, params: ModelParameters) -> None:
-    """Every value a design can produce must be a valid `Scenario`."""
+    """Every value a design can produce must be a valid `Scenario` with valid parameters."""
     for where, box in _boxes(config):
         for corner in _corners(box):
-            problem = _scenario_error(corner, params)
+            problem, _ = _corner_problem(corner, config)
             if problem is not None:
                 raise ConfigError(f"config {where}: {problem}")
 
@@ -212,7 +311,7 @@ def _check_limits(config: dict, params: ModelParameters) -> None:
 def _boxes(config: dict) -> list[tuple[str, dict]]:
     """(config key, {input: [values]}) for every set of runs; the extremes of each list
     are the extremes the design can produce (others held at base)."""
-    base = {name: [value] for name, value in config["base"].items()}
+    base = {name: [value] for name, value in design_base(config).items()}
     boxes = [("base", base)]
     for name, spec in config["parameters"].items():
         boxes.append((f"parameters.{name}", base | {name: [spec["min"], spec["max"]]}))
@@ -226,25 +325,36 @@ def _boxes(config: dict) -> list[tuple[str, dict]]:
         ranges = {n: [s["min"], s["max"]] for n, s in config["parameters"].items()}
         boxes.append(("parameters", base | ranges))
     for i, entry in enumerate(config["histories"]):
-        point = {name: [entry[name]] for name in base}
+        point = {name: [entry[name]] for name in MODEL_INPUTS[config["model"]]}
         boxes.append((f"histories[{i}] ({entry['name']})", point))
     return boxes
 
 
 def _corners(box: dict) -> list[dict]:
+    """The extreme combinations of a box; every value of a string-valued factor."""
     names = list(box)
-    extremes = [sorted({min(box[n]), max(box[n])}) for n in names]
+    extremes = [
+        sorted(set(box[n]))
+        if any(isinstance(v, str) for v in box[n])
+        else sorted({min(box[n]), max(box[n])})
+        for n in names
+    ]
     return [dict(zip(names, combo, strict=True)) for combo in itertools.product(*extremes)]
 
 
 def _check_budget(config: dict, params: ModelParameters) -> None:
     """The converged discretisation's steps and memory grow towards short wavelengths
     and (for steps) low speeds, monotonically, so a box's corners bound all its runs."""
-    travel = travel_m(params)
     discretisation = config["fixed"]["discretisation"]
+    travels = {params: travel_m(params)}
     for where, box in _boxes(config):
         for corner in _corners(box):
-            problem = over_budget(corner, discretisation, params, config["budget"], travel)
+            inputs, _ = split_row(corner)
+            _, corner_params = _corner_problem(corner, config)
+            if corner_params not in travels:
+                travels[corner_params] = travel_m(corner_params)
+            travel = travels[corner_params]
+            problem = over_budget(inputs, discretisation, corner_params, config["budget"], travel)
             if problem is not None:
                 raise ConfigError(f"config {where}: {problem}")
 

@@ -8,7 +8,6 @@ SALib samples the unit cube (`space.unit_problem`); `space.from_unit` maps the s
 
 from __future__ import annotations
 
-import dataclasses
 import hashlib
 import itertools
 import json
@@ -19,7 +18,15 @@ from SALib.sample import morris as morris_sample
 from SALib.sample import sobol as sobol_sample
 
 from corrugation import MODEL_VERSION
-from corrugation.study.config import MODEL_INPUTS, model_parameters
+from corrugation.scenario import ModelParameters
+from corrugation.study.config import design_base, model_parameters, study_inputs
+from corrugation.study.factors import (
+    STRING,
+    factor_kind,
+    is_factor,
+    merged_overrides,
+    split_row,
+)
 from corrugation.study.space import from_unit, unit_problem
 
 __all__ = [
@@ -58,7 +65,7 @@ def run_settings(config: dict) -> dict:
     """
     if config["model"] == "ishigami":
         return {"model": "ishigami"}
-    params = dataclasses.asdict(model_parameters(config))
+    params = model_parameters(config).identity()
     return {
         "model": config["model"],
         "model_version": MODEL_VERSION,
@@ -70,19 +77,36 @@ def run_settings(config: dict) -> dict:
 
 def run_id(inputs: dict, settings: dict) -> str:
     """sha256 (hex, 16 chars) of the inputs and the shared settings, canonically:
-    the JSON of `{"inputs": {name: repr(float(value))}, "settings": ...}`, keys sorted."""
+    the JSON of `{"inputs": {name: repr(float(value))}, "settings": ...}`, keys sorted.
+
+    Model-parameter factors among `inputs` (`group.field`) are not hashed as inputs:
+    they are applied to `settings["params"]`, so the hash covers the run's full model
+    parameters whichever way a value was set."""
     return _run_ids([inputs], settings)[0]
 
 
+def _settings_text(settings: dict, overrides: dict) -> str:
+    """The settings' canonical JSON, with a row's parameter overrides applied."""
+    if overrides:
+        params = ModelParameters.from_dict(merged_overrides(settings["params"], overrides))
+        settings = settings | {"params": params.identity()}
+    return json.dumps(_canonical(settings), sort_keys=True)
+
+
 def _run_ids(rows: list[dict], settings: dict) -> list[str]:
-    # The settings' JSON is the same for every row: build it once, splice in the inputs.
-    settings_text = json.dumps(_canonical(settings), sort_keys=True)
+    # The settings' JSON is shared by every row with the same overrides: build it once
+    # per distinct set, splice in the inputs.
+    texts: dict[tuple, str] = {}
     ids = []
-    for inputs in rows:
+    for row in rows:
+        inputs, overrides = split_row(row)
+        key = tuple(sorted((g, tuple(sorted(v.items()))) for g, v in overrides.items()))
+        if key not in texts:
+            texts[key] = _settings_text(settings, overrides)
         # What json.dumps would write: a float's repr never needs escaping.
         pairs = ", ".join(f'"{k}": "{float(v)!r}"' for k, v in sorted(inputs.items()))
         inputs_text = f"{{{pairs}}}"
-        text = f'{{"inputs": {inputs_text}, "settings": {settings_text}}}'
+        text = f'{{"inputs": {inputs_text}, "settings": {texts[key]}}}'
         ids.append(hashlib.sha256(text.encode()).hexdigest()[:RUN_ID_CHARS])
     return ids
 
@@ -91,10 +115,11 @@ def _frame(rows: pd.DataFrame, base: dict, names: tuple) -> pd.DataFrame:
     """`rows` with every input column (those it lacks at `base`) in model order."""
     out = pd.DataFrame(index=range(len(rows)))
     for name in names:
-        values = (
-            rows[name].to_numpy(dtype=float) if name in rows else np.full(len(rows), base[name])
-        )
-        out[name] = np.asarray(values, dtype=np.float64)
+        values = rows[name].to_list() if name in rows else [base[name]] * len(rows)
+        if is_factor(name) and factor_kind(name) == STRING:
+            out[name] = pd.Series(values, dtype=object).astype(str)
+        else:
+            out[name] = np.asarray(values, dtype=np.float64)
     return out
 
 
@@ -135,8 +160,8 @@ def morris_design(
 
 
 def _design_frames(config: dict) -> dict[str, pd.DataFrame]:
-    names = MODEL_INPUTS[config["model"]]
-    base, parameters, designs = config["base"], config["parameters"], config["designs"]
+    names = study_inputs(config)
+    base, parameters, designs = design_base(config), config["parameters"], config["designs"]
     builders = {
         "oat": lambda d: oat_design(d["levels"], base, names),
         "grid": lambda d: grid_design(d["factors"], base, names),
@@ -152,8 +177,9 @@ def _design_frames(config: dict) -> dict[str, pd.DataFrame]:
 
 def build_design(config: dict) -> pd.DataFrame:
     """Every run of the study in design order: `run_id`, `design`, `design_index`,
-    `sweep`, then the inputs (no `shard` yet: see `shards.sharded_design`)."""
-    names = MODEL_INPUTS[config["model"]]
+    `sweep`, then the inputs, model-parameter factors last (no `shard` yet: see
+    `shards.sharded_design`)."""
+    names = study_inputs(config)
     settings = run_settings(config)
     parts = []
     for design, frame in _design_frames(config).items():

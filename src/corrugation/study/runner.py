@@ -28,6 +28,7 @@ import pyarrow.parquet as pq
 from corrugation import ModelParameters, Scenario, simulate
 from corrugation.study.cache import RunCache
 from corrugation.study.config import MODEL_INPUTS, MODEL_METRICS
+from corrugation.study.factors import is_factor, row_parameters, split_row
 from corrugation.study.io import (
     SCHEMA_VERSION,
     SchemaVersionError,
@@ -41,6 +42,7 @@ __all__ = [
     "ShardFileError",
     "StorageError",
     "check_results_dir",
+    "design_inputs",
     "footer_version",
     "evaluate",
     "gather",
@@ -186,11 +188,18 @@ def _log(log: TextIO | None, line: str) -> None:
 
 
 def _describe(inputs: dict) -> str:
-    return " ".join(f"{k}={v:.6g}" for k, v in inputs.items())
+    return " ".join(
+        f"{k}={v}" if isinstance(v, str) else f"{k}={v:.6g}" for k, v in inputs.items()
+    )
+
+
+def design_inputs(design: pd.DataFrame, model: str) -> list[str]:
+    """The input columns of a design: the model's, then its model-parameter factors."""
+    return [*MODEL_INPUTS[model], *(c for c in design.columns if is_factor(c))]
 
 
 def _shard_rows(design: pd.DataFrame, shard: int, model: str) -> pd.DataFrame:
-    rows = design.loc[design["shard"] == shard, ["run_id", *MODEL_INPUTS[model]]]
+    rows = design.loc[design["shard"] == shard, ["run_id", *design_inputs(design, model)]]
     return rows.drop_duplicates("run_id")
 
 
@@ -238,15 +247,22 @@ def run_shard(
 
 
 def _run_rows(rows, model, fixed, cache, faults, counts, log) -> list[dict]:
-    params = ModelParameters.from_dict(fixed.get("params"))
+    names = list(rows.columns[1:])
     records = []
+    params_of: dict[tuple, ModelParameters] = {}
     for i, (run_id, *values) in enumerate(rows.itertuples(index=False, name=None), start=1):
-        inputs = dict(zip(MODEL_INPUTS[model], map(float, values), strict=True))
+        pairs = zip(names, values, strict=True)
+        row = {n: v if isinstance(v, str) else float(v) for n, v in pairs}
+        inputs, overrides = split_row(row)
+        key = tuple(sorted((n, v) for n, v in row.items() if is_factor(n)))
+        if key not in params_of:
+            params_of[key] = row_parameters(fixed.get("params"), overrides)
+        params = params_of[key]
         record, outcome = _one_run(run_id, inputs, model, fixed, params, cache, faults)
         counts[outcome] += 1
         records.append(record)
         status = record["error"] if outcome == "failed" else f"{record['wall_s']:.3f} s"
-        _log(log, f"[{i}/{len(rows)}] {run_id} {_describe(inputs)} {outcome}: {status}")
+        _log(log, f"[{i}/{len(rows)}] {run_id} {_describe(row)} {outcome}: {status}")
     return records
 
 
