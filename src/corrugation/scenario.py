@@ -109,8 +109,17 @@ class Scenario:
 
 
 def validate_options(discretisation: str, contact: str) -> None:
-    """Reject unknown discretisation or contact names."""
-    if discretisation not in DISCRETISATIONS:
+    """Reject unknown discretisation or contact names; an explicit step and mesh
+    (`solver.discretisation.Discretisation`) needs a step > 0 and a whole number of
+    elements per bay >= 1."""
+    if hasattr(discretisation, "dt_target_s"):
+        step, per_bay = discretisation.dt_target_s, discretisation.elements_per_bay
+        if not (step > 0 and isinstance(per_bay, int) and per_bay >= 1):
+            raise ValueError(
+                f"discretisation = {discretisation!r}: dt_target_s must be > 0 and "
+                "elements_per_bay a whole number >= 1"
+            )
+    elif discretisation not in DISCRETISATIONS:
         allowed = ", ".join(DISCRETISATIONS)
         raise ValueError(f"discretisation = {discretisation!r} is unknown; allowed: {allowed}")
     if contact not in CONTACT_LAWS:

@@ -7,12 +7,12 @@ ANALYSIS_LOGS = f"results/{config['study']}/logs"
 
 def analysis_design(name):
     """The settings of design `name`, or {} when the study does not run it."""
-    return config["designs"].get(name, {})
+    return study_designs(config).get(name, {})
 
 
 def analysis_tables():
     """The analysis tables this study makes, by kind (docs/pipeline.md)."""
-    designs = config["designs"]
+    designs = study_designs(config)
     tables = {}
     if "sobol" in designs:
         tables["sobol"] = f"{ANALYSIS_DIR}/sobol.parquet"
@@ -42,7 +42,8 @@ def morris_seed(wildcards):
 
 
 def grid_factors(wildcards):
-    return list(analysis_design("grid").get("factors", {}))
+    """Every variant's grid factors, then `variant` (one speed line per variant)."""
+    return study_grid_factors(config)
 
 
 rule sobol:

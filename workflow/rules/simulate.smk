@@ -15,6 +15,7 @@ rule simulate:
         shard=shard_number,
         model=config["model"],
         fixed=config["fixed"],
+        variants=variant_fixed(config),
         cache=CACHE,
     script:
         "../scripts/simulate.py"

@@ -36,6 +36,27 @@ $defs:
     type: integer
     minimum: 0
     maximum: 4294967295
+  discretisation:
+    description: >
+      converged | paper, or an explicit step and mesh {dt_s, elements_per_bay}
+      (docs/pipeline.md, "Variants")
+    anyOf:
+      - enum: [converged, paper]
+      - type: object
+        additionalProperties: false
+        required: [dt_s, elements_per_bay]
+        properties:
+          dt_s: {type: number, exclusiveMinimum: 0, maximum: 0.05}
+          elements_per_bay: {type: integer, minimum: 1, maximum: 64}
+  params:
+    description: "MODEL.md overrides, {group: {field: value}}"
+    type: object
+    additionalProperties: false
+    properties:
+      rail: {type: object}
+      supports: {type: object}
+      vehicle: {type: object}
+      contact: {type: object}
 
 properties:
   study:
@@ -52,21 +73,14 @@ properties:
     default: {}
     properties:
       discretisation:
-        enum: [converged, paper]
+        $ref: "#/$defs/discretisation"
         default: converged
       contact:
         enum: [linear, hertz]
         default: hertz
       params:
-        description: "MODEL.md overrides, {group: {field: value}}"
-        type: object
+        $ref: "#/$defs/params"
         default: {}
-        additionalProperties: false
-        properties:
-          rail: {type: object}
-          supports: {type: object}
-          vehicle: {type: object}
-          contact: {type: object}
   parameters:
     description: the ranges Sobol' and Morris sample, name -> range
     type: object
@@ -125,6 +139,34 @@ properties:
           trajectories: {type: integer, minimum: 2}
           levels: {type: integer, minimum: 2, default: 4}
           seed: {$ref: "#/$defs/seed", default: 20261214}
+  variants:
+    description: >
+      several settings in one study: name -> overrides of fixed (key by key, params
+      merged), base (merged) and designs (replaced); docs/pipeline.md, "Variants"
+    type: object
+    minProperties: 1
+    propertyNames: {type: string, pattern: "^[A-Za-z0-9][A-Za-z0-9_.-]*$"}
+    additionalProperties:
+      type: [object, "null"]
+      additionalProperties: false
+      properties:
+        fixed:
+          type: object
+          additionalProperties: false
+          properties:
+            discretisation: {$ref: "#/$defs/discretisation"}
+            contact: {enum: [linear, hertz]}
+            params: {$ref: "#/$defs/params"}
+        base:
+          type: object
+          propertyNames: {$ref: "#/$defs/factor_name"}
+          additionalProperties: {type: [number, string]}
+        designs: {$ref: "#/properties/designs"}
+  paper_check:
+    description: >
+      the report sets the study beside the paper's claims (corrugation.study.paper);
+      needs the variants paper_discretisation, converged_linear and converged_hertz
+    type: boolean
   histories:
     description: single runs whose time histories are kept
     type: array

@@ -21,6 +21,7 @@ import yaml
 from corrugation import MODEL_VERSION
 from corrugation.report.figures import describe_figure, figure_sort_key
 from corrugation.study.io import read_parquet_checked
+from corrugation.study.paper import VERDICT_RULE, paper_sentences, paper_tables
 
 __all__ = [
     "VERSIONED_PACKAGES",
@@ -249,6 +250,33 @@ def _analysis_tables(tables: dict[str, pd.DataFrame]) -> list[TableEntry]:
     return entries
 
 
+def paper_entries(config: dict, results: pd.DataFrame) -> list[TableEntry]:
+    """A `paper_check` study's findings, comparison with the paper and the two sweeps."""
+    if not config.get("paper_check"):
+        return []
+    tables = paper_tables(results, config)
+    sentences = paper_sentences(
+        tables["paper_comparison"], tables["paper_dt_sweep"], tables["paper_supports"]
+    )
+    titles = {
+        "paper_comparison": ("The paper, checked", VERDICT_RULE),
+        "paper_dt_sweep": (
+            "Fig. 5 against the time step",
+            "The paper's mesh (one element per bay) from its 5 ms down; converged_linear "
+            "is the converged step and mesh.",
+        ),
+        "paper_supports": (
+            "Fig. 5 against the support parameters",
+            "Converged, linear contact; the other support parameter at MODEL.md's value.",
+        ),
+    }
+    findings = pd.DataFrame({"finding": sentences})
+    entries = [TableEntry("paper_findings", "What the paper check found", findings)]
+    for key, (title, note) in titles.items():
+        entries.append(TableEntry(key, title, format_table(tables[key]), note))
+    return entries
+
+
 def _figure_entries(figure_dir: str | os.PathLike | None) -> list[FigureEntry]:
     if figure_dir is None:
         return []
@@ -282,7 +310,7 @@ def collect_content(
         failed_runs=TableEntry("failed_runs", "Failed runs", format_table(failed)),
         n_failed=len(failed),
         figures=_figure_entries(figure_dir),
-        tables=_analysis_tables(tables),
+        tables=[*paper_entries(config, results), *_analysis_tables(tables)],
         seeds=TableEntry("seeds", "Seeds", format_table(study_seeds(config))),
         versions=TableEntry("versions", "Versions", format_table(package_versions())),
         config_yaml=config_yaml(config),

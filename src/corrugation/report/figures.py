@@ -19,9 +19,11 @@ import pandas as pd
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
+from corrugation.report.paper_figures import PAPER_FIGURE_KINDS, paper_figures
 from corrugation.study.critical_speed import KMH_PER_MS, grid_other_factors
 from corrugation.study.factors import factor_label, is_factor
 from corrugation.study.io import atomic_path, read_parquet_checked
+from corrugation.study.variants import primary_variant
 
 __all__ = [
     "FIGURE_FORMATS",
@@ -148,6 +150,7 @@ FIGURE_KINDS = {
         "steps), with the 95 % interval of μ*. Far right: influential; high σ: non-linear "
         "or interacting. Dashed: σ = μ*.",
     ),
+    **PAPER_FIGURE_KINDS,
 }
 
 FIGURE_ORDER = [
@@ -163,6 +166,7 @@ FIGURE_ORDER = [
     "sobol_s2",
     "sobol_convergence",
     "morris",
+    *PAPER_FIGURE_KINDS,
 ]
 
 
@@ -688,7 +692,11 @@ def study_figures(
     tables: dict[str, pd.DataFrame],
     histories: dict[str, pd.DataFrame],
 ) -> list[tuple[str, Figure]]:
-    """Every figure the study's data supports; `tables` is keyed by kind (`sobol`, ...)."""
+    """Every figure the study's data supports; `tables` is keyed by kind (`sobol`, ...).
+    A study with variants draws its first variant here, and all of them in the paper
+    figures (`report.paper_figures`) when it is a `paper_check` study."""
+    every_variant = results
+    results, tables = primary_variant(config, results, tables)
     outputs = list(config["outputs"])
     factors = list(config.get("designs", {}).get("grid", {}).get("factors", {}))
     critical, fit = tables.get("critical_speed"), tables.get("critical_speed_fit")
@@ -702,6 +710,7 @@ def study_figures(
             *contact_loss_figures(results, factors),
             *sobol_figures(tables.get("sobol"), tables.get("sobol_convergence")),
             *morris_figure(tables.get("morris")),
+            *paper_figures(config, every_variant),
         ]
 
 

@@ -68,6 +68,8 @@ def choose_discretisation(
     name: str, depth_m: float, wavelength_m: float, speed_m_per_s: float, rail: RailParameters
 ) -> Discretisation:
     """The discretisation `name` ('paper' or 'converged') for one run."""
+    if isinstance(name, Discretisation):  # an explicit step and mesh (the Δt sweep)
+        return name
     if name == "paper":
         return Discretisation(PAPER_DT_S, 1)
     f_max = highest_frequency_hz(depth_m, wavelength_m, speed_m_per_s, rail)

@@ -27,6 +27,7 @@ from corrugation.study.factors import (
     split_row,
 )
 from corrugation.study.space import DISTRIBUTIONS
+from corrugation.study.variants import SINGLE_SETTING_DESIGNS, as_discretisation, variant_configs
 
 __all__ = [
     "MODEL_INPUTS",
@@ -50,7 +51,7 @@ MODEL_INPUTS = {
 MODEL_METRICS = {"vehicle_track": METRIC_NAMES, "ishigami": ("y", "wall_s")}
 # Timing is not a result: it changes from run to run.
 NOT_OUTPUTS = ("wall_s",)
-DESIGN_KEYS = ("model", "fixed", "parameters", "base", "designs", "shard_size")
+DESIGN_KEYS = ("model", "fixed", "parameters", "base", "designs", "shard_size", "variants")
 
 
 class ConfigError(ValueError):
@@ -132,8 +133,12 @@ def _short(value, limit: int = 80) -> str:
 def check_config(config: dict) -> None:
     """Raise `ConfigError` for the first problem a schema cannot catch.
 
-    `config` must already have passed the schema (with its defaults filled).
+    `config` must already have passed the schema (with its defaults filled). A study
+    with `variants` is checked as each of its variants.
     """
+    if config.get("variants"):
+        _check_variants(config)
+        return
     params = model_parameters(config)
     _check_names(config)
     _check_ranges(config)
@@ -142,6 +147,21 @@ def check_config(config: dict) -> None:
     if config["model"] == "vehicle_track":
         _check_limits(config, params)
         _check_budget(config, params)
+
+
+def _check_variants(config: dict) -> None:
+    """Each variant is a study of its own; prefix its messages with its name."""
+    for name, one in variant_configs(config).items():
+        single = [d for d in SINGLE_SETTING_DESIGNS if d in one["designs"]]
+        if single:
+            raise ConfigError(
+                f"config variants.{name}: designs.{single[0]} is not offered inside a study "
+                "with variants (its indices assume one setting); run it as its own study"
+            )
+        try:
+            check_config(one)
+        except ConfigError as error:
+            raise ConfigError(f"{error} (in variants.{name})") from None
 
 
 def _check_names(config: dict) -> None:
@@ -345,7 +365,7 @@ def _corners(box: dict) -> list[dict]:
 def _check_budget(config: dict, params: ModelParameters) -> None:
     """The converged discretisation's steps and memory grow towards short wavelengths
     and (for steps) low speeds, monotonically, so a box's corners bound all its runs."""
-    discretisation = config["fixed"]["discretisation"]
+    discretisation = as_discretisation(config["fixed"]["discretisation"])
     travels = {params: travel_m(params)}
     for where, box in _boxes(config):
         for corner in _corners(box):

@@ -23,11 +23,13 @@ from corrugation.study.config import design_base, model_parameters, study_inputs
 from corrugation.study.factors import (
     STRING,
     factor_kind,
+    factor_value,
     is_factor,
     merged_overrides,
     split_row,
 )
 from corrugation.study.space import from_unit, unit_problem
+from corrugation.study.variants import VARIANT, variant_configs
 
 __all__ = [
     "DESIGNS",
@@ -178,7 +180,25 @@ def _design_frames(config: dict) -> dict[str, pd.DataFrame]:
 def build_design(config: dict) -> pd.DataFrame:
     """Every run of the study in design order: `run_id`, `design`, `design_index`,
     `sweep`, then the inputs, model-parameter factors last (no `shard` yet: see
-    `shards.sharded_design`)."""
+    `shards.sharded_design`). With `variants`, each variant's rows in turn, after a
+    `variant` column (`study.variants`)."""
+    configs = variant_configs(config)
+    if not configs:
+        return _one_design(config)
+    parts = {name: _one_design(one) for name, one in configs.items()}
+    factors = list(dict.fromkeys(c for part in parts.values() for c in part if is_factor(c)))
+    for name, part in parts.items():
+        params = model_parameters(configs[name])
+        for factor in factors:
+            if factor not in part:  # held at this variant's value: its hash is unchanged
+                part[factor] = factor_value(factor, params)
+        part.insert(1, VARIANT, name)
+    table = pd.concat(list(parts.values()), ignore_index=True)
+    first = [c for c in table.columns if not is_factor(c)]
+    return table[first + factors].astype({VARIANT: str})
+
+
+def _one_design(config: dict) -> pd.DataFrame:
     names = study_inputs(config)
     settings = run_settings(config)
     parts = []

@@ -35,6 +35,7 @@ from corrugation.study.io import (
     read_parquet_checked,
     write_parquet_atomic,
 )
+from corrugation.study.variants import VARIANT, as_discretisation
 
 __all__ = [
     "FAULT_ENV",
@@ -91,7 +92,7 @@ def evaluate(model: str, inputs: dict, fixed: dict, params: ModelParameters) -> 
         return {"y": float(y), "wall_s": time.perf_counter() - start}
     result = simulate(
         Scenario(**inputs),
-        discretisation=fixed["discretisation"],
+        discretisation=as_discretisation(fixed["discretisation"]),
         contact=fixed["contact"],
         params=params,
     )
@@ -199,7 +200,9 @@ def design_inputs(design: pd.DataFrame, model: str) -> list[str]:
 
 
 def _shard_rows(design: pd.DataFrame, shard: int, model: str) -> pd.DataFrame:
-    rows = design.loc[design["shard"] == shard, ["run_id", *design_inputs(design, model)]]
+    variant = [VARIANT] if VARIANT in design else []
+    columns = ["run_id", *variant, *design_inputs(design, model)]
+    rows = design.loc[design["shard"] == shard, columns]
     return rows.drop_duplicates("run_id")
 
 
@@ -219,8 +222,12 @@ def run_shard(
     cache_dir: str | os.PathLike,
     output: str | os.PathLike,
     log: TextIO | None = None,
+    variants: dict[str, dict] | None = None,
 ) -> dict:
     """Run the distinct runs of one shard, reusing and filling the run cache.
+
+    `variants` ({name: fixed settings}, `study.variants.variant_fixed`) replaces `fixed`
+    for the rows of a design with a `variant` column.
 
     Writes `runs/shard-NNNNN.parquet` (kind "shard"): `run_id`, the metrics, `status`,
     `error`, `cached`. Returns counts: runs, computed, reused, failed. A file that cannot
@@ -234,7 +241,8 @@ def run_shard(
     faults = parse_faults(os.environ.get(FAULT_ENV, ""), MODEL_INPUTS[model])
     counts = {"runs": len(rows), "computed": 0, "reused": 0, "failed": 0}
     try:
-        records = _run_rows(rows, model, fixed, RunCache(cache_dir), faults, counts, log)
+        settings = (fixed, variants or {})
+        records = _run_rows(rows, model, settings, RunCache(cache_dir), faults, counts, log)
         write_parquet_atomic(_shard_frame(records, model), output, "shard")
     except OSError as error:
         raise StorageError(
@@ -246,15 +254,18 @@ def run_shard(
     return counts
 
 
-def _run_rows(rows, model, fixed, cache, faults, counts, log) -> list[dict]:
+def _run_rows(rows, model, settings, cache, faults, counts, log) -> list[dict]:
+    study_fixed, variants = settings
     names = list(rows.columns[1:])
     records = []
     params_of: dict[tuple, ModelParameters] = {}
     for i, (run_id, *values) in enumerate(rows.itertuples(index=False, name=None), start=1):
         pairs = zip(names, values, strict=True)
         row = {n: v if isinstance(v, str) else float(v) for n, v in pairs}
+        variant = row.pop(VARIANT, None)
+        fixed = study_fixed if variant is None else variants[variant]
         inputs, overrides = split_row(row)
-        key = tuple(sorted((n, v) for n, v in row.items() if is_factor(n)))
+        key = (variant, *sorted((n, v) for n, v in row.items() if is_factor(n)))
         if key not in params_of:
             params_of[key] = row_parameters(fixed.get("params"), overrides)
         params = params_of[key]
@@ -262,7 +273,8 @@ def _run_rows(rows, model, fixed, cache, faults, counts, log) -> list[dict]:
         counts[outcome] += 1
         records.append(record)
         status = record["error"] if outcome == "failed" else f"{record['wall_s']:.3f} s"
-        _log(log, f"[{i}/{len(rows)}] {run_id} {_describe(row)} {outcome}: {status}")
+        where = "" if variant is None else f"{variant} "
+        _log(log, f"[{i}/{len(rows)}] {run_id} {where}{_describe(row)} {outcome}: {status}")
     return records
 
 
@@ -350,7 +362,7 @@ def write_history(entry: dict, fixed: dict, output: str | os.PathLike) -> None:
     inputs = {name: float(entry[name]) for name in MODEL_INPUTS["vehicle_track"]}
     result = simulate(
         Scenario(**inputs),
-        discretisation=fixed["discretisation"],
+        discretisation=as_discretisation(fixed["discretisation"]),
         contact=fixed["contact"],
         params=ModelParameters.from_dict(fixed.get("params")),
         history=True,
