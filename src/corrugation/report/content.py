@@ -256,7 +256,7 @@ def paper_entries(config: dict, results: pd.DataFrame) -> list[TableEntry]:
         return []
     tables = paper_tables(results, config)
     sentences = paper_sentences(
-        tables["paper_comparison"], tables["paper_dt_sweep"], tables["paper_supports"]
+        tables["paper_comparison"], tables["paper_dt_sweep"], tables["paper_supports"], results
     )
     titles = {
         "paper_comparison": ("The paper, checked", VERDICT_RULE),

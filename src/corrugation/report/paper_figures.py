@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
+from matplotlib.ticker import NullFormatter
 
 from corrugation.scenario import ModelParameters
 from corrugation.study import paper
@@ -95,6 +96,7 @@ def _dt_figure(sweep: pd.DataFrame) -> Figure:
         ax.plot(end["dt_s"] * 1e3, end[paper.RESPONSE], "*", ms=10, color=colour)
         ax.axhline(line["paper_mm"].iloc[0], ls="--", lw=1, color=colour)
     ax.set_xscale("log")
+    ax.xaxis.set_minor_formatter(NullFormatter())
     ax.invert_xaxis()
     ax.set(xlabel="time step Δt (ms); ★ converged", ylabel="max. rail deflection (mm)")
     ax.legend(fontsize="small", ncols=2)
@@ -116,6 +118,7 @@ def _supports_figure(supports: pd.DataFrame, config: dict) -> Figure:
         ax.axvline(factor_value(parameter, params), ls=":", color="grey")
         label, unit = factor_label(parameter)
         ax.set_xscale("log")
+        ax.xaxis.set_minor_formatter(NullFormatter())
         ax.set(xlabel=f"{label} ({unit})", ylabel="max. rail deflection (mm)")
     axes[0].legend(fontsize="small", ncols=2)
     return fig

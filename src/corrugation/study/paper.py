@@ -44,10 +44,11 @@ NOMINAL_T = 14.875
 FIG5_T = 14.0
 FIG5_SPEEDS = (50.0, 100.0, 150.0, 200.0)
 FIG5_PAPER_MM = (3.1, 3.8, 4.7, 4.6)
+PAPER_SMOOTH_MM = 2.0
 
 VERDICT_RULE = (
-    f"A claim is reproduced when the converged model with linear contact (the paper's "
-    f"model, solved to convergence) comes within {TOLERANCE:.0%} of the paper's value; "
+    "A claim is reproduced when the converged model with linear contact (the paper's "
+    f"model, solved to convergence) comes within {TOLERANCE * 100:.0f} % of the paper's value; "
     "trend only when it does not, but its change from the claim before it (smooth rail "
     "to 0.5 mm to 1 mm, 10 t to 22 t, one speed to the next; for a change or a "
     "correlation, the value itself) has the paper's sign and at least a tenth of the "
@@ -334,30 +335,73 @@ def _headline_sentence(comparison: pd.DataFrame) -> str:
 
 
 def _dt_sentences(dt_sweep: pd.DataFrame) -> list[str]:
+    """How far any time step of the sweep moves a Fig. 5 value from its converged one,
+    against how far the paper's values lie from the converged ones."""
     if dt_sweep.empty:
         return []
-    changes, gaps = [], []
-    for speed, line in dt_sweep.groupby("speed_kmh", sort=True):
-        coarse = line.iloc[0]  # the largest step first
-        fine = line.iloc[-1]
-        changes.append((abs(coarse[RESPONSE] - fine[RESPONSE]), speed))
-        gaps.append(fine["paper_mm"] - fine[RESPONSE])
-    biggest, at = max(changes)
-    line = dt_sweep[dt_sweep["speed_kmh"] == at]
-    coarse, fine = line.iloc[0], line.iloc[-1]
-    explains = biggest >= 0.5 * min(abs(g) for g in gaps)
+    converged = dt_sweep[dt_sweep["setting"] == "converged_linear"].set_index("speed_kmh")
+    steps = dt_sweep[dt_sweep["setting"] != "converged_linear"]
+    if converged.empty or steps.empty:
+        return []
+    end = converged.loc[steps["speed_kmh"], RESPONSE].to_numpy()
+    moved = (steps[RESPONSE] - end).abs()
+    worst = steps.loc[moved.idxmax()]
+    gaps = converged["paper_mm"] - converged[RESPONSE]
+    explains = moved.max() >= 0.5 * gaps.abs().min()
     conclusion = (
         "so the step could account for a good part of the difference"
         if explains
         else "so the paper's time step does not explain its larger numbers"
     )
     return [
-        f"Refining the time step from Δt = {coarse['dt_s'] * 1e3:.3g} ms to the converged "
-        f"{fine['dt_s'] * 1e3:.2g} ms changes the Fig. 5 rail deflections by at most "
-        f"{_mm(biggest)} (at {at:g} km/h: {_mm(coarse[RESPONSE])} to {_mm(fine[RESPONSE])}), "
-        f"while the paper's four values lie {min(gaps):.2f}–{max(gaps):.2f} mm above the "
-        f"converged ones, {conclusion}."
+        f"From Δt = {steps['dt_s'].max() * 1e3:.3g} ms down to the converged step "
+        f"({converged['dt_s'].max() * 1e3:.2g}–{converged['dt_s'].min() * 1e3:.2g} ms), "
+        f"no step moves a Fig. 5 rail deflection more than {_mm(moved.max())} from its "
+        f"converged value (the most: Δt = {worst['dt_s'] * 1e3:.3g} ms at "
+        f"{worst['speed_kmh']:g} km/h, {_mm(worst[RESPONSE])} against "
+        f"{_mm(converged.loc[worst['speed_kmh'], RESPONSE])}), while the paper's four "
+        f"values lie {gaps.min():.2f}–{gaps.max():.2f} mm above the converged ones, "
+        f"{conclusion}."
     ]
+
+
+def _aliasing_sentence(results: pd.DataFrame) -> list[str]:
+    """The paper's discretisation against the converged one over the whole speed grid."""
+    lines = {}
+    for setting in ("paper_discretisation", "converged_linear"):
+        rows = _variant_rows(results, setting)
+        grid = _match(rows[rows["design"] == "grid"], {"axle_load_t": FIG5_T, "depth_mm": 0.5})
+        lines[setting] = grid.drop_duplicates("run_id").set_index(["wavelength_m", "speed_kmh"])
+    both = lines["paper_discretisation"][[RESPONSE]].join(
+        lines["converged_linear"][[RESPONSE]], rsuffix="_converged", how="inner"
+    )
+    if both.empty:
+        return []
+    difference = both[RESPONSE] - both[f"{RESPONSE}_converged"]
+    wavelength, speed = difference.abs().idxmax()
+    spread = both[f"{RESPONSE}_converged"]
+    both_ways = difference.max() > 0.05 and difference.min() < -0.05  # mm
+    shape = (
+        "in both directions: its speed curves have peaks and dips that the converged "
+        f"ones, within {spread.min():.2f}–{spread.max():.2f} mm, do not"
+        if both_ways
+        else f"one way only (the converged runs span {spread.min():.2f}–{spread.max():.2f} mm)"
+    )
+    return [
+        f"Over the whole speed x wavelength grid the paper's Δt and mesh differ from the "
+        f"converged runs by up to {_mm(difference.abs().max())} (at λ {wavelength:g} m, "
+        f"{speed:g} km/h: {_mm(both.loc[(wavelength, speed), RESPONSE])} against "
+        f"{_mm(spread.loc[(wavelength, speed)])}), {shape}."
+    ]
+
+
+def _sci(x: float) -> str:
+    """3 significant figures, exponent without '+' or leading zero: 5e3, 2.75e6."""
+    text = f"{x:.3g}"
+    if "e" not in text:
+        return text
+    mantissa, exponent = text.split("e")
+    return f"{mantissa}e{int(exponent)}"
 
 
 def _support_sentences(supports: pd.DataFrame) -> list[str]:
@@ -369,51 +413,53 @@ def _support_sentences(supports: pd.DataFrame) -> list[str]:
             error = line[RESPONSE] - line["paper_mm"]
             peak = float(line.loc[line[RESPONSE].idxmax(), "speed_kmh"])
             rms = float(np.sqrt(np.mean(error**2)))
-            within = bool((error.abs() <= TOLERANCE * line["paper_mm"]).all())
             static = float(line["static_rail_disp_mm"].iloc[0])
-            scores.append((rms, value, peak, within, static, line))
-        best = min(scores, key=lambda s: s[0])
-        rms, value, peak, within, static, line = best
-        low, high = group[RESPONSE].min(), group[RESPONSE].max()
+            scores.append((rms, value, peak, static))
+        rms, value, peak, static = min(scores)
         values = group["value"]
-        text = (
-            f"Over {label} from {_num(values.min())} to {_num(values.max())} {unit} the Fig. 5 "
-            f"deflections range over {low:.2f}–{high:.2f} mm (the paper: "
-            f"{min(FIG5_PAPER_MM):g}–{max(FIG5_PAPER_MM):g} mm); the closest, "
-            f"{_num(value)} {unit}, is {rms:.2f} mm RMS from the paper's four values, "
-            f"peaks at {peak:g} km/h (the paper: 150 km/h) and deflects {static:.2f} mm "
-            "statically (the paper's smooth rail: 2 mm)"
+        sentences.append(
+            f"Over {label} from {_sci(values.min())} to {_sci(values.max())} {unit} the "
+            f"Fig. 5 deflections range over {group[RESPONSE].min():.2f}–"
+            f"{group[RESPONSE].max():.2f} mm (the paper: {min(FIG5_PAPER_MM):g}–"
+            f"{max(FIG5_PAPER_MM):g} mm); the closest, {_sci(value)} {unit}, is {rms:.2f} mm "
+            f"RMS from the paper's four values, peaks at {peak:g} km/h (the paper: 150 km/h) "
+            f"and deflects {static:.2f} mm statically (the paper's smooth rail: 2 mm)."
         )
-        if within:
-            text += ", within 10 % of the paper at all four speeds"
-        sentences.append(text + ".")
     if not supports.empty:
         sentences.append(_support_conclusion(supports))
     return sentences
 
 
 def _support_conclusion(supports: pd.DataFrame) -> str:
-    """Which support value, if any, matches the paper's four speeds and its 2 mm static."""
+    """Which support value, if any, matches the paper's four speeds; and the dynamic part
+    (maximum less static deflection) the sweep reaches against the paper's."""
     matches = []
     for (parameter, value), line in supports.groupby(["parameter", "value"], sort=True):
         error = (line[RESPONSE] - line["paper_mm"]).abs()
-        static_ok = abs(float(line["static_rail_disp_mm"].iloc[0]) - 2.0) <= TOLERANCE * 2.0
-        if (error <= TOLERANCE * line["paper_mm"]).all() and static_ok:
+        if (error <= TOLERANCE * line["paper_mm"]).all():
             label, unit = factor_label(parameter)
-            matches.append(f"{label} {_num(value)} {unit}")
+            matches.append(f"{label} {_sci(value)} {unit}")
+    dynamic = supports[RESPONSE] - supports["static_rail_disp_mm"]
+    top = supports.loc[dynamic.idxmax()]
+    label, unit = factor_label(top["parameter"])
+    paper_dynamic = np.asarray(FIG5_PAPER_MM) - PAPER_SMOOTH_MM
+    reach = (
+        f"The dynamic part of the deflection (maximum less static) reaches at most "
+        f"{_mm(dynamic.max())} in the sweep ({label} {_sci(top['value'])} {unit}, "
+        f"{top['speed_kmh']:g} km/h), against {paper_dynamic.min():.1f}–"
+        f"{paper_dynamic.max():.1f} mm in the paper's Fig. 5 over its {PAPER_SMOOTH_MM:g} mm "
+        "smooth-rail deflection"
+    )
     if matches:
         return (
-            "Of the support values swept, "
-            + ", ".join(matches)
-            + " reproduce the paper's four speeds within 10 % with its 2 mm static "
-            "deflection: an unstated support could explain the paper's numbers."
+            f"{reach}; {', '.join(matches)} brings all four speeds within "
+            f"{TOLERANCE * 100:.0f} % of the paper, so an unstated support could explain "
+            "its numbers there (check its static deflection above)."
         )
     return (
-        "No support value swept reproduces the paper's four speeds within 10 % while "
-        "keeping its 2 mm static deflection: a softer support raises the static deflection "
-        "with the dynamic one, a change of damping moves the dynamic part by fractions of "
-        "a millimetre, so neither unstated support parameter explains the paper's numbers "
-        "on its own."
+        f"{reach}; no support value swept brings all four speeds within "
+        f"{TOLERANCE * 100:.0f} % of the paper, so neither unstated support parameter "
+        "explains the paper's numbers on its own."
     )
 
 
@@ -421,11 +467,15 @@ def paper_sentences(
     comparison: pd.DataFrame,
     dt_sweep: pd.DataFrame | None = None,
     supports: pd.DataFrame | None = None,
+    results: pd.DataFrame | None = None,
 ) -> list[str]:
-    """The findings of a paper check, in sentences generated from its tables."""
+    """The findings of a paper check, in sentences generated from its tables (and, with
+    `results`, from the paper's discretisation against the converged one on the grid)."""
     sentences = [VERDICT_RULE, _verdict_sentence(comparison), _headline_sentence(comparison)]
     if dt_sweep is not None:
         sentences += _dt_sentences(dt_sweep)
+    if results is not None:
+        sentences += _aliasing_sentence(results)
     if supports is not None:
         sentences += _support_sentences(supports)
     return sentences
