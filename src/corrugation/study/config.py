@@ -116,6 +116,11 @@ def format_schema_error(error) -> str:
         if "propertyNames" in error.schema_path:
             return f"config{where}: unknown name {value!r}; allowed: {allowed}"
         return f"config{where} = {value!r} is not allowed; allowed: {allowed}"
+    if error.validator == "anyOf" and path.endswith("discretisation"):
+        return (
+            f"config{where} = {_short(value)} is not allowed; allowed: converged, paper, or "
+            "an explicit step {dt_s: seconds > 0 and <= 0.05, elements_per_bay: 1 to 64}"
+        )
     if error.validator == "anyOf" and "propertyNames" in error.schema_path:
         names = dict.fromkeys(n for inputs in MODEL_INPUTS.values() for n in inputs)
         return (
