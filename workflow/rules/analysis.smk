@@ -1,5 +1,7 @@
 # Sensitivity indices and critical speeds from results.parquet (docs/pipeline.md).
 # A design absent from the config has no rule output requested, so nothing runs for it.
+from corrugation.study.variants import study_designs, study_grid_factors
+
 ANALYSIS_RESULTS = f"results/{config['study']}/results.parquet"
 ANALYSIS_DIR = f"results/{config['study']}/analysis"
 ANALYSIS_LOGS = f"results/{config['study']}/logs"

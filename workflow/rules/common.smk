@@ -16,7 +16,7 @@ from corrugation.study.config import (
 from corrugation.study.io import SchemaVersionError
 from corrugation.study.runner import check_results_dir
 from corrugation.study.shards import shard_count, shard_paths
-from corrugation.study.variants import study_designs, study_grid_factors, variant_fixed
+from corrugation.study.variants import variant_fixed
 
 
 def validated(config):
