@@ -27,7 +27,7 @@ def reduced_paper_config() -> dict:
     for name, values in (("damping_n_s_per_m", [1.0e4, 2.0e4]), ("stiffness_n_per_m", [5.5e6])):
         factors = variants[f"supports_{name.split('_')[0]}"]["designs"]["grid"]["factors"]
         factors[f"supports.{name}"] = values
-    config["histories"] = config["histories"][:1]
+    config["histories"] = []
     config["shard_size"] = 60
     return config
 
@@ -43,6 +43,8 @@ def test_a_reduced_paper_study_runs_end_to_end(workdir):
         len(table) == 12
         and table["verdict"].isin(["reproduced", "trend only", "not reproduced"]).all()
     )
+    combined = table.set_index("claim").loc["wavelength_1m_change_pct"]
+    assert pd.isna(combined["wavelength_m"]) and combined["axle_load_t"] == 14.875
     # the smooth rail's static deflection is MODEL.md's k_s choice: the paper's 2 mm
     smooth = table.set_index("claim").loc["smooth_rail_disp"]
     assert smooth["verdict"] == "reproduced"

@@ -271,10 +271,29 @@ def paper_entries(config: dict, results: pd.DataFrame) -> list[TableEntry]:
         ),
     }
     findings = pd.DataFrame({"finding": sentences})
+    tables["paper_comparison"] = _comparison_cells(tables["paper_comparison"])
     entries = [TableEntry("paper_findings", "What the paper check found", findings)]
     for key, (title, note) in titles.items():
         entries.append(TableEntry(key, title, format_table(tables[key]), note))
     return entries
+
+
+def _comparison_cells(table: pd.DataFrame) -> pd.DataFrame:
+    """The comparison as strings: values to 4 significant figures, the scenario exactly,
+    empty where a row combines several runs (the issue's CSV contract)."""
+
+    def cell(value, digits: str) -> str:
+        if isinstance(value, float | np.floating):
+            return "" if not np.isfinite(value) else f"{value:{digits}}"
+        return str(value)
+
+    out = table.copy()
+    for column in out.columns:
+        digits = (
+            "g" if column in ("depth_mm", "wavelength_m", "axle_load_t", "speed_kmh") else ".4g"
+        )
+        out[column] = [cell(v, digits) for v in out[column]]
+    return out
 
 
 def _figure_entries(figure_dir: str | os.PathLike | None) -> list[FigureEntry]:

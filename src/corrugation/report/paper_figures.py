@@ -96,6 +96,9 @@ def _dt_figure(sweep: pd.DataFrame) -> Figure:
         ax.plot(end["dt_s"] * 1e3, end[paper.RESPONSE], "*", ms=10, color=colour)
         ax.axhline(line["paper_mm"].iloc[0], ls="--", lw=1, color=colour)
     ax.set_xscale("log")
+    explicit = sweep.loc[sweep["setting"] != "converged_linear", "dt_s"] * 1e3
+    ticks = sorted({float(f"{t:.1g}") for t in explicit}, reverse=True)  # the targets
+    ax.set_xticks(ticks, [f"{t:g}" for t in ticks])
     ax.xaxis.set_minor_formatter(NullFormatter())
     ax.invert_xaxis()
     ax.set(xlabel="time step Δt (ms); ★ converged", ylabel="max. rail deflection (mm)")

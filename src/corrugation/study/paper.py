@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from corrugation.study.critical_speed import critical_speed_table
+from corrugation.study.critical_speed import KMH_PER_MS, critical_speed_table
 from corrugation.study.factors import factor_label
 from corrugation.study.variants import VARIANT
 
@@ -395,6 +395,24 @@ def _aliasing_sentence(results: pd.DataFrame) -> list[str]:
     ]
 
 
+def _resonance_sentence(results: pd.DataFrame) -> list[str]:
+    """The frequency our critical speeds follow (`v_cr / λ`, median over the interior
+    maxima) against the one the paper's 150 km/h at λ 0.2 m implies."""
+    line = _critical_line(_variant_rows(results, JUDGED))
+    line = line[~line["on_edge"].astype(bool)] if "on_edge" in line else line
+    if line.empty:
+        return []
+    f_hz = line["speed_critical_kmh"] / KMH_PER_MS / line["wavelength_m"]
+    ours = float(np.median(f_hz))
+    implied = 150.0 / KMH_PER_MS / 0.2
+    return [
+        f"Our critical speeds (converged, linear) sit where v/λ ≈ {ours:.0f} Hz (median "
+        f"over {len(line)} wavelengths), which puts λ 0.2 m's at "
+        f"{ours * 0.2 * KMH_PER_MS:.0f} km/h; the paper's 150 km/h at λ 0.2 m would need "
+        f"a resonance near {implied:.0f} Hz, {implied / ours:.1f} times higher."
+    ]
+
+
 def _sci(x: float) -> str:
     """3 significant figures, exponent without '+' or leading zero: 5e3, 2.75e6."""
     text = f"{x:.3g}"
@@ -475,7 +493,7 @@ def paper_sentences(
     if dt_sweep is not None:
         sentences += _dt_sentences(dt_sweep)
     if results is not None:
-        sentences += _aliasing_sentence(results)
+        sentences += _resonance_sentence(results) + _aliasing_sentence(results)
     if supports is not None:
         sentences += _support_sentences(supports)
     return sentences
