@@ -3,7 +3,11 @@
 from __future__ import annotations
 
 import pytest
+import yaml
+from snakemake.utils import validate
 from workflow_helpers import REPO, ishigami_config, vehicle_config
+
+from corrugation.study.design import build_design
 
 CASES = {
     "typo": (ishigami_config(shard_sise=3), "config: unknown key 'shard_sise'"),
@@ -43,5 +47,8 @@ def test_a_study_config_given_with_configfile_stands_alone(workdir):
     jobs = dict(line.split() for line in proc.output.splitlines()
                 if len(line.split()) == 2 and line.split()[1].isdigit())  # fmt: skip
     assert "sobol" not in jobs and "morris" not in jobs  # paper.yaml has neither design
-    assert jobs["history"] == "3" and jobs["simulate"] == "4"
+    paper = yaml.safe_load((REPO / "config" / "paper.yaml").read_text())
+    validate(paper, str(REPO / "workflow" / "schemas" / "config.schema.yaml"), set_default=True)
+    n_runs = build_design(paper)["run_id"].nunique()  # 608: three settings and two sweeps
+    assert jobs["history"] == "3" and jobs["simulate"] == str(-(-n_runs // paper["shard_size"]))
     assert "results/paper/design.parquet" in proc.output
