@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import os
+from collections.abc import Iterable
 from pathlib import Path
 
 from corrugation.report.content import ReportContent, read_content
+from corrugation.report.findings import Finding
 from corrugation.report.html import write_html
 from corrugation.report.pdf import write_pdf
 from corrugation.study.io import atomic_path
@@ -34,9 +36,13 @@ def write_report(
     html_path: str | os.PathLike,
     pdf_path: str | os.PathLike,
     tables_dir: str | os.PathLike | None = None,
+    extra_findings: Iterable[Finding | str] = (),
 ) -> ReportContent:
-    """Write `report.html`, `report.pdf` and (if `tables_dir`) the tables as CSV."""
-    content = read_content(config, results_path, table_paths, figure_dir)
+    """Write `report.html`, `report.pdf` and (if `tables_dir`) the tables as CSV.
+
+    The report opens with its findings (`corrugation.report.findings`): the generated
+    ones, then `extra_findings` (a study kind's own sentences)."""
+    content = read_content(config, results_path, table_paths, figure_dir, extra_findings)
     write_html(content, html_path)
     write_pdf(content, pdf_path)
     if tables_dir is not None:

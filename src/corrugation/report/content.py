@@ -10,6 +10,7 @@ import datetime as dt
 import json
 import os
 import platform
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
@@ -20,6 +21,7 @@ import yaml
 
 from corrugation import MODEL_VERSION
 from corrugation.report.figures import describe_figure, figure_sort_key
+from corrugation.report.findings import Finding, findings, grouped
 from corrugation.study.io import read_parquet_checked
 
 __all__ = [
@@ -82,6 +84,11 @@ class ReportContent:
     seeds: TableEntry | None = None
     versions: TableEntry | None = None
     config_yaml: str = ""
+    findings: list[Finding] = field(default_factory=list)
+
+    def findings_by_topic(self) -> list[tuple[str, list[Finding]]]:
+        """The findings under their headings, in the order the topics first appear."""
+        return grouped(self.findings)
 
 
 def format_table(frame: pd.DataFrame, digits: int = 4) -> pd.DataFrame:
@@ -264,8 +271,10 @@ def collect_content(
     results: pd.DataFrame,
     tables: dict[str, pd.DataFrame],
     figure_dir: str | os.PathLike | None,
+    extra_findings: Iterable[Finding | str] = (),
 ) -> ReportContent:
-    """Everything the report shows, from the tables in memory and the figures on disk."""
+    """Everything the report shows, from the tables in memory and the figures on disk;
+    `extra_findings` follow the generated ones (`corrugation.report.findings`)."""
     failed = failed_runs_table(results, config)
     now = dt.datetime.now(dt.UTC).strftime("%Y-%m-%d %H:%M UTC")
     return ReportContent(
@@ -286,6 +295,7 @@ def collect_content(
         seeds=TableEntry("seeds", "Seeds", format_table(study_seeds(config))),
         versions=TableEntry("versions", "Versions", format_table(package_versions())),
         config_yaml=config_yaml(config),
+        findings=findings(config, results, tables, extra_findings),
     )
 
 
@@ -294,8 +304,9 @@ def read_content(
     results_path: str | os.PathLike,
     table_paths: dict[str, str | os.PathLike],
     figure_dir: str | os.PathLike | None,
+    extra_findings: Iterable[Finding | str] = (),
 ) -> ReportContent:
     """`collect_content` from the files the pipeline wrote."""
     results = read_parquet_checked(results_path, "results")
     tables = {kind: read_parquet_checked(path, kind) for kind, path in table_paths.items()}
-    return collect_content(config, results, tables, figure_dir)
+    return collect_content(config, results, tables, figure_dir, extra_findings)

@@ -31,6 +31,7 @@ __all__ = [
     "figure_sort_key",
     "make_figures",
     "quantity_label",
+    "quantity_words",
     "study_figures",
     "write_figure",
 ]
@@ -178,6 +179,12 @@ def quantity_label(name: str) -> str:
     """Axis label with unit: `"train speed v (km/h)"`; unknown names stand as they are."""
     label, _, unit = _quantity(name)
     return f"{label} ({unit})"
+
+
+def quantity_words(name: str) -> tuple[str, str]:
+    """(label, unit) for sentences: `("train speed v", "km/h")`; "–" if dimensionless."""
+    label, _, unit = _quantity(name)
+    return label, unit
 
 
 def _quantity_unit(name: str) -> str:
