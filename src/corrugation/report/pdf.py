@@ -32,8 +32,12 @@ __all__ = [
     "Block",
     "Page",
     "draw_page",
+    "figure_block",
+    "flow",
     "layout",
+    "table_block",
     "table_lines",
+    "text_width_pt",
     "wrap",
     "write_pdf",
 ]
@@ -63,7 +67,8 @@ _TO_PATH = TextToPath()
 
 
 @functools.lru_cache(maxsize=8192)
-def _width_pt(text: str, size: float, weight: str = "normal", family: str = "sans-serif"):
+def text_width_pt(text: str, size: float, weight: str = "normal", family: str = "sans-serif"):
+    """The width of `text` set in the report's font at `size` points, in points."""
     prop = FontProperties(size=size, weight=weight, family=family)
     return _TO_PATH.get_text_width_height_descent(text, prop, ismath=False)[0]
 
@@ -74,7 +79,7 @@ def wrap(text: str, width_in: float, size: float, weight: str = "normal") -> lis
     lines, line = [], ""
     for word in text.split():
         candidate = f"{line} {word}" if line else word
-        if line and _width_pt(candidate, size, weight) > limit:
+        if line and text_width_pt(candidate, size, weight) > limit:
             lines.append(line)
             line = word
         else:
@@ -255,14 +260,14 @@ def _table_geometry(header: list[str], rows: list[list[str]]) -> tuple[float, li
     for size in np.arange(TABLE_PT, MIN_TABLE_PT - 1e-9, -0.25):
         widths = []
         for j, title in enumerate(header):
-            cells = [_width_pt(row[j], size) for row in rows]
-            widths.append((max([_width_pt(title, size, "bold"), *cells]) + CELL_PAD_PT) / 72)
+            cells = [text_width_pt(row[j], size) for row in rows]
+            widths.append((max([text_width_pt(title, size, "bold"), *cells]) + CELL_PAD_PT) / 72)
         if sum(widths) <= TEXT_WIDTH_IN or size - 0.25 < MIN_TABLE_PT:
             return float(size), widths
     raise AssertionError("unreachable")
 
 
-def table_blocks(number: int, entry: TableEntry) -> Block:
+def table_block(number: int, entry: TableEntry) -> Block:
     """The table under its numbered title and note, as one block that splits by rows."""
     frame = entry.frame.astype(str)
     header = [str(c) for c in frame.columns]
@@ -396,7 +401,7 @@ def report_blocks(content: ReportContent) -> list[Block]:
         blocks += [bullet(f.text, f.warning) for f in items]
     number = 1
     blocks.append(heading("Runs", name="runs", space_before_in=0.35))
-    blocks.append(table_blocks(number, content.summary))
+    blocks.append(table_block(number, content.summary))
     number += 1
     blocks.append(heading("Failed runs", name="failed_runs"))
     if content.n_failed:
@@ -404,7 +409,7 @@ def report_blocks(content: ReportContent) -> list[Block]:
         failed = TableEntry(
             content.failed_runs.key, content.failed_runs.title, content.failed_runs.frame, note
         )
-        blocks.append(table_blocks(number, failed))
+        blocks.append(table_block(number, failed))
         number += 1
     else:
         blocks.append(paragraph("No run failed.", name="failed_runs"))
@@ -415,13 +420,13 @@ def report_blocks(content: ReportContent) -> list[Block]:
     if content.tables:
         blocks.append(heading("Analysis tables", name="tables", space_before_in=0.35))
     for entry in content.tables:
-        blocks.append(table_blocks(number, entry))
+        blocks.append(table_block(number, entry))
         number += 1
     blocks += code_block("Configuration", content.config_yaml.splitlines(), "config")
     for entry in (content.seeds, content.versions):
         if entry is not None and not entry.frame.empty:
             blocks.append(heading(entry.title, name=entry.key))
-            blocks.append(table_blocks(number, entry))
+            blocks.append(table_block(number, entry))
             number += 1
     return blocks
 
