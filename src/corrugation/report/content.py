@@ -21,7 +21,7 @@ import yaml
 
 from corrugation import MODEL_VERSION
 from corrugation.report.figures import describe_figure, figure_sort_key
-from corrugation.report.findings import Finding, findings, grouped
+from corrugation.report.findings import Finding, findings, grouped, reading_rules
 from corrugation.study.io import read_parquet_checked
 
 __all__ = [
@@ -89,6 +89,10 @@ class ReportContent:
     def findings_by_topic(self) -> list[tuple[str, list[Finding]]]:
         """The findings under their headings, in the order the topics first appear."""
         return grouped(self.findings)
+
+    def findings_rules(self) -> str:
+        """The rules the findings apply, stated once below them."""
+        return reading_rules(self.findings)
 
 
 def format_table(frame: pd.DataFrame, digits: int = 4) -> pd.DataFrame:

@@ -41,8 +41,10 @@ __all__ = [
     "contact_loss_findings",
     "critical_speed_findings",
     "findings",
+    "grouped",
     "morris_findings",
     "overlapping_neighbours",
+    "reading_rules",
     "run_findings",
     "sobol_findings",
     "suggested_n",
@@ -645,6 +647,44 @@ def findings(
     out = [finding for finder in FINDERS for finding in finder(config, results, tables)]
     out += [e if isinstance(e, Finding) else Finding("study", str(e)) for e in extra]
     return out
+
+
+def reading_rules(items: list[Finding]) -> str:
+    """The rules behind the sentences, for the topics `items` cover, in one paragraph."""
+    topics = {f.topic for f in items}
+    sobol = any("Sobol'" in f.text for f in items if f.topic == "sensitivity")
+    rules = []
+    if "sensitivity" in topics and sobol:
+        rules.append(
+            "ST is the share of an output's variance a parameter accounts for, alone and "
+            "through interactions; parameters are ranked by ST, those below "
+            f"{NEGLIGIBLE_ST} are not ranked; two neighbours in the ranking are told apart "
+            "when their 95 % intervals do not overlap, and the n suggested otherwise is "
+            "n·((c_i + c_j)/(ST_i − ST_j))², from the 1/√n shrinking of the intervals, "
+            f"rounded up to a power of two; ST − S1 ≥ {INTERACTION_MIN}, beyond its "
+            "uncertainty, counts as an interaction."
+        )
+    elif "sensitivity" in topics:
+        rules.append(
+            "μ* is the mean absolute change of the output over a parameter's full range "
+            "(Morris); parameters under 5 % of the largest μ* are not ranked; neighbours are "
+            "told apart when their 95 % intervals do not overlap; σ > μ* marks a non-linear "
+            "or interacting effect."
+        )
+    if "critical_speed" in topics:
+        rules.append(
+            "A critical speed is the speed of the largest response per wavelength, refined "
+            "by a parabola; f_res is the least-squares fit v_cr = f_res·λ over the interior "
+            f"maxima, called poor when its RMS residual passes {100 * POOR_FIT_SHARE:.0f} % "
+            "of the mean critical speed."
+        )
+    if "contact_loss" in topics or "runs" in topics:
+        rules.append(
+            "Where runs lose contact or fail is the one input threshold that best separates "
+            "them from the others (balanced accuracy; “mostly” above "
+            f"{CLEAR_SPLIT})."
+        )
+    return " ".join(rules)
 
 
 def topic_title(topic: str) -> str:

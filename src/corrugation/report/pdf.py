@@ -173,10 +173,17 @@ def heading(text: str, size: float = 12.5, name: str = "", space_before_in=0.22)
     )
 
 
-def paragraph(text: str, size: float = BODY_PT, name: str = "", **style) -> Block:
+def paragraph(
+    text: str, size: float = BODY_PT, name: str = "", space_before_in: float = 0.04, **style
+) -> Block:
     style.setdefault("color", INK)
     return _lines_block(
-        "text", wrap(text, TEXT_WIDTH_IN, size), size, name=name, space_before_in=0.04, **style
+        "text",
+        wrap(text, TEXT_WIDTH_IN, size),
+        size,
+        name=name,
+        space_before_in=space_before_in,
+        **style,
     )
 
 
@@ -399,6 +406,8 @@ def report_blocks(content: ReportContent) -> list[Block]:
     for title, items in grouped:
         blocks.append(heading(title, 10.5, name="findings", space_before_in=0.14))
         blocks += [bullet(f.text, f.warning) for f in items]
+    if content.findings_rules():
+        blocks.append(paragraph(content.findings_rules(), 7.5, "findings", 0.16, color=GREY))
     number = 1
     blocks.append(heading("Runs", name="runs", space_before_in=0.35))
     blocks.append(table_block(number, content.summary))
