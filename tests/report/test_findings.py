@@ -112,7 +112,11 @@ def test_warning_exactly_when_neighbours_intervals_overlap(conf_top, conf_second
         assert "axle load Q" not in warnings[0]
         gap, width = 0.31 - 0.12, conf_top + conf_second
         expected = 2 ** math.ceil(math.log2(64 * (width / gap) ** 2))
-        assert f"about {expected} base samples would separate them (now 64)" in warnings[0]
+        runs = expected * (4 + 2)  # a base sample is D + 2 runs without S2
+        assert (
+            f"about {expected} base samples would separate them ({runs} runs; now 64)"
+            in (warnings[0])
+        )
 
 
 def test_no_warning_for_overlap_among_negligible_parameters():
@@ -233,7 +237,8 @@ def test_morris_alone_ranks_by_mu_star_and_names_nonlinear_effects():
     assert "σ exceeds μ* for corrugation depth d" in nonlinear
     morris.loc[1, "mu_star_conf_95"] = 0.45  # 1.0 - 0.5 < 0.45 + 0.1
     (warning,) = texts(findings({}, ok_results(), {"morris": morris}), warning=True)
-    assert "trajectories" in warning and "(now 20)" in warning
+    # 20 (0.55 / 0.5)² = 24.2 trajectories of D + 1 = 4 runs each
+    assert "about 25 trajectories would separate them (100 runs; now 20)" in warning
 
 
 def test_critical_speeds_per_wavelength_and_the_fit():

@@ -30,6 +30,7 @@ import numpy as np
 import pandas as pd
 
 from corrugation.report.figures import quantity_words
+from corrugation.study.sensitivity import sobol_block_size
 
 __all__ = [
     "FINDERS",
@@ -175,9 +176,17 @@ def _sobol_wide(sobol: pd.DataFrame, output: str) -> pd.DataFrame:
 
 
 def _ranking_warning(
-    output: str, frame: pd.DataFrame, n: int, symbol: str, sample: str, power_of_two: bool
+    output: str,
+    frame: pd.DataFrame,
+    n: int,
+    symbol: str,
+    sample: str,
+    power_of_two: bool,
+    runs_per_sample: int,
 ) -> Finding | None:
-    """The too-wide-interval warning for one output, or None when the ranking holds."""
+    """The too-wide-interval warning for one output, or None when the ranking holds.
+
+    `frame` holds `value`, `conf` and `floor` per parameter, sorted by `value`."""
     ranked = frame[frame["value"] >= frame["floor"]]
     pairs = overlapping_neighbours(
         frame["value"].to_numpy(), frame["conf"].to_numpy()
@@ -214,7 +223,8 @@ def _ranking_warning(
             "as far as this study can tell, those two are equally important"
         )
     else:
-        advice = f"about {max(needed)} {sample} would separate them (now {n})"
+        m = max(needed)
+        advice = f"about {m} {sample} would separate them ({m * runs_per_sample} runs; now {n})"
     text = (
         f"The sample is too small to rank the parameters of the {_name(output)}: the 95 % "
         f"intervals of {symbol} of neighbours in the ranking overlap along {'; '.join(clauses)}. "
@@ -225,6 +235,8 @@ def _ranking_warning(
 
 def _sobol_output(sobol: pd.DataFrame, output: str) -> list[Finding]:
     frame = _sobol_wide(sobol, output)
+    second_order = bool(((sobol["output"] == output) & (sobol["index"] == "S2")).any())
+    block = sobol_block_size(len(frame), second_order)  # runs per base sample
     n = int(sobol.loc[sobol["output"] == output, "n"].iloc[0])
     if frame["ST"].isna().all():
         text = f"The {_name(output)} does not vary over the Sobol' sample: it has no indices."
@@ -257,6 +269,7 @@ def _sobol_output(sobol: pd.DataFrame, output: str) -> list[Finding]:
         "ST",
         "base samples",
         power_of_two=True,
+        runs_per_sample=block,
     )
     if warning is not None:
         out.append(warning)
@@ -373,6 +386,7 @@ def _morris_output(morris: pd.DataFrame, output: str) -> list[Finding]:
         "μ*",
         "trajectories",
         power_of_two=False,
+        runs_per_sample=len(rows) + 1,
     )
     if warning is not None:
         out.append(warning)
