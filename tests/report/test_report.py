@@ -13,6 +13,7 @@ import pytest
 
 from corrugation.report import write_report
 from corrugation.report.content import TableEntry, run_statistics
+from corrugation.report.figures import PNG_DPI
 from corrugation.report.pdf import (
     A4_IN,
     MAX_FIGURE_HEIGHT_IN,
@@ -116,11 +117,12 @@ def test_pdf_figures_at_text_width_tables_typeset_and_nothing_off_the_page(built
     for block, entry in zip(figures, built["content"].figures, strict=True):
         height_px, width_px = mpimg.imread(entry.png_path).shape[:2]
         image_height_in = block.width_in * height_px / width_px
-        if block.width_in < TEXT_WIDTH_IN - 1e-9:  # narrower only where the height is capped
-            assert image_height_in == pytest.approx(MAX_FIGURE_HEIGHT_IN)
-        else:
-            assert block.width_in == pytest.approx(TEXT_WIDTH_IN)
-            assert image_height_in <= MAX_FIGURE_HEIGHT_IN + 1e-9
+        assert image_height_in <= MAX_FIGURE_HEIGHT_IN + 1e-9
+        if width_px / PNG_DPI >= TEXT_WIDTH_IN and image_height_in < MAX_FIGURE_HEIGHT_IN - 1e-9:
+            assert block.width_in == pytest.approx(TEXT_WIDTH_IN)  # wide figures span the text
+        if image_height_in < MAX_FIGURE_HEIGHT_IN - 1e-9:
+            assert 0.75 * TEXT_WIDTH_IN - 1e-9 <= block.width_in <= TEXT_WIDTH_IN + 1e-9
+    assert sum(b.width_in == pytest.approx(TEXT_WIDTH_IN) for b in figures) >= len(figures) / 2
     tables = {block.name for _, block in blocks if block.kind == "table"}
     assert {t.key for t in built["content"].tables} | {"run_statistics", "failed_runs"} <= tables
     for top, block in blocks:

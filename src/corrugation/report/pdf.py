@@ -2,8 +2,9 @@
 
 `layout(content)` turns the report into `Block`s (headings, paragraphs, figures with
 their captions, tables) and flows them down the pages; `write_pdf` draws each page.
-Page one opens with the title and the findings. Figures span the text width (or less,
-where their height would pass `MAX_FIGURE_HEIGHT_IN`); tables are set in columns with
+Page one opens with the title and the findings. Figures span the text width (one-panel
+figures at least 3/4 of it, none taller than `MAX_FIGURE_HEIGHT_IN`) with their numbered
+captions below; tables are set in columns with
 rules, numbers right-aligned, and continue on the next page with their header repeated.
 Text is wrapped by measuring the words in the font it is set in.
 """
@@ -24,6 +25,7 @@ from matplotlib.lines import Line2D
 from matplotlib.textpath import TextToPath
 
 from corrugation.report.content import FigureEntry, ReportContent, TableEntry
+from corrugation.report.figures import PNG_DPI
 from corrugation.study.io import atomic_path
 
 __all__ = [
@@ -33,6 +35,7 @@ __all__ = [
     "Page",
     "draw_page",
     "figure_block",
+    "figure_width_in",
     "flow",
     "layout",
     "table_block",
@@ -49,13 +52,14 @@ BOTTOM_IN = 0.85  # room for the footer
 TEXT_WIDTH_IN = A4_IN[0] - 2 * MARGIN_IN
 TEXT_BOTTOM_IN = A4_IN[1] - BOTTOM_IN
 MAX_FIGURE_HEIGHT_IN = 5.6
+MIN_FIGURE_WIDTH_SHARE = 0.75
 BODY_PT = 9.0
 SMALL_PT = 8.0
 TABLE_PT = 7.5
 MIN_TABLE_PT = 5.5
 CODE_PT = 7.0
 LEADING = 1.32  # line height per point of type size
-CELL_PAD_PT = 6.0
+CELL_PAD_PT = 10.0
 MAX_CELL_CHARS = 48
 MIN_TABLE_ROWS = 3  # a table starts on a new page rather than with fewer rows
 INK = "#222222"
@@ -220,15 +224,22 @@ def _rule(page: Figure, y_in: float, x0_in: float, x1_in: float, width: float) -
     )
 
 
+def figure_width_in(width_px: int, height_px: int) -> float:
+    """A figure's width on the page: its own size (PNG at `PNG_DPI`) brought into
+    [`MIN_FIGURE_WIDTH_SHARE`, 1] of the text width, so wide figures span the text and
+    one-panel figures are not blown up; then narrowed where it would pass
+    `MAX_FIGURE_HEIGHT_IN` tall."""
+    native = width_px / PNG_DPI
+    width = float(np.clip(native, MIN_FIGURE_WIDTH_SHARE * TEXT_WIDTH_IN, TEXT_WIDTH_IN))
+    return min(width, MAX_FIGURE_HEIGHT_IN * width_px / height_px)
+
+
 def figure_block(number: int, entry: FigureEntry) -> Block:
-    """The figure at the text width (shrunk to `MAX_FIGURE_HEIGHT_IN` tall), with its
-    numbered title and caption below it."""
+    """The figure (`figure_width_in`), centred, with its numbered title and caption below."""
     image = mpimg.imread(entry.png_path)
     height_px, width_px = image.shape[:2]
-    width = TEXT_WIDTH_IN
+    width = figure_width_in(width_px, height_px)
     height = width * height_px / width_px
-    if height > MAX_FIGURE_HEIGHT_IN:
-        height, width = MAX_FIGURE_HEIGHT_IN, MAX_FIGURE_HEIGHT_IN * width_px / height_px
     caption = f"Figure {number}. {entry.title}. {entry.caption}"
     lines = wrap(caption, TEXT_WIDTH_IN, SMALL_PT)
     gap = 0.08
@@ -268,7 +279,8 @@ def _table_geometry(header: list[str], rows: list[list[str]]) -> tuple[float, li
         widths = []
         for j, title in enumerate(header):
             cells = [text_width_pt(row[j], size) for row in rows]
-            widths.append((max([text_width_pt(title, size, "bold"), *cells]) + CELL_PAD_PT) / 72)
+            bold = 1.1 * text_width_pt(title, size, "bold")  # bold type runs wider
+            widths.append((max([bold, *cells]) + CELL_PAD_PT) / 72)
         if sum(widths) <= TEXT_WIDTH_IN or size - 0.25 < MIN_TABLE_PT:
             return float(size), widths
     raise AssertionError("unreachable")
