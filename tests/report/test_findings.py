@@ -149,6 +149,16 @@ def test_overlapping_neighbours_follow_the_ranking():
     assert overlapping_neighbours([0.1, 0.5, 0.45], [0.01, 0.02, 0.02]) == []
 
 
+def test_an_output_that_does_not_vary_has_no_ranking():
+    nan = {"axle_load_t": np.nan, "speed_kmh": np.nan}
+    tables = {"sobol": sobol_rows("rail_disp_max_mm", nan, nan, s1=nan)}
+    found = findings({}, ok_results(), tables)
+    assert texts(found, "sensitivity") == [
+        "The max rail deflection under a wheel does not vary over the Sobol' sample: "
+        "it has no indices."
+    ]
+
+
 def test_interactions_named_where_st_exceeds_s1():
     st = {"axle_load_t": 0.6, "speed_kmh": 0.4, "depth_mm": 0.3}
     s1 = {"axle_load_t": 0.58, "speed_kmh": 0.2, "depth_mm": 0.1}

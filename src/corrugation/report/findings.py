@@ -160,18 +160,18 @@ def suggested_n(n: int, gap: float, conf_sum: float, power_of_two: bool = True) 
 
 
 def _sobol_wide(sobol: pd.DataFrame, output: str) -> pd.DataFrame:
-    rows = sobol[(sobol["output"] == output) & sobol["index"].isin(["S1", "ST"])]
-    wide = rows.pivot_table(
-        index="parameter", columns="index", values=["value", "conf_95"], sort=False
-    )
+    """S1, ST and their half-widths per parameter of one output, by descending ST."""
+    rows = sobol[sobol["output"] == output]
+    first = rows[rows["index"] == "S1"].set_index("parameter")
+    total = rows[rows["index"] == "ST"].set_index("parameter")
     frame = pd.DataFrame(
         {
-            "S1": wide[("value", "S1")],
-            "c_S1": wide[("conf_95", "S1")],
-            "ST": wide[("value", "ST")],
-            "c_ST": wide[("conf_95", "ST")],
+            "S1": first["value"],
+            "c_S1": first["conf_95"],
+            "ST": total["value"],
+            "c_ST": total["conf_95"],
         }
-    )
+    ).reindex(total.index)
     return frame.sort_values("ST", ascending=False, kind="stable")
 
 
@@ -187,12 +187,12 @@ def _ranking_warning(
     """The too-wide-interval warning for one output, or None when the ranking holds.
 
     `frame` holds `value`, `conf` and `floor` per parameter, sorted by `value`."""
-    ranked = frame[frame["value"] >= frame["floor"]]
-    pairs = overlapping_neighbours(
-        frame["value"].to_numpy(), frame["conf"].to_numpy()
-    )  # positions in `frame`
     names = list(frame.index)
-    pairs = [(i, j) for i, j in pairs if names[i] in ranked.index]
+    pairs = [  # positions in `frame`; the larger of the two must be ranked
+        (i, j)
+        for i, j in overlapping_neighbours(frame["value"], frame["conf"])
+        if frame["value"].iloc[i] >= frame["floor"].iloc[i]
+    ]
     if not pairs:
         return None
     chains: list[list[int]] = []
