@@ -612,7 +612,8 @@ def run_findings(config: dict, results: pd.DataFrame, tables: dict) -> list[Find
         return [Finding("runs", f"All {n} runs succeeded.")]
     failed = unique[failed_mask]
     designs = _join([f"{d} {k}" for d, k in failed["design"].value_counts(sort=False).items()])
-    errors = failed["error"].fillna("").astype(str).str.slice(0, MAX_ERROR_CHARS)
+    errors = failed["error"] if "error" in failed.columns else pd.Series("", failed.index)
+    errors = errors.fillna("").astype(str).str.slice(0, MAX_ERROR_CHARS)
     messages = _join([f"“{e}” ({k}×)" for e, k in errors.value_counts().items()])
     text = f"{n_failed} of {n} runs failed ({_pct(n_failed, n)}; {designs}): {messages}."
     names = _input_names(config, unique)
