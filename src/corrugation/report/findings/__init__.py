@@ -1,0 +1,140 @@
+"""What a study found, in sentences generated from its analysis tables.
+
+`findings(config, results, tables)` runs every function of `FINDERS` over the study's
+results table and analysis tables (`docs/pipeline.md`) and returns their `Finding`s in
+order. Each finder says nothing when its table or metric is absent, so a study without
+a design says nothing about it. A study kind adds its own sentences by appending a
+finder (same signature, returning `[]` when its tables are absent) to `FINDERS`, or by
+passing ready sentences to `findings(..., extra=[...])` (`write_report`'s
+`extra_findings`). One module per topic: `sensitivity`, `critical_speed`, `runs`
+(contact loss and failed runs); `words` names quantities with their units.
+
+The rules the sentences apply, each stated where it is used:
+
+- ranking (Sobol'): parameters by total index `ST`; those with `ST < NEGLIGIBLE_ST` are
+  named together and not ranked.
+- too wide to rank: two neighbours in the ranking whose 95 % intervals overlap
+  (`ST_i - ST_j < c_i + c_j`). Intervals shrink as `1/√n`, so the base sample that
+  separates them is `n' = n ((c_i + c_j) / (ST_i - ST_j))²`, rounded up to a power of
+  two (Sobol' sequences are balanced at powers of two); Morris the same in `μ*` and
+  trajectories.
+- interactions: `ST - S1 ≥ INTERACTION_MIN` and larger than `c_ST + c_S1`; a pair's
+  `S2 ≥ INTERACTION_MIN` with its interval clear of zero.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+import pandas as pd
+
+from corrugation.report.findings.base import Finder, Finding
+from corrugation.report.findings.critical_speed import POOR_FIT_SHARE, critical_speed_findings
+from corrugation.report.findings.runs import CLEAR_SPLIT, contact_loss_findings, run_findings
+from corrugation.report.findings.sensitivity import (
+    INTERACTION_MIN,
+    MAX_SUGGESTED_N,
+    NEGLIGIBLE_ST,
+    morris_findings,
+    overlapping_neighbours,
+    sobol_findings,
+    suggested_n,
+)
+
+__all__ = [
+    "FINDERS",
+    "INTERACTION_MIN",
+    "MAX_SUGGESTED_N",
+    "NEGLIGIBLE_ST",
+    "TOPIC_TITLES",
+    "Finder",
+    "Finding",
+    "contact_loss_findings",
+    "critical_speed_findings",
+    "findings",
+    "grouped",
+    "morris_findings",
+    "overlapping_neighbours",
+    "reading_rules",
+    "run_findings",
+    "sobol_findings",
+    "suggested_n",
+]
+
+TOPIC_TITLES = {
+    "sensitivity": "Which parameters drive which output",
+    "critical_speed": "Critical speeds",
+    "contact_loss": "Contact loss",
+    "runs": "Runs",
+}
+
+
+FINDERS: list[Finder] = [
+    sobol_findings,
+    morris_findings,
+    critical_speed_findings,
+    contact_loss_findings,
+    run_findings,
+]
+
+
+def findings(
+    config: dict,
+    results: pd.DataFrame,
+    tables: dict[str, pd.DataFrame],
+    extra: Iterable[Finding | str] = (),
+) -> list[Finding]:
+    """Every finder's sentences in `FINDERS` order, then `extra` (a `str` goes under
+    the topic "study")."""
+    out = [finding for finder in FINDERS for finding in finder(config, results, tables)]
+    out += [e if isinstance(e, Finding) else Finding("study", str(e)) for e in extra]
+    return out
+
+
+def reading_rules(items: list[Finding]) -> str:
+    """The rules behind the sentences, for the topics `items` cover, in one paragraph."""
+    topics = {f.topic for f in items}
+    sobol = any("Sobol'" in f.text for f in items if f.topic == "sensitivity")
+    rules = []
+    if "sensitivity" in topics and sobol:
+        rules.append(
+            "ST is the share of an output's variance a parameter accounts for, alone and "
+            "through interactions; parameters are ranked by ST, those below "
+            f"{NEGLIGIBLE_ST} are not ranked; two neighbours in the ranking are told apart "
+            "when their 95 % intervals do not overlap, and the n suggested otherwise is "
+            "n·((c_i + c_j)/(ST_i − ST_j))², from the 1/√n shrinking of the intervals, "
+            f"rounded up to a power of two; ST − S1 ≥ {INTERACTION_MIN}, beyond its "
+            "uncertainty, counts as an interaction."
+        )
+    elif "sensitivity" in topics:
+        rules.append(
+            "μ* is the mean absolute change of the output over a parameter's full range "
+            "(Morris); parameters under 5 % of the largest μ* are not ranked; neighbours are "
+            "told apart when their 95 % intervals do not overlap; σ > μ* marks a non-linear "
+            "or interacting effect."
+        )
+    if "critical_speed" in topics:
+        rules.append(
+            "A critical speed is the speed of the largest response per wavelength, refined "
+            "by a parabola; f_res is the least-squares fit v_cr = f_res·λ over the interior "
+            f"maxima, called poor when its RMS residual passes {100 * POOR_FIT_SHARE:.0f} % "
+            "of the mean critical speed."
+        )
+    if "contact_loss" in topics or "runs" in topics:
+        rules.append(
+            "Where runs lose contact or fail is the one input threshold that best separates "
+            "them from the others (balanced accuracy; “mostly” above "
+            f"{CLEAR_SPLIT})."
+        )
+    return " ".join(rules)
+
+
+def topic_title(topic: str) -> str:
+    """The heading a topic's findings sit under."""
+    return TOPIC_TITLES.get(topic, topic.replace("_", " ").capitalize())
+
+
+def grouped(items: list[Finding]) -> list[tuple[str, list[Finding]]]:
+    """`(heading, findings)` per topic, in the order topics first appear."""
+    topics = dict.fromkeys(f.topic for f in items)
+    return [(topic_title(t), [f for f in items if f.topic == t]) for t in topics]

@@ -1,0 +1,301 @@
+"""Findings on sensitivity: the Sobol' ST ranking (or Morris μ*), interactions, and
+the warning with a suggested sample size where neighbours' intervals overlap."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+
+from corrugation.report.findings import words as w
+from corrugation.report.findings.base import Finding
+from corrugation.study.sensitivity import sobol_block_size
+
+__all__ = [
+    "INTERACTION_MIN",
+    "MAX_SUGGESTED_N",
+    "NEGLIGIBLE_MU_STAR_SHARE",
+    "NEGLIGIBLE_ST",
+    "morris_findings",
+    "overlapping_neighbours",
+    "sobol_findings",
+    "suggested_n",
+]
+
+NEGLIGIBLE_ST = 0.05
+INTERACTION_MIN = 0.05
+NEGLIGIBLE_MU_STAR_SHARE = 0.05  # of the largest μ* of the output
+MAX_SUGGESTED_N = 2**20
+
+
+def overlapping_neighbours(values, confs) -> list[tuple[int, int]]:
+    """Index pairs `(i, j)` of neighbours in the descending ranking of `values` whose
+    intervals `value ± conf` overlap: `values[i] - values[j] < confs[i] + confs[j]`."""
+    values, confs = np.asarray(values, float), np.asarray(confs, float)
+    order = np.argsort(-values, kind="stable")
+    return [
+        (int(i), int(j))
+        for i, j in zip(order[:-1], order[1:], strict=True)
+        if values[i] - values[j] < confs[i] + confs[j]
+    ]
+
+
+def suggested_n(n: int, gap: float, conf_sum: float, power_of_two: bool = True) -> int | None:
+    """The sample size at which intervals `conf_sum` wide at `n` shrink (as `1/√n`) below
+    `gap`: `n (conf_sum / gap)²`, rounded up (to a power of two); None when that exceeds
+    `MAX_SUGGESTED_N` or the gap is zero."""
+    if gap <= 0 or not np.isfinite(conf_sum):
+        return None
+    needed = n * (conf_sum / gap) ** 2
+    if needed > MAX_SUGGESTED_N:
+        return None
+    needed = max(math.ceil(needed - 1e-9), n + 1)
+    return 2 ** math.ceil(math.log2(needed)) if power_of_two else needed
+
+
+def _sobol_wide(sobol: pd.DataFrame, output: str) -> pd.DataFrame:
+    """S1, ST and their half-widths per parameter of one output, by descending ST."""
+    rows = sobol[sobol["output"] == output]
+    first = rows[rows["index"] == "S1"].set_index("parameter")
+    total = rows[rows["index"] == "ST"].set_index("parameter")
+    frame = pd.DataFrame(
+        {
+            "S1": first["value"],
+            "c_S1": first["conf_95"],
+            "ST": total["value"],
+            "c_ST": total["conf_95"],
+        }
+    ).reindex(total.index)
+    return frame.sort_values("ST", ascending=False, kind="stable")
+
+
+def _ranking_warning(
+    output: str,
+    frame: pd.DataFrame,
+    n: int,
+    symbol: str,
+    sample: str,
+    power_of_two: bool,
+    runs_per_sample: int,
+) -> Finding | None:
+    """The too-wide-interval warning for one output, or None when the ranking holds.
+
+    `frame` holds `value`, `conf` and `floor` per parameter, sorted by `value`."""
+    names = list(frame.index)
+    pairs = [  # positions in `frame`; the larger of the two must be ranked
+        (i, j)
+        for i, j in overlapping_neighbours(frame["value"], frame["conf"])
+        if frame["value"].iloc[i] >= frame["floor"].iloc[i]
+    ]
+    if not pairs:
+        return None
+    chains: list[list[int]] = []
+    for i, j in pairs:
+        if chains and chains[-1][-1] == i:
+            chains[-1].append(j)
+        else:
+            chains.append([i, j])
+    clauses = [
+        " – ".join(
+            f"{w.name(names[k])} ({w.plus_minus(frame['value'].iloc[k], frame['conf'].iloc[k])})"
+            for k in chain
+        )
+        for chain in chains
+    ]
+    needed = [
+        suggested_n(
+            n,
+            frame["value"].iloc[i] - frame["value"].iloc[j],
+            frame["conf"].iloc[i] + frame["conf"].iloc[j],
+            power_of_two,
+        )
+        for i, j in pairs
+    ]
+    if any(value is None for value in needed):
+        advice = (
+            f"at least one pair is too close to separate with under {MAX_SUGGESTED_N} {sample}: "
+            "as far as this study can tell, those two are equally important"
+        )
+    else:
+        m = max(needed)
+        advice = f"about {m} {sample} would separate them ({m * runs_per_sample} runs; now {n})"
+    text = (
+        f"The sample is too small to rank the parameters of the {w.name(output)}: the 95 % "
+        f"intervals of {symbol} of neighbours in the ranking overlap along {'; '.join(clauses)}. "
+        f"Intervals shrink as 1/√n, so {advice}."
+    )
+    return Finding("sensitivity", text, output, warning=True)
+
+
+def _sobol_output(sobol: pd.DataFrame, output: str) -> list[Finding]:
+    frame = _sobol_wide(sobol, output)
+    second_order = bool(((sobol["output"] == output) & (sobol["index"] == "S2")).any())
+    block = sobol_block_size(len(frame), second_order)  # runs per base sample
+    n = int(sobol.loc[sobol["output"] == output, "n"].iloc[0])
+    if frame["ST"].isna().all():
+        text = f"The {w.name(output)} does not vary over the Sobol' sample: it has no indices."
+        return [Finding("sensitivity", text, output)]
+    frame = frame.dropna(subset=["ST"])
+    major = frame[frame["ST"] >= NEGLIGIBLE_ST]
+    minor = frame[frame["ST"] < NEGLIGIBLE_ST]
+    out = []
+    if not major.empty:
+        first, *rest = list(major.itertuples())
+        text = (
+            f"{w.name(first.Index)} explains {w.plus_minus(first.ST, first.c_ST)} of the variance "
+            f"of the {w.name(output)}"
+        )
+        if rest:
+            text += ", " + w.join(
+                [f"{w.name(r.Index)} {w.plus_minus(r.ST, r.c_ST)}" for r in rest]
+            )
+        text += f" (total Sobol' index ST with its 95 % interval, N = {n} base samples)."
+    else:
+        text = f"No parameter explains {NEGLIGIBLE_ST} or more of the {w.name(output)}'s variance."
+    if not minor.empty:
+        names = w.join([w.name(p) for p in minor.index])
+        verb = "explains" if len(minor) == 1 else "each explain"
+        text += f" {w.sentence(names)} {verb} less than {NEGLIGIBLE_ST} (ST)."
+    out.append(Finding("sensitivity", w.sentence(text), output))
+    out += _sobol_interactions(sobol, output, major)
+    warning = _ranking_warning(
+        output,
+        frame.assign(value=frame["ST"], conf=frame["c_ST"], floor=NEGLIGIBLE_ST),
+        n,
+        "ST",
+        "base samples",
+        power_of_two=True,
+        runs_per_sample=block,
+    )
+    if warning is not None:
+        out.append(warning)
+    elif len(major) > 1:
+        text = (
+            f"The ranking for the {w.name(output)} holds: no two neighbours' 95 % intervals of "
+            "ST overlap."
+        )
+        out.append(Finding("sensitivity", text, output))
+    return out
+
+
+def _sobol_interactions(sobol: pd.DataFrame, output: str, major: pd.DataFrame) -> list[Finding]:
+    gap = major["ST"] - major["S1"]
+    interacting = major[(gap >= INTERACTION_MIN) & (gap > major["c_ST"] + major["c_S1"])]
+    second = sobol[(sobol["output"] == output) & (sobol["index"] == "S2")]
+    pairs = second[(second["value"] >= INTERACTION_MIN) & (second["value"] > second["conf_95"])]
+    pairs = pairs.sort_values("value", ascending=False)
+    if interacting.empty and pairs.empty:
+        return []
+    parts = [f"{w.name(p)} (ST − S1 = {row.ST - row.S1:.2f})" for p, row in interacting.iterrows()]
+    text = (
+        f"Interactions carry part of the variance of the {w.name(output)}: "
+        f"{w.join(parts)} act{'s' if len(parts) == 1 else ''} partly through other parameters"
+        if parts
+        else f"Interactions carry part of the variance of the {w.name(output)}"
+    )
+    if not pairs.empty:
+        named = [
+            f"{w.name(r.parameter)} × {w.name(r.parameter_2)} ({w.plus_minus(r.value, r.conf_95)})"
+            for r in pairs.itertuples()
+        ]
+        text += f"; second-order index S2 of {w.join(named)}"
+    return [Finding("sensitivity", text + ".", output)]
+
+
+def sobol_findings(config: dict, results: pd.DataFrame, tables: dict) -> list[Finding]:
+    """Per output: the ST ranking, interactions and the too-wide-interval warning."""
+    sobol = tables.get("sobol")
+    if sobol is None or sobol.empty:
+        return []
+    out = []
+    for output in dict.fromkeys(sobol["output"]):
+        out += _sobol_output(sobol, output)
+    morris = tables.get("morris")
+    if morris is not None and not morris.empty:
+        out += _morris_agreement(sobol, morris)
+    return out
+
+
+def _morris_agreement(sobol: pd.DataFrame, morris: pd.DataFrame) -> list[Finding]:
+    """Whether Morris screening puts the same parameter first as Sobol' ST, per output."""
+    agree, differ = [], []
+    for output in dict.fromkeys(sobol["output"]):
+        total = sobol[(sobol["output"] == output) & (sobol["index"] == "ST")]
+        total = total.dropna(subset=["value"])
+        screen = morris[morris["output"] == output].dropna(subset=["mu_star"])
+        if total.empty or screen.empty:
+            continue
+        top_sobol = total.loc[total["value"].idxmax(), "parameter"]
+        top_morris = screen.loc[screen["mu_star"].idxmax(), "parameter"]
+        if top_sobol == top_morris:
+            agree.append(f"{w.name(top_sobol)} for the {w.name(output)}")
+        else:
+            differ.append(
+                f"for the {w.name(output)} Morris ranks {w.name(top_morris)} first where Sobol' "
+                f"ranks {w.name(top_sobol)}"
+            )
+    out = []
+    if agree:
+        text = f"Morris screening puts the same parameter first: {w.join(agree)}."
+        out.append(Finding("sensitivity", text))
+    if differ:
+        text = f"Morris screening disagrees on the first parameter: {'; '.join(differ)}."
+        out.append(Finding("sensitivity", w.sentence(text)))
+    return out
+
+
+def _morris_output(morris: pd.DataFrame, output: str) -> list[Finding]:
+    rows = morris[morris["output"] == output].set_index("parameter")
+    rows = rows.sort_values("mu_star", ascending=False, kind="stable")
+    r = int(rows["trajectories"].iloc[0])
+    top = rows["mu_star"].max()
+    if not np.isfinite(top) or top == 0:
+        text = f"The {w.name(output)} does not change along the Morris trajectories."
+        return [Finding("sensitivity", text, output)]
+    floor = NEGLIGIBLE_MU_STAR_SHARE * top
+    major = rows[rows["mu_star"] >= floor]
+    minor = rows[rows["mu_star"] < floor]
+    effects = [
+        f"{w.name(p)} by {w.with_unit(w.plus_minus(row.mu_star, row.mu_star_conf_95), output)}"
+        for p, row in major.iterrows()
+    ]
+    text = (
+        f"Over its full range, {effects[0]} on average moves the {w.name(output)}"
+        + (f"; then {w.join(effects[1:])}" if len(effects) > 1 else "")
+        + f" (Morris μ* with its 95 % interval, {r} trajectories)."
+    )
+    if not minor.empty:
+        text += f" {w.sentence(w.join([w.name(p) for p in minor.index]))}: under 5 % of that."
+    out = [Finding("sensitivity", text, output)]
+    curved = major[major["sigma"] > major["mu_star"]]
+    if not curved.empty:
+        names = w.join([w.name(p) for p in curved.index])
+        text = (
+            f"For the {w.name(output)}, σ exceeds μ* for {names}: an effect that is "
+            "non-linear or depends on the other parameters."
+        )
+        out.append(Finding("sensitivity", text, output))
+    warning = _ranking_warning(
+        output,
+        rows.assign(value=rows["mu_star"], conf=rows["mu_star_conf_95"], floor=floor),
+        r,
+        "μ*",
+        "trajectories",
+        power_of_two=False,
+        runs_per_sample=len(rows) + 1,
+    )
+    if warning is not None:
+        out.append(warning)
+    return out
+
+
+def morris_findings(config: dict, results: pd.DataFrame, tables: dict) -> list[Finding]:
+    """Per output, when the study has no Sobol' indices: the μ* ranking, σ and the warning."""
+    morris = tables.get("morris")
+    if morris is None or morris.empty or tables.get("sobol") is not None:
+        return []
+    out = []
+    for output in dict.fromkeys(morris["output"]):
+        out += _morris_output(morris, output)
+    return out

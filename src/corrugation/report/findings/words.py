@@ -1,0 +1,55 @@
+"""Words and numbers for the findings: quantity names with their units, lists, sizes."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from corrugation.report.figures import quantity_words
+
+__all__ = ["fmt", "join", "name", "percent", "plus_minus", "sentence", "unit", "with_unit"]
+
+
+def name(quantity: str) -> str:
+    """What a sentence calls a quantity: `"train speed v"`, `"supports stiffness"`."""
+    return quantity_words(quantity)[0]
+
+
+def unit(quantity: str) -> str:
+    """The quantity's unit, or "" where it has none."""
+    symbol = quantity_words(quantity)[1]
+    return "" if symbol in ("–", "share of runs") else symbol
+
+
+def with_unit(value: str, quantity: str) -> str:
+    symbol = unit(quantity)
+    return f"{value} {symbol}" if symbol else value
+
+
+def sentence(text: str) -> str:
+    """Capitalise the first word unless it is a symbol (`x1`, `λ`)."""
+    first = text.split(" ", 1)[0]
+    if len(first) > 2 and first.isalpha():
+        return text[0].upper() + text[1:]
+    return text
+
+
+def join(items: list[str]) -> str:
+    if len(items) <= 2:
+        return " and ".join(items)
+    return ", ".join(items[:-1]) + " and " + items[-1]
+
+
+def fmt(value: float) -> str:
+    """`value` to four significant figures: 0.5, 14.88, 100."""
+    return f"{value:.4g}" if np.isfinite(value) else "–"
+
+
+def plus_minus(value: float, conf: float) -> str:
+    return f"{value:.2f} ± {conf:.2f}"
+
+
+def percent(part: int, whole: int) -> str:
+    if not whole:
+        return "–"
+    share = 100.0 * part / whole
+    return f"{share:.1f} %" if share < 1 else f"{share:.0f} %"
