@@ -261,10 +261,11 @@ def _analysis_tables(tables: dict[str, pd.DataFrame]) -> list[TableEntry]:
     return entries
 
 
-def paper_entries(config: dict, results: pd.DataFrame) -> list[TableEntry]:
-    """A `paper_check` study's findings, comparison with the paper and the two sweeps."""
+def paper_check(config: dict, results: pd.DataFrame) -> tuple[list[TableEntry], list[str]]:
+    """A `paper_check` study's tables (its findings, the comparison with the paper and
+    the two sweeps) and its generated sentences; nothing for any other study."""
     if not config.get("paper_check"):
-        return []
+        return [], []
     tables = paper_tables(results, config)
     sentences = paper_sentences(
         tables["paper_comparison"], tables["paper_dt_sweep"], tables["paper_supports"], results
@@ -286,7 +287,7 @@ def paper_entries(config: dict, results: pd.DataFrame) -> list[TableEntry]:
     entries = [TableEntry("paper_findings", "What the paper check found", findings)]
     for key, (title, note) in titles.items():
         entries.append(TableEntry(key, title, format_table(tables[key]), note))
-    return entries
+    return entries, sentences
 
 
 def _comparison_cells(table: pd.DataFrame) -> pd.DataFrame:
@@ -327,6 +328,8 @@ def collect_content(
     """Everything the report shows, from the tables in memory and the figures on disk;
     `extra_findings` follow the generated ones (`corrugation.report.findings`)."""
     failed = failed_runs_table(results, config)
+    paper_entries, paper_lines = paper_check(config, results)
+    paper_findings = [Finding("paper", line) for line in paper_lines]
     now = dt.datetime.now(dt.UTC).strftime("%Y-%m-%d %H:%M UTC")
     return ReportContent(
         study=str(config.get("study", "")),
@@ -342,11 +345,11 @@ def collect_content(
         failed_runs=TableEntry("failed_runs", "Failed runs", format_table(failed)),
         n_failed=len(failed),
         figures=_figure_entries(figure_dir),
-        tables=[*paper_entries(config, results), *_analysis_tables(tables)],
+        tables=[*paper_entries, *_analysis_tables(tables)],
         seeds=TableEntry("seeds", "Seeds", format_table(study_seeds(config))),
         versions=TableEntry("versions", "Versions", format_table(package_versions())),
         config_yaml=config_yaml(config),
-        findings=findings(config, results, tables, extra_findings),
+        findings=[*paper_findings, *findings(config, results, tables, extra_findings)],
     )
 
 

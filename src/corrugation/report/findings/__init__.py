@@ -62,6 +62,7 @@ __all__ = [
 ]
 
 TOPIC_TITLES = {
+    "paper": "The paper, checked",
     "sensitivity": "Which parameters drive which output",
     "critical_speed": "Critical speeds",
     "contact_loss": "Contact loss",
