@@ -33,7 +33,7 @@ def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="corrugation",
         description="Vehicle-track dynamics over corrugated rail (a half car on a "
-        "discretely supported Euler-Bernoulli rail, MODEL.md).",
+        "discretely supported Euler-Bernoulli rail, docs/model.md).",
     )
     parser.add_argument("--version", action="version", version=f"corrugation {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)

@@ -18,7 +18,7 @@ DISCRETISATIONS = ("converged", "paper")
 
 @dataclass(frozen=True)
 class ModelParameters:
-    """Every fixed parameter of MODEL.md, each overridable."""
+    """Every fixed parameter of docs/model.md, each overridable."""
 
     rail: RailParameters = field(default_factory=RailParameters)
     supports: SupportParameters = field(default_factory=SupportParameters)

@@ -31,7 +31,7 @@ class SimulationError(RuntimeError):
 
 @dataclass(frozen=True)
 class SimulationResult:
-    """`metrics`: MODEL.md's scalar outputs; `history`: a DataFrame when asked for."""
+    """`metrics`: docs/model.md's "Outputs of one run"; `history`: a DataFrame when asked for."""
 
     scenario: Scenario
     metrics: dict

@@ -1,13 +1,18 @@
-"""The `converged` discretisation: halving Δt and the element length changes every
-reported extreme by less than MODEL.md's tolerance at the 16 corners of the default
-design space (depth 0.05-1 mm, λ 0.05-1 m, 10-22 t, 50-200 km/h).
+"""The `converged` discretisation and the order of the time integration.
+
+Halving Δt and the element length changes every reported extreme by less than its
+tolerance (docs/model.md, "Time integration") at the 16 corners of the default design
+space (depth 0.05-1 mm, λ 0.05-1 m, 10-22 t, 50-200 km/h).
 
 With Hertz contact, a wheel that leaves the rail and lands again repeatedly
 (1 mm at λ = 0.05 m and 200 km/h) is a vibro-impact motion: its extremes depend on the
-exact impact sequence and change by up to ~5 % from one refinement to the next, down to
-320 steps per period and 16 elements per bay. There the bound is IMPACT_TOLERANCE
-times MODEL.md's (docs/model.md says so); everywhere the wheel stays on the rail, and
-for every linear run, it is MODEL.md's own."""
+exact impact sequence and do not settle with refinement (docs/model.md, "Hertz
+vibro-impact", quotes the measured changes). There the bound is IMPACT_TOLERANCE times
+the tolerance; everywhere the wheel stays on the rail, and for every linear run, it is
+the tolerance itself.
+
+Newmark's average acceleration is second order: halving Δt divides the error by 4.
+"""
 
 import itertools
 
@@ -46,7 +51,7 @@ def run(scenario, law, refine):
 
 
 def change_in_tolerances(coarse, fine, static_load_kn):
-    """Each extreme's change as a fraction of its MODEL.md tolerance (< 1 passes)."""
+    """Each extreme's change as a fraction of its tolerance (< 1 passes; docs/model.md)."""
     out = {}
     for name in EXTREMES:
         diff = abs(coarse[name] - fine[name])
@@ -72,3 +77,55 @@ def test_halving_step_and_element_changes_extremes_within_tolerance(
     bound = IMPACT_TOLERANCE if law == "hertz" and fine["contact_loss"] else 1.0
     assert changes[worst] < bound, f"{worst}: {changes[worst]:.2f} of its tolerance"
     assert np.isfinite(list(coarse.values())).all()
+
+
+ORDER_CHANNELS = ("contact_force_n", "rail_under_wheel_m", "wheel_disp_m", "rail_mid_m")
+
+
+def history_error(history, reference, stride, ref_stride, name):
+    """Largest deviation of channel `name` from the reference at the common sample times,
+    relative to the reference's largest value."""
+    coarse = getattr(history, name)[::stride]
+    fine = getattr(reference, name)[::ref_stride]
+    return np.max(np.abs(coarse - fine)) / np.max(np.abs(fine))
+
+
+@pytest.mark.slow
+def test_time_integration_is_second_order():
+    """Halving Δt three times on one mesh divides each history's error by 4 (Newmark's
+    average acceleration: error O(Δt²)), against a reference 64 times finer than the
+    coarsest step (its own error, 1/64² of the coarsest one, biases a ratio by < 2 %).
+
+    The hardest default corner, linear contact, starting from 10 steps per excitation
+    period (4 x the converged step) so every error stays far above rounding; the
+    measured ratios lie between 3.7 and 4.3. A first-order scheme would give 2.
+    """
+    scenario = Scenario(1.0, 0.05, 22.0, 200.0)
+    params = ModelParameters()
+    choice = choose_discretisation(
+        "converged", scenario.depth_m, scenario.wavelength_m, scenario.speed_m_per_s, params.rail
+    )
+    system = build_system(params, scenario, choice.elements_per_bay, "linear")
+    _, n_converged = choice.steps(system.duration_s)
+    n_coarse = n_converged // 4
+    assert n_coarse * 4 == n_converged
+    dt_coarse = system.duration_s / n_coarse
+    reference = solve_fast(system, dt_coarse / 64, n_coarse * 64)
+    errors = np.array(
+        [
+            [
+                history_error(
+                    solve_fast(system, dt_coarse / 2**k, n_coarse * 2**k),
+                    reference,
+                    2**k,
+                    64,
+                    name,
+                )
+                for name in ORDER_CHANNELS
+            ]
+            for k in range(4)
+        ]
+    )
+    ratios = errors[:-1] / errors[1:]
+    by_channel = dict(zip(ORDER_CHANNELS, ratios.T, strict=True))
+    assert np.all((ratios > 3.5) & (ratios < 4.5)), by_channel

@@ -51,7 +51,7 @@ properties:
         enum: [linear, hertz]
         default: hertz
       params:
-        description: "MODEL.md overrides, {group: {field: value}}"
+        description: "model parameter overrides (docs/model.md), {group: {field: value}}"
         type: object
         default: {}
         additionalProperties: false

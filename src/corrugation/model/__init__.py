@@ -1,4 +1,4 @@
-"""The physics of MODEL.md: rail, supports, vehicle, profile and contact."""
+"""The physics of docs/model.md: rail, supports, vehicle, profile and contact."""
 
 from corrugation.model.contact import ContactParameters
 from corrugation.model.rail import RailParameters

@@ -8,5 +8,6 @@ __all__ = ["corrugation_dip"]
 
 
 def corrugation_dip(x_m, depth_m: float, wavelength_m: float):
-    """Sinusoidal dip `r(x) = (d/2)(1 - cos(2πx/λ))`, positive downward (MODEL.md)."""
+    """Sinusoidal dip `r(x) = (d/2)(1 - cos(2πx/λ))`, positive downward
+    (docs/model.md, "Wheel–rail contact and corrugation")."""
     return 0.5 * depth_m * (1.0 - np.cos(2.0 * np.pi * np.asarray(x_m) / wavelength_m))

@@ -14,7 +14,7 @@ __all__ = ["SupportParameters", "support_matrices"]
 
 @dataclass(frozen=True)
 class SupportParameters:
-    """Support stiffness and damping per sleeper (MODEL.md, not in the paper)."""
+    """Support stiffness and damping per sleeper (docs/model.md, "Supports"; not in the paper)."""
 
     stiffness_n_per_m: float = 1.1e7
     damping_n_s_per_m: float = 2.0e4

@@ -1,4 +1,4 @@
-"""The 10-DOF half car (paper eq. 1-3, fixed by MODEL.md).
+"""The 10-DOF half car (paper eq. 1-3, fixed: docs/model.md, "Vehicle").
 
 DOF order `z_c, φ_c, z_t1, φ_t1, z_t2, φ_t2, z_w1, z_w2, z_w3, z_w4`; displacements
 positive downward, a pitch positive when the front goes down.
@@ -53,7 +53,7 @@ class VehicleParameters:
 
 
 def car_body_mass_kg(vehicle: VehicleParameters, axle_load_t: float) -> float:
-    """Whole-car body mass for axle load `Q`: `M_c = 4Q - 2m_t - 4m_w` (MODEL.md)."""
+    """Whole-car body mass for axle load `Q`: `M_c = 4Q - 2m_t - 4m_w` (docs/model.md)."""
     return 4.0 * axle_load_t * 1000.0 - 2 * vehicle.bogie_mass_kg - 4 * vehicle.wheelset_mass_kg
 
 

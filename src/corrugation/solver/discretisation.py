@@ -1,6 +1,6 @@
 """Choosing the time step and the mesh: the `paper` and `converged` discretisations.
 
-The `converged` rule (MODEL.md, time integration) resolves the highest frequency the
+The `converged` rule (docs/model.md, "Time integration") resolves the highest frequency the
 run is driven at,
 
     f_max = max(v/λ if d > 0, v/a, F_SYSTEM_HZ)
@@ -12,10 +12,10 @@ with STEPS_PER_PERIOD steps per period, and a mesh whose element length is at mo
 `v/a` is the sleeper-passing frequency; F_SYSTEM_HZ covers the system's own response
 (the wheel-on-track resonance near 80 Hz) for a smooth rail or long wavelengths. The
 constants were found by halving Δt and the element length at the 16 corners of the
-default design space (tests/solver/test_convergence.py proves it): with these values
-the worst change of any extreme was 0.6 of its tolerance, at 50 km/h, λ = 0.05 m,
-1 mm, 10 t (`contact_force_min_kN`). Two elements per bay instead of one matter
-because a wheel crossing element boundaries excites the rail at `v/l`.
+default design space (tests/solver/test_convergence.py proves it; the worst cases
+are quoted in one place, docs/model.md, "Choices the specification leaves to the
+code"). Two elements per bay instead of one matter because a wheel crossing element
+boundaries excites the rail at `v/l`.
 """
 
 from __future__ import annotations

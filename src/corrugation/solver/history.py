@@ -36,7 +36,7 @@ class NewmarkConstants:
 
 
 def newmark_constants(dt: float) -> NewmarkConstants:
-    """Average acceleration (`γ = 1/2`, `β = 1/4`), unconditionally stable (MODEL.md)."""
+    """Average acceleration (`γ = 1/2`, `β = 1/4`), unconditionally stable (docs/model.md)."""
     return NewmarkConstants(dt=dt, beta=0.25, gamma=0.5)
 
 

@@ -1,4 +1,4 @@
-"""The scalar metrics of one run (MODEL.md, outputs) and its optional time histories."""
+"""The scalar metrics of one run (docs/model.md, "Outputs of one run") and its histories."""
 
 from __future__ import annotations
 
@@ -40,7 +40,7 @@ def metrics_from_history(
     elements_per_bay: int,
     wall_s: float,
 ) -> dict[str, float | int | bool]:
-    """Every metric of MODEL.md, extremes taken after the settling distance."""
+    """Every metric of docs/model.md (outputs), extremes taken after the settling distance."""
     keep = settled(history, system)
     force = history.contact_force_n[keep]
     if system.law == "linear":

@@ -32,7 +32,7 @@ def full_matrices(system: TrackSystem) -> tuple[sp.csr_matrix, sp.csr_matrix, sp
 
 
 def external_load(system: TrackSystem) -> np.ndarray:
-    """Gravity on the vehicle bodies; the rail carries no self-weight (MODEL.md)."""
+    """Gravity on the vehicle bodies; the rail carries no self-weight (docs/model.md, "Loads")."""
     f = np.zeros(system.n_rail_dof + 10)
     f[system.n_rail_dof :] = system.vehicle_gravity_n
     return f
