@@ -1,9 +1,15 @@
 """rule design: the design table of the study."""
 
+from corrugation.study.joblog import logged_job
 from corrugation.study.shards import write_design
 
-with open(snakemake.log[0], "w") as log:  # noqa: F821 (snakemake is injected)
+with logged_job(snakemake.log[0], "design") as logger:  # noqa: F821 (snakemake is injected)
     table = write_design(snakemake.params.settings, snakemake.output[0])  # noqa: F821
     counts = table.groupby("design", sort=False).size().to_dict()
-    print(f"{len(table)} rows, {table['run_id'].nunique()} distinct runs, "
-          f"{table['shard'].max() + 1} shards: {counts}", file=log)  # fmt: skip
+    logger.info(
+        "%d rows, %d distinct runs, %d shards: %s",
+        len(table),
+        table["run_id"].nunique(),
+        table["shard"].max() + 1,
+        counts,
+    )

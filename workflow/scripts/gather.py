@@ -1,12 +1,13 @@
 """rule gather: results.parquet from the design and every shard file."""
 
+from corrugation.study.joblog import LineWriter, logged_job
 from corrugation.study.runner import gather
 
-with open(snakemake.log[0], "w") as log:  # noqa: F821 (snakemake is injected)
+with logged_job(snakemake.log[0], "gather") as logger:  # noqa: F821 (snakemake is injected)
     gather(
         design_path=snakemake.input.design,  # noqa: F821
         shard_paths=list(snakemake.input.shards),  # noqa: F821
         model=snakemake.params.model,  # noqa: F821
         output=snakemake.output[0],  # noqa: F821
-        log=log,
+        log=LineWriter(logger),
     )

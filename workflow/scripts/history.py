@@ -1,8 +1,9 @@
 """rule history: the time histories of one run."""
 
+from corrugation.study.joblog import logged_job
 from corrugation.study.runner import write_history
 
-with open(snakemake.log[0], "w") as log:  # noqa: F821 (snakemake is injected)
+with logged_job(snakemake.log[0], "history") as logger:  # noqa: F821 (snakemake is injected)
     entry = snakemake.params.entry  # noqa: F821
     write_history(entry, snakemake.params.fixed, snakemake.output[0])  # noqa: F821
-    print(f"history {entry['name']}: written to {snakemake.output[0]}", file=log)  # noqa: F821
+    logger.info("history %s: written to %s", entry["name"], snakemake.output[0])  # noqa: F821

@@ -2,9 +2,10 @@
 
 import sys
 
+from corrugation.study.joblog import LineWriter, logged_job
 from corrugation.study.runner import StorageError, run_shard
 
-with open(snakemake.log[0], "w") as log:  # noqa: F821 (snakemake is injected)
+with logged_job(snakemake.log[0], "simulate") as logger:  # noqa: F821 (snakemake is injected)
     try:
         run_shard(
             design_path=snakemake.input.design,  # noqa: F821
@@ -13,7 +14,12 @@ with open(snakemake.log[0], "w") as log:  # noqa: F821 (snakemake is injected)
             fixed=snakemake.params.fixed,  # noqa: F821
             cache_dir=snakemake.params.cache,  # noqa: F821
             output=snakemake.output[0],  # noqa: F821
-            log=log,
+            log=LineWriter(logger),
         )
     except StorageError as error:  # a full disk: one clear line, not a traceback
-        sys.exit(f"corrugation: {error}")
+        logger.error("%s", error)
+        message = f"corrugation: {error}"
+    else:
+        message = None
+if message:
+    sys.exit(message)  # after the log is closed, so the line reaches Snakemake's stderr

@@ -1,25 +1,86 @@
-"""One Snakemake job's log: `logging` records to its file, a failure's traceback too."""
+"""One Snakemake job's log: every `workflow/scripts/*.py` logs through `logged_job`.
+
+Inside `with logged_job(snakemake.log[0], rule) as logger:` the job's `logging` records,
+everything written to stderr (by Python, by warnings, by compiled libraries writing to
+file descriptor 2) and the traceback of an exception all go to the one log file, which
+Snakemake shows when the job fails. `LineWriter(logger)` gives the stage functions that
+print progress to a text stream (`run_shard`, `gather`) a stream that logs each line.
+"""
 
 from __future__ import annotations
 
 import contextlib
+import io
 import logging
 import os
+import sys
 from collections.abc import Iterator
+from typing import TextIO
 
-__all__ = ["logged_job"]
+__all__ = ["FORMAT", "LineWriter", "logged_job"]
 
 FORMAT = "%(asctime)s %(levelname)s %(name)s: %(message)s"
 
 
 @contextlib.contextmanager
 def logged_job(log_path: str | os.PathLike, rule: str) -> Iterator[logging.Logger]:
-    """Send this process's log records to `log_path`; on an exception, log its
-    traceback there (Snakemake shows the log of a failed job) and re-raise."""
-    logging.basicConfig(filename=log_path, filemode="w", level=logging.INFO, format=FORMAT,
-                        force=True)  # fmt: skip
+    """Send this process's log records and its stderr to `log_path` (overwritten); on an
+    exception, log its traceback there and re-raise."""
+    with open(log_path, "w", encoding="utf-8", buffering=1) as stream:
+        handler = logging.StreamHandler(stream)
+        handler.setFormatter(logging.Formatter(FORMAT))
+        logging.basicConfig(handlers=[handler], level=logging.INFO, force=True)
+        try:
+            with _stderr_into(stream):
+                try:
+                    yield logging.getLogger(rule)
+                except Exception:
+                    logging.exception("rule %s failed", rule)
+                    raise
+        finally:
+            logging.getLogger().removeHandler(handler)
+
+
+@contextlib.contextmanager
+def _stderr_into(stream: TextIO) -> Iterator[None]:
+    """Point `sys.stderr` and file descriptor 2 at `stream` for the block's duration.
+
+    The descriptor too, so that what numba, numpy or a C library writes there (below
+    Python's `sys.stderr`) lands in the same file; both share the file's offset, so
+    neither overwrites the other.
+    """
+    sys.stderr.flush()
+    saved_fd = os.dup(2)
+    saved_stderr = sys.stderr
+    os.dup2(stream.fileno(), 2)
+    sys.stderr = stream
     try:
-        yield logging.getLogger(rule)
-    except Exception:
-        logging.exception("rule %s failed", rule)
-        raise
+        yield
+    finally:
+        with contextlib.suppress(OSError):  # a full disk must not hide the real error
+            stream.flush()
+        sys.stderr = saved_stderr
+        os.dup2(saved_fd, 2)
+        os.close(saved_fd)
+
+
+class LineWriter(io.TextIOBase):
+    """A text stream that sends each complete line written to it to `logger`."""
+
+    def __init__(self, logger: logging.Logger, level: int = logging.INFO):
+        super().__init__()
+        self._logger, self._level, self._pending = logger, level, ""
+
+    def writable(self) -> bool:
+        return True
+
+    def write(self, text: str) -> int:
+        *lines, self._pending = (self._pending + text).split("\n")
+        for line in lines:
+            self._logger.log(self._level, "%s", line)
+        return len(text)
+
+    def flush(self) -> None:
+        if self._pending:
+            self._logger.log(self._level, "%s", self._pending)
+            self._pending = ""
