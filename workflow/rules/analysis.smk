@@ -1,48 +1,8 @@
 # Sensitivity indices and critical speeds from results.parquet (docs/pipeline.md).
 # A design absent from the config has no rule output requested, so nothing runs for it.
-ANALYSIS_RESULTS = f"results/{config['study']}/results.parquet"
-ANALYSIS_DIR = f"results/{config['study']}/analysis"
-ANALYSIS_LOGS = f"results/{config['study']}/logs"
 
 
-def analysis_design(name):
-    """The settings of design `name`, or {} when the study does not run it."""
-    return config["designs"].get(name, {})
-
-
-def analysis_tables():
-    """The analysis tables this study makes, by kind (docs/pipeline.md)."""
-    designs = config["designs"]
-    tables = {}
-    if "sobol" in designs:
-        tables["sobol"] = f"{ANALYSIS_DIR}/sobol.parquet"
-        tables["sobol_convergence"] = f"{ANALYSIS_DIR}/sobol_convergence.parquet"
-    if "morris" in designs:
-        tables["morris"] = f"{ANALYSIS_DIR}/morris.parquet"
-    if "grid" in designs:
-        tables["critical_speed"] = f"{ANALYSIS_DIR}/critical_speed.parquet"
-        tables["critical_speed_fit"] = f"{ANALYSIS_DIR}/critical_speed_fit.parquet"
-    return tables
-
-
-def sobol_second_order(wildcards):
-    return bool(analysis_design("sobol").get("second_order", False))
-
-
-def sobol_seed(wildcards):
-    return analysis_design("sobol").get("seed")
-
-
-def morris_levels(wildcards):
-    return analysis_design("morris").get("levels")
-
-
-def morris_seed(wildcards):
-    return analysis_design("morris").get("seed")
-
-
-def grid_factors(wildcards):
-    return list(analysis_design("grid").get("factors", {}))
+include: "inputs.smk"
 
 
 rule sobol:
@@ -55,6 +15,8 @@ rule sobol:
     log:
         f"{ANALYSIS_LOGS}/sobol.log",
     localrule: True
+    conda:
+        "../envs/study.yaml"
     params:
         parameters=config["parameters"],
         outputs=config["outputs"],
@@ -74,6 +36,8 @@ rule morris:
     log:
         f"{ANALYSIS_LOGS}/morris.log",
     localrule: True
+    conda:
+        "../envs/study.yaml"
     params:
         parameters=config["parameters"],
         outputs=config["outputs"],
@@ -93,6 +57,8 @@ rule critical_speed:
     log:
         f"{ANALYSIS_LOGS}/critical_speed.log",
     localrule: True
+    conda:
+        "../envs/study.yaml"
     params:
         factors=grid_factors,
         outputs=config["outputs"],

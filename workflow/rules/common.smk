@@ -94,6 +94,6 @@ def history_paths():
 
 
 def final_targets():
-    """What `rule all` asks for: the results, the histories and the report."""
+    """The default target's inputs: the results, the histories and the report."""
     report_files = [f"{RESULTS}/report/report.html", f"{RESULTS}/report/report.pdf"]
     return [f"{RESULTS}/results.parquet", *history_paths(), *report_files]

@@ -5,6 +5,8 @@ rule design:
     log:
         f"{RESULTS}/logs/design.log",
     localrule: True
+    conda:
+        "../envs/study.yaml"
     params:
         settings=design_settings(config),
     script:

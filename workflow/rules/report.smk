@@ -1,24 +1,7 @@
 # Figures and the study report (HTML and PDF) from the analysis tables and histories.
-REPORT_STUDY = f"results/{config['study']}"
 
 
-def report_histories():
-    """The history tables the figures draw, by name."""
-    names = [entry["name"] for entry in config.get("histories") or []]
-    return {name: f"{REPORT_STUDY}/histories/{name}.parquet" for name in names}
-
-
-def figures_inputs(wildcards):
-    """results.parquet, every analysis table of the study and every history."""
-    tables = {f"table_{kind}": path for kind, path in analysis_tables().items()}
-    histories = {f"history_{name}": path for name, path in report_histories().items()}
-    return {"results": ANALYSIS_RESULTS, **tables, **histories}
-
-
-def report_inputs(wildcards):
-    """results.parquet, every analysis table of the study and the figures."""
-    tables = {f"table_{kind}": path for kind, path in analysis_tables().items()}
-    return {"results": ANALYSIS_RESULTS, "figures": f"{REPORT_STUDY}/figures", **tables}
+include: "inputs.smk"
 
 
 rule figures:
@@ -36,6 +19,8 @@ rule figures:
     log:
         f"{REPORT_STUDY}/logs/figures.log",
     localrule: True
+    conda:
+        "../envs/report.yaml"
     script:
         "../scripts/figures.py"
 
@@ -65,5 +50,7 @@ rule report:
     log:
         f"{REPORT_STUDY}/logs/report.log",
     localrule: True
+    conda:
+        "../envs/report.yaml"
     script:
         "../scripts/report.py"

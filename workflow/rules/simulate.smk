@@ -8,6 +8,8 @@ rule simulate:
         f"{RESULTS}/logs/simulate/shard-{{shard}}.log",
     benchmark:
         f"{RESULTS}/benchmarks/simulate/shard-{{shard}}.tsv"
+    conda:
+        "../envs/study.yaml"
     resources:
         mem_mb=SIMULATE_MEM_MB,
         runtime=SIMULATE_RUNTIME_MIN,
@@ -30,6 +32,8 @@ rule gather:
     log:
         f"{RESULTS}/logs/gather.log",
     localrule: True
+    conda:
+        "../envs/study.yaml"
     params:
         model=config["model"],
     script:
@@ -42,6 +46,8 @@ rule history:
         f"{RESULTS}/histories/{{name}}.parquet",
     log:
         f"{RESULTS}/logs/history/{{name}}.log",
+    conda:
+        "../envs/study.yaml"
     params:
         entry=history_entry,
         fixed=config["fixed"],

@@ -104,6 +104,7 @@ def test_incomplete_sobol_refused_then_allowed(synthetic_study, tmp_path):
     assert run.returncode != 0
     log = (base / "logs" / "sobol.log").read_text()
     assert "2 of 320 Sobol runs failed" in log
+    assert "Traceback (most recent call last)" in log  # the failed job's, in its own log
     run = snakemake(tmp_path, target, "--config", "allow_incomplete_sobol=True")
     assert run.returncode == 0, run.stderr[-3000:]
     sobol = read_parquet_checked(base / "analysis" / "sobol.parquet", "sobol")

@@ -1,0 +1,21 @@
+# Rules figures and report: matplotlib figures, the HTML report (Jinja) and its PDF.
+# The project itself is installed by report.post-deploy.sh (see there why not here).
+# Every rule's environment carries the simulator's stack, because `import corrugation`
+# loads it; the lower bounds are pyproject.toml's.
+channels:
+  - conda-forge
+  - nodefaults
+dependencies:
+  - python >=3.11
+  - pip
+  - setuptools >=68
+  - wheel
+  - numpy >=1.26
+  - scipy >=1.11
+  - numba >=0.59
+  - pandas >=2.1
+  - pyarrow >=14
+  - salib >=1.5
+  - pyyaml >=6.0
+  - matplotlib-base >=3.8
+  - jinja2 >=3.1

@@ -1,0 +1,69 @@
+# Paths and input functions of the analysis and report rules: pure functions of the
+# config, apart from common.smk so that those two stages can be included without the
+# config checks and the results-directory scan (tests/workflow/test_report_rules.py
+# does). Kept out of the rule files, which `snakemake --lint` wants free of functions.
+ANALYSIS_RESULTS = f"results/{config['study']}/results.parquet"
+ANALYSIS_DIR = f"results/{config['study']}/analysis"
+ANALYSIS_LOGS = f"results/{config['study']}/logs"
+
+
+def analysis_design(name):
+    """The settings of design `name`, or {} when the study does not run it."""
+    return config["designs"].get(name, {})
+
+
+def analysis_tables():
+    """The analysis tables this study makes, by kind (docs/pipeline.md)."""
+    designs = config["designs"]
+    tables = {}
+    if "sobol" in designs:
+        tables["sobol"] = f"{ANALYSIS_DIR}/sobol.parquet"
+        tables["sobol_convergence"] = f"{ANALYSIS_DIR}/sobol_convergence.parquet"
+    if "morris" in designs:
+        tables["morris"] = f"{ANALYSIS_DIR}/morris.parquet"
+    if "grid" in designs:
+        tables["critical_speed"] = f"{ANALYSIS_DIR}/critical_speed.parquet"
+        tables["critical_speed_fit"] = f"{ANALYSIS_DIR}/critical_speed_fit.parquet"
+    return tables
+
+
+def sobol_second_order(wildcards):
+    return bool(analysis_design("sobol").get("second_order", False))
+
+
+def sobol_seed(wildcards):
+    return analysis_design("sobol").get("seed")
+
+
+def morris_levels(wildcards):
+    return analysis_design("morris").get("levels")
+
+
+def morris_seed(wildcards):
+    return analysis_design("morris").get("seed")
+
+
+def grid_factors(wildcards):
+    return list(analysis_design("grid").get("factors", {}))
+
+
+REPORT_STUDY = f"results/{config['study']}"
+
+
+def report_histories():
+    """The history tables the figures draw, by name."""
+    names = [entry["name"] for entry in config.get("histories") or []]
+    return {name: f"{REPORT_STUDY}/histories/{name}.parquet" for name in names}
+
+
+def figures_inputs(wildcards):
+    """results.parquet, every analysis table of the study and every history."""
+    tables = {f"table_{kind}": path for kind, path in analysis_tables().items()}
+    histories = {f"history_{name}": path for name, path in report_histories().items()}
+    return {"results": ANALYSIS_RESULTS, **tables, **histories}
+
+
+def report_inputs(wildcards):
+    """results.parquet, every analysis table of the study and the figures."""
+    tables = {f"table_{kind}": path for kind, path in analysis_tables().items()}
+    return {"results": ANALYSIS_RESULTS, "figures": f"{REPORT_STUDY}/figures", **tables}
