@@ -91,3 +91,25 @@ def test_every_workflow_script_logs_through_logged_job():
         ]
         assert "logged_job" in calls, script.name
         assert "open" not in calls and "print" not in calls, script.name
+
+
+def test_a_full_log_does_not_turn_the_jobs_own_exit_into_a_traceback(tmp_path):
+    """The file system refuses the log's writes (RLIMIT_FSIZE): the job still ends the
+    way its code says (here: one line, exit code 3), not with an OSError from the log."""
+    proc, log = run_job(
+        tmp_path,
+        """
+        import resource, sys
+        from corrugation.study.joblog import logged_job
+
+        with logged_job(sys.argv[1], "demo") as logger:
+            resource.setrlimit(resource.RLIMIT_FSIZE, (400, resource.RLIM_INFINITY))
+            for i in range(100):
+                logger.info("line %d of a log that does not fit", i)
+            print("and stderr too " * 20, file=sys.stderr)
+        sys.exit("corrugation: cannot write (the disk is full)")
+        """,
+    )
+    assert proc.returncode == 1
+    assert proc.stderr.strip() == "corrugation: cannot write (the disk is full)"
+    assert 0 < len(log) <= 400

@@ -26,19 +26,22 @@ FORMAT = "%(asctime)s %(levelname)s %(name)s: %(message)s"
 def logged_job(log_path: str | os.PathLike, rule: str) -> Iterator[logging.Logger]:
     """Send this process's log records and its stderr to `log_path` (overwritten); on an
     exception, log its traceback there and re-raise."""
-    with open(log_path, "w", encoding="utf-8", buffering=1) as stream:
-        handler = logging.StreamHandler(stream)
-        handler.setFormatter(logging.Formatter(FORMAT))
-        logging.basicConfig(handlers=[handler], level=logging.INFO, force=True)
-        try:
-            with _stderr_into(stream):
-                try:
-                    yield logging.getLogger(rule)
-                except Exception:
-                    logging.exception("rule %s failed", rule)
-                    raise
-        finally:
-            logging.getLogger().removeHandler(handler)
+    stream = open(log_path, "w", encoding="utf-8", buffering=1)
+    handler = logging.StreamHandler(stream)
+    handler.setFormatter(logging.Formatter(FORMAT))
+    logging.basicConfig(handlers=[handler], level=logging.INFO, force=True)
+    try:
+        with _stderr_into(stream):
+            try:
+                yield logging.getLogger(rule)
+            except Exception:
+                logging.exception("rule %s failed", rule)
+                raise
+    finally:
+        logging.getLogger().removeHandler(handler)
+        # a full disk: what could not be written is lost, the job's own error is not
+        with contextlib.suppress(OSError):
+            stream.close()
 
 
 @contextlib.contextmanager
@@ -53,7 +56,7 @@ def _stderr_into(stream: TextIO) -> Iterator[None]:
     saved_fd = os.dup(2)
     saved_stderr = sys.stderr
     os.dup2(stream.fileno(), 2)
-    sys.stderr = stream
+    sys.stderr = _Unfailing(stream)
     try:
         yield
     finally:
@@ -62,6 +65,30 @@ def _stderr_into(stream: TextIO) -> Iterator[None]:
         sys.stderr = saved_stderr
         os.dup2(saved_fd, 2)
         os.close(saved_fd)
+
+
+class _Unfailing(io.TextIOBase):
+    """`stream` as stderr: a write the disk refuses is dropped, as a terminal's would
+    never fail, so that a full disk cannot turn a diagnostic into the job's error."""
+
+    def __init__(self, stream: TextIO):
+        super().__init__()
+        self._stream = stream
+
+    def writable(self) -> bool:
+        return True
+
+    def fileno(self) -> int:
+        return self._stream.fileno()
+
+    def write(self, text: str) -> int:
+        with contextlib.suppress(OSError):
+            self._stream.write(text)
+        return len(text)
+
+    def flush(self) -> None:
+        with contextlib.suppress(OSError):
+            self._stream.flush()
 
 
 class LineWriter(io.TextIOBase):
