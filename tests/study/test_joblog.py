@@ -4,6 +4,7 @@ holds its records, its stderr (Python's and the file descriptor's) and its trace
 from __future__ import annotations
 
 import ast
+import errno
 import logging
 import subprocess
 import sys
@@ -93,23 +94,30 @@ def test_every_workflow_script_logs_through_logged_job():
         assert "open" not in calls and "print" not in calls, script.name
 
 
-def test_a_full_log_does_not_turn_the_jobs_own_exit_into_a_traceback(tmp_path):
-    """The file system refuses the log's writes (RLIMIT_FSIZE): the job still ends the
-    way its code says (here: one line, exit code 3), not with an OSError from the log."""
+def test_a_full_log_raises_for_progress_lines_only_and_never_hides_the_jobs_exit(tmp_path):
+    """The file system refuses the log's writes (RLIMIT_FSIZE). Records and stderr are
+    dropped; a stage's progress line (LineWriter) raises OSError, so `run_shard` can stop
+    with its one-line StorageError as it did when it printed to the file; and the job
+    ends the way its code says, not with an OSError from closing the log."""
     proc, log = run_job(
         tmp_path,
         """
         import resource, sys
-        from corrugation.study.joblog import logged_job
+        from corrugation.study.joblog import LineWriter, logged_job
 
         with logged_job(sys.argv[1], "demo") as logger:
             resource.setrlimit(resource.RLIMIT_FSIZE, (400, resource.RLIM_INFINITY))
             for i in range(100):
                 logger.info("line %d of a log that does not fit", i)
             print("and stderr too " * 20, file=sys.stderr)
-        sys.exit("corrugation: cannot write (the disk is full)")
+            try:
+                print("a progress line", file=LineWriter(logger), flush=True)
+                raised = None
+            except OSError as error:
+                raised = error.errno
+        sys.exit(f"corrugation: cannot write (errno {raised})")
         """,
     )
     assert proc.returncode == 1
-    assert proc.stderr.strip() == "corrugation: cannot write (the disk is full)"
+    assert proc.stderr.strip() == f"corrugation: cannot write (errno {errno.EFBIG})"
     assert 0 < len(log) <= 400

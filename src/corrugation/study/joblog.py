@@ -20,6 +20,7 @@ from typing import TextIO
 __all__ = ["FORMAT", "LineWriter", "logged_job"]
 
 FORMAT = "%(asctime)s %(levelname)s %(name)s: %(message)s"
+MUST_WRITE = "must_write"  # a record whose failed write raises (see LineWriter)
 
 
 @contextlib.contextmanager
@@ -27,7 +28,7 @@ def logged_job(log_path: str | os.PathLike, rule: str) -> Iterator[logging.Logge
     """Send this process's log records and its stderr to `log_path` (overwritten); on an
     exception, log its traceback there and re-raise."""
     stream = open(log_path, "w", encoding="utf-8", buffering=1)
-    handler = logging.StreamHandler(stream)
+    handler = _JobLogHandler(stream)
     handler.setFormatter(logging.Formatter(FORMAT))
     logging.basicConfig(handlers=[handler], level=logging.INFO, force=True)
     try:
@@ -42,6 +43,16 @@ def logged_job(log_path: str | os.PathLike, rule: str) -> Iterator[logging.Logge
         # a full disk: what could not be written is lost, the job's own error is not
         with contextlib.suppress(OSError):
             stream.close()
+
+
+class _JobLogHandler(logging.StreamHandler):
+    """The job log's handler: a record that cannot be written is dropped (`logging`'s
+    way), unless it is marked MUST_WRITE, whose write error is raised."""
+
+    def handleError(self, record: logging.LogRecord) -> None:
+        if getattr(record, MUST_WRITE, False):
+            raise  # the OSError of the failed write, being handled in `emit`
+        super().handleError(record)
 
 
 @contextlib.contextmanager
@@ -92,7 +103,13 @@ class _Unfailing(io.TextIOBase):
 
 
 class LineWriter(io.TextIOBase):
-    """A text stream that sends each complete line written to it to `logger`."""
+    """A text stream that writes each complete line to the job's log as a record of
+    `logger`, in the log's format.
+
+    Unlike other records, a line the disk refuses raises `OSError` (as a `print` to the
+    log file did): the stage functions treat that as the full disk it is (`run_shard`
+    stops with its one-line `StorageError`).
+    """
 
     def __init__(self, logger: logging.Logger, level: int = logging.INFO):
         super().__init__()
@@ -104,10 +121,13 @@ class LineWriter(io.TextIOBase):
     def write(self, text: str) -> int:
         *lines, self._pending = (self._pending + text).split("\n")
         for line in lines:
-            self._logger.log(self._level, "%s", line)
+            self._emit(line)
         return len(text)
 
     def flush(self) -> None:
         if self._pending:
-            self._logger.log(self._level, "%s", self._pending)
+            self._emit(self._pending)
             self._pending = ""
+
+    def _emit(self, line: str) -> None:
+        self._logger.log(self._level, "%s", line, extra={MUST_WRITE: True})
