@@ -7,7 +7,7 @@ BIN := $(VENV)/bin
 CORES ?= all
 STAMP := $(VENV)/.installed
 
-.PHONY: run test lint format bench clean-results
+.PHONY: run test slurm-test lint format bench clean-results
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -20,6 +20,11 @@ run: $(STAMP)
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -n 2 --dist loadgroup -q
+
+# A one-node SLURM cluster on localhost (installed and started here if none is running;
+# root on Debian), a small study through profiles/slurm, torn down after: tests/slurm/.
+slurm-test: $(STAMP)
+	$(BIN)/python tests/slurm/check_cluster.py
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks workflow/scripts
