@@ -30,8 +30,13 @@ jobs: 100                    # SLURM jobs queued at once
 # node that runs snakemake, with up to this many CPUs.
 local-cores: 2
 groups: [simulate=shards, history=shards]
-# the simulate rule asks for its own mem_mb (the run budget + 1 GB) and runtime; the
-# history rule takes default-resources
+# Per rule. simulate's mem_mb comes from the rule (the study's run budget + 1 GB); its own
+# runtime (a minute a run) would ask for days for a large shard, so it is set here: 60 min
+# is 24,000 runs of the hardest default corner (0.15 s). A group of shards in series asks
+# for the sum.
+set-resources:
+  simulate: {runtime: 60, cpus_per_task: 1}
+  history: {runtime: 10, mem_mb: 2000, cpus_per_task: 1}
 latency-wait: 60             # shared file systems show new files late
 max-jobs-per-second: 5
 max-status-checks-per-second: 0.5

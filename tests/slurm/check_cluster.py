@@ -156,7 +156,13 @@ class Checks:
         assert rc == 0, f"the local run failed ({rc}):\n{out[-3000:]}"
         self.reference = self.local.results()
         self.local_s = took
-        n_shards = len(self.local.shard_files())
+        shards = [p.removesuffix(".parquet") for p in self.local.shard_files()]
+        n_shards = len(shards)
+        own_s = sum(self.local.shard_seconds(s) for s in shards)
+        self.local_start_s = (own_s - self.reference["wall_s"].sum()) / n_shards
+        self.measured["local job start-up"] = (
+            f"{self.local_start_s:.1f} s a shard (its own time less its runs')"
+        )
         return f"{len(self.reference)} runs in {n_shards} shards, {took:.1f} s"
 
     def slurm_equals_local(self) -> str:
@@ -192,7 +198,7 @@ class Checks:
     def kill_and_resume(self) -> str:
         start = time.monotonic()
         before = self.cluster.job_ids()
-        slow = {FAULT: "delay=1@always"}  # each run sleeps 1 s: a shard is caught mid-way
+        slow = {FAULT: "delay=0.5@always"}  # each run sleeps 0.5 s: a shard is caught mid-way
         args = slurm_args(1, 1, "--retries", "0")  # one shard per job, on 1 CPU
         proc = self.killed.start(*args, env=slow, log="kill.log")
         victim, victim_shards = self._cancel_a_running_shard(proc, before)
@@ -249,6 +255,7 @@ def main() -> int:
     for sig in (signal.SIGTERM, signal.SIGHUP):  # tear down on `timeout` or a closed shell
         signal.signal(sig, lambda signum, _: sys.exit(f"slurm-test: stopped by signal {signum}"))
     scratch = Path(tempfile.mkdtemp(prefix="corrugation-slurm-test-"))
+    begin = time.monotonic()
     cluster = LocalCluster()
     passed = failed = 0
     try:
@@ -267,6 +274,8 @@ def main() -> int:
             )
         else:
             say("cluster: using the SLURM cluster that is already running")
+        load = os.getloadavg()[0]
+        say(f"machine: load average {load:.1f} on {os.cpu_count()} CPUs (times scale with it)")
         checks = Checks(cluster, scratch)
         for name, check in [
             ("local reference run", checks.local_reference),
@@ -287,7 +296,8 @@ def main() -> int:
             checks.measured["per-job overhead"] = (
                 f"{mean:.1f} s mean on the node beyond the shard's own time "
                 f"({len(checks.overheads)} jobs, {min(checks.overheads):.0f}-"
-                f"{max(checks.overheads):.0f} s)"
+                f"{max(checks.overheads):.0f} s), {mean / checks.local_start_s:.1f}x a local "
+                "job's start-up"
             )
         for what, value in checks.measured.items():
             say(f"measured {what}: {value}")
@@ -297,7 +307,7 @@ def main() -> int:
         cluster.down()
         if not failed and not options.keep:
             shutil.rmtree(scratch, ignore_errors=True)
-    say(f"{passed} passed, {failed} failed")
+    say(f"{passed} passed, {failed} failed, in {time.monotonic() - begin:.0f} s")
     return 1 if failed else 0
 
 
