@@ -39,6 +39,7 @@ SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
 TIMING = ["wall_s", "cached"]
 FAULT = "CORRUGATION_FAULT_INJECT"
 SNAKEMAKE_LIMIT_S = 240
+STARTED: list[subprocess.Popen] = []  # snakemake runs, stopped at the end if still running
 
 
 def say(line: str) -> None:
@@ -70,6 +71,7 @@ class Workdir:
             start_new_session=True,
         )
         out.close()
+        STARTED.append(proc)
         return proc
 
     def run(self, *args: str, env: dict | None = None, log: str) -> tuple[int, float, str]:
@@ -100,8 +102,8 @@ class Workdir:
 
 
 def clean_env() -> dict:
-    """This environment without a fault hook or a SLURM_CONF of our own choosing."""
-    return {k: v for k, v in os.environ.items() if k not in (FAULT, "SLURM_CONF")}
+    """This environment without a fault hook."""
+    return {k: v for k, v in os.environ.items() if k != FAULT}
 
 
 def shards_in(text: str) -> set[str]:
@@ -256,13 +258,15 @@ def main() -> int:
         signal.signal(sig, lambda signum, _: sys.exit(f"slurm-test: stopped by signal {signum}"))
     scratch = Path(tempfile.mkdtemp(prefix="corrugation-slurm-test-"))
     begin = time.monotonic()
-    cluster = LocalCluster()
+    # two CPUs, whatever the machine: a group of the 4 shards then shows the cap
+    cluster = LocalCluster(cpus=min(2, len(os.sched_getaffinity(0))))
     passed = failed = 0
     try:
         try:
             cluster.up()
         except ClusterError as error:
             say(f"FAIL cluster bring-up: {error}")
+            say("0 passed, 1 failed")
             return 1
         if cluster.started:
             installed = f"; packages installed in {cluster.install_s:.0f} s" * (
@@ -304,6 +308,10 @@ def main() -> int:
         if failed:
             say(cluster.logs() + f"\nscratch directory kept: {scratch}")
     finally:
+        for proc in STARTED:
+            if proc.poll() is None:
+                os.killpg(proc.pid, signal.SIGKILL)
+                proc.wait()
         cluster.down()
         if not failed and not options.keep:
             shutil.rmtree(scratch, ignore_errors=True)

@@ -118,7 +118,7 @@ class LocalCluster:
     """A running cluster for the test: one it found, or one it started (and stops)."""
 
     def __init__(self, cpus: int | None = None):
-        self.cpus = cpus or len(os.sched_getaffinity(0))
+        self.cpus = cpus or len(os.sched_getaffinity(0))  # the node's CPUs
         self.started = False
         self.state: Path | None = None
         self.daemons: dict[str, subprocess.Popen] = {}
@@ -128,7 +128,17 @@ class LocalCluster:
 
     # -- bring-up ---------------------------------------------------------------------
     def up(self) -> LocalCluster:
+        try:
+            return self._up()
+        except ClusterError:
+            raise
+        except Exception as error:  # a missing user, a busy port, a full disk: say which
+            raise ClusterError(f"{type(error).__name__}: {error}") from error
+
+    def _up(self) -> LocalCluster:
         if shutil.which("scontrol") and cluster_answers():
+            cpus = run(["sinfo", "-h", "-o", "%c"], check=True).stdout.split()
+            self.cpus = min([self.cpus, *(int(c.rstrip("+")) for c in cpus)])
             self.jobs_before = self.job_ids()
             return self
         if shutil.which("slurmctld") is None or shutil.which("munged") is None:
@@ -140,6 +150,7 @@ class LocalCluster:
                 f"no SLURM cluster answers, but {SLURM_CONF} is not ours: start that "
                 "cluster, or move its config away, and run again"
             )
+        os.environ.pop("SLURM_CONF", None)  # ours is at the default path
         start = time.monotonic()
         self.started = True
         self.state = Path(tempfile.mkdtemp(prefix="corrugation-slurm-"))
@@ -207,9 +218,10 @@ class LocalCluster:
             time.sleep(0.2)
         why = "exited" if self.daemons[name].poll() is not None else f"not ready in {timeout_s} s"
         tail = ""
-        for path in (log, self.state / f"{name}.out"):
-            if path.exists():
-                tail += "".join(path.read_text(errors="replace").splitlines(True)[-15:])
+        for path in (log, self.state / f"{name}.out"):  # its log file, else its output
+            if path.exists() and path.stat().st_size:
+                tail = "".join(path.read_text(errors="replace").splitlines(True)[-8:])
+                break
         raise ClusterError(f"{name} {why}; the end of its log:\n{tail}")
 
     def _node_idle(self) -> bool:
