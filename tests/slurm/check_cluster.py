@@ -133,7 +133,10 @@ def job_overheads(cluster: LocalCluster, workdir: Workdir, job_ids: list[str]) -
     """Per single-shard job: its time on the node less the shard's own time."""
     overheads = []
     for job_id in job_ids:
-        info = cluster.job_info(job_id)
+        try:
+            info = cluster.job_info(job_id)
+        except ClusterError:  # gone from slurmctld (MinJobAge): a measurement, not a check
+            continue
         shards = shards_in(workdir.slurm_log(job_id))
         if info.get("JobState") != "COMPLETED" or len(shards) != 1:
             continue
@@ -214,6 +217,7 @@ class Checks:
         missing = {f"{s}.parquet" for s in victim_shards}
         assert made == all_shards - missing, f"after scancel {victim}: made {sorted(made)}"
         first_jobs = sorted(self.cluster.job_ids() - before, key=int)
+        self.overheads = job_overheads(self.cluster, self.killed, first_jobs)
 
         before = self.cluster.job_ids()
         rc, _, out = self.killed.run(*slurm_args(1, 1), log="rerun.log")
@@ -228,7 +232,7 @@ class Checks:
         same_results(self.killed, self.reference)
         took = time.monotonic() - start
         rerun_jobs = sorted(self.cluster.job_ids() - before, key=int)
-        self.overheads = job_overheads(self.cluster, self.killed, first_jobs + rerun_jobs)
+        self.overheads += job_overheads(self.cluster, self.killed, rerun_jobs)
         self.measured["kill-and-resume check"] = f"{took:.1f} s (both runs)"
         return (
             f"scancel {victim} ({shard}) failed that shard alone; the rerun ran it again, "
