@@ -136,6 +136,9 @@ class LocalCluster:
             raise ClusterError(f"{type(error).__name__}: {error}") from error
 
     def _up(self) -> LocalCluster:
+        for sbin in ("/usr/sbin", "/sbin"):  # the daemons live there; PATH may lack it
+            if sbin not in os.environ["PATH"].split(":"):
+                os.environ["PATH"] += f":{sbin}"
         if shutil.which("scontrol") and cluster_answers():
             cpus = run(["sinfo", "-h", "-o", "%c"], check=True).stdout.split()
             self.cpus = min([self.cpus, *(int(c.rstrip("+")) for c in cpus)])
