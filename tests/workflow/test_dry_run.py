@@ -16,7 +16,7 @@ def test_dry_run_of_the_large_study_shows_the_whole_plan(workdir):
                   if len(line.split()) == 2 and line.split()[1].isdigit())  # fmt: skip
     assert counts["simulate"] == "64"  # 10,240 runs in shards of 160
     assert counts["design"] == "1" and counts["gather"] == "1"
-    assert elapsed_s < 30, f"dry run took {elapsed_s:.1f} s"
+    # Its time is measured by benchmarks/bench_study.py, not asserted on a shared machine.
     print(f"dry run of config/large.yaml: {elapsed_s:.2f} s, {counts['total']} jobs")
 
 
