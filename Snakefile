@@ -18,6 +18,14 @@ include: "workflow/rules/analysis.smk"
 include: "workflow/rules/report.smk"
 
 
+# Every table's config hash is known only now (the analysis tables are in analysis.smk).
+if workflow.is_main_process:
+    try:
+        checked_results(RESULTS, pipeline_tables())
+    except ConfigError as error:
+        raise ConfigError(str(error)) from None
+
+
 rule all:
     default_target: True
     input:

@@ -4,11 +4,14 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
+from pathlib import Path
 
 from corrugation import __version__
 from corrugation.model.contact import CONTACT_LAWS
-from corrugation.scenario import DISCRETISATIONS, MAX_SPEED_KMH, Scenario
+from corrugation.scenario import DEFAULT_CONTACT, DISCRETISATIONS, MAX_SPEED_KMH, Scenario
+from corrugation.solver.discretisation import DEFAULT_BUDGET
 
 __all__ = ["main"]
 
@@ -72,9 +75,9 @@ def _parser() -> argparse.ArgumentParser:
     )
     sim.add_argument(
         "--contact",
-        default="linear",
+        default=DEFAULT_CONTACT,
         choices=CONTACT_LAWS,
-        help="contact law: 'linear' (the paper's, default) or 'hertz'",
+        help=f"contact law: 'linear' (the paper's) or 'hertz' (default {DEFAULT_CONTACT})",
     )
     sim.add_argument("--json", action="store_true", help="print one JSON object of metrics")
     sim.add_argument(
@@ -82,7 +85,35 @@ def _parser() -> argparse.ArgumentParser:
         metavar="FILE.parquet",
         help="also write the time histories to this Parquet file",
     )
+    sim.add_argument(
+        "--max-steps",
+        type=float,
+        default=DEFAULT_BUDGET["max_steps"],
+        help=f"refuse a run of more time steps (default {DEFAULT_BUDGET['max_steps']:g})",
+    )
+    sim.add_argument(
+        "--max-memory-mb",
+        type=float,
+        default=DEFAULT_BUDGET["max_memory_mb"],
+        help="refuse a run needing more working memory, MiB (default "
+        f"{DEFAULT_BUDGET['max_memory_mb']:g})",
+    )
     return parser
+
+
+def _history_problem(path: str) -> str | None:
+    """Why the history cannot be written to `path`, checked before the run."""
+    target = Path(path)
+    if target.is_dir():
+        return f"--history {path} is a directory; give a file name"
+    folder = target.parent if str(target.parent) else Path(".")
+    if not folder.is_dir():
+        return f"--history {path}: folder {folder} does not exist"
+    if target.exists() and not os.access(target, os.W_OK):
+        return f"--history {path} is not writable"
+    if not target.exists() and not os.access(folder, os.W_OK | os.X_OK):
+        return f"--history {path}: folder {folder} is not writable"
+    return None
 
 
 def _table(metrics: dict) -> str:
@@ -96,6 +127,11 @@ def _table(metrics: dict) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
+    if args.history is not None:
+        problem = _history_problem(args.history)
+        if problem is not None:
+            print(f"corrugation: error: {problem}", file=sys.stderr)
+            return 2
     from corrugation.simulation import SimulationError, simulate  # numba loads only here
 
     scenario = Scenario(
@@ -110,6 +146,7 @@ def main(argv: list[str] | None = None) -> int:
             discretisation=args.discretisation,
             contact=args.contact,
             history=args.history is not None,
+            budget={"max_steps": args.max_steps, "max_memory_mb": args.max_memory_mb},
         )
     except ValueError as error:
         print(f"corrugation: error: {error}", file=sys.stderr)

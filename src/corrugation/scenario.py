@@ -1,8 +1,18 @@
-"""What one run varies, and the checks that reject bad input before any work."""
+"""What one run varies, and the checks that reject bad input before any work.
+
+`PLAUSIBLE_RANGES` is the one table of what a model parameter may be: generous bounds
+(orders of magnitude around the paper's values, not percent), so that a typo such as a
+support stiffness of 1e-300 is refused before any work instead of giving `ok` runs with
+a rail deflection of 1e16 mm. A new field of `ModelParameters` gets one line there
+(README, "When things go wrong", says how to read it). `SCENARIO_RANGES` does the same
+for the four study inputs, and `RESULT_BOUNDS` bounds what a run may return (a run
+beyond them is failed with the reason, `simulation.simulate`).
+"""
 
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass, field, fields, replace
 
 from corrugation.model.contact import CONTACT_LAWS, ContactParameters
@@ -10,10 +20,92 @@ from corrugation.model.rail import RailParameters
 from corrugation.model.supports import SupportParameters
 from corrugation.model.vehicle import VehicleParameters, car_body_mass_kg
 
-__all__ = ["DISCRETISATIONS", "MAX_SPEED_KMH", "ModelParameters", "Scenario"]
+__all__ = [
+    "DEFAULT_CONTACT",
+    "DISCRETISATIONS",
+    "MAX_SPEED_KMH",
+    "PLAUSIBLE_RANGES",
+    "RESULT_BOUNDS",
+    "SCENARIO_RANGES",
+    "ModelParameters",
+    "Scenario",
+    "real_number",
+]
 
 MAX_SPEED_KMH = 500.0
 DISCRETISATIONS = ("converged", "paper")
+# One default contact law for the API, the CLI and a study's `fixed.contact` (schema):
+# the paper's linear law. The default study (config/config.yaml) chooses Hertz.
+DEFAULT_CONTACT = "linear"
+
+# `group.field` -> (least, most), inclusive, in the field's own unit.
+PLAUSIBLE_RANGES = {
+    "rail.youngs_modulus_pa": (1e9, 1e13),
+    "rail.second_moment_m4": (1e-7, 1e-3),
+    "rail.mass_per_length_kg_per_m": (1.0, 1e4),
+    "rail.length_m": (1.0, 1e4),
+    "rail.sleeper_spacing_m": (0.05, 10.0),
+    "supports.stiffness_n_per_m": (1e4, 1e10),
+    "supports.damping_n_s_per_m": (1.0, 1e8),
+    "vehicle.car_body_mass_kg": (1e2, 1e7),
+    "vehicle.bogie_mass_kg": (10.0, 1e6),
+    "vehicle.wheelset_mass_kg": (10.0, 1e5),
+    "vehicle.secondary_stiffness_n_per_m": (1e2, 1e9),
+    "vehicle.secondary_damping_n_s_per_m": (1.0, 1e8),
+    "vehicle.primary_stiffness_n_per_m": (1e2, 1e10),
+    "vehicle.primary_damping_n_s_per_m": (1.0, 1e8),
+    "vehicle.half_bogie_distance_m": (0.1, 100.0),
+    "vehicle.half_wheelbase_m": (0.1, 50.0),
+    "contact.hertz_coefficient_m_per_n23": (1e-10, 1e-5),
+    "contact.linear_stiffness_n_per_m": (1e6, 1e12),  # or None: Hertz linearised
+}
+# The study inputs' plausible ranges (the physical limits, > 0 etc., are in `validate`).
+SCENARIO_RANGES = {
+    "depth_mm": (0.0, 100.0),
+    "wavelength_m": (0.0, 1e3),
+    "axle_load_t": (0.0, 100.0),
+    "speed_kmh": (0.0, MAX_SPEED_KMH),
+}
+# |metric| beyond these is no result of a small-deflection model: the run is failed.
+RESULT_BOUNDS = {
+    "rail_disp_max_mm": 100.0,
+    "rail_disp_mid_max_mm": 100.0,
+    "static_rail_disp_mm": 100.0,
+    "wheel_disp_max_mm": 100.0,
+    "contact_force_max_kN": 1e4,
+    "contact_force_min_kN": 1e4,
+    "carbody_acc_max_ms2": 1e3,
+}
+
+
+def real_number(value, name: str) -> float:
+    """`value` as a float if it is a real number of any type (int, float, numpy's), else
+    `ValueError` naming `name`; an int too large for a float is refused, not overflowed."""
+    if isinstance(value, bool | numbers.Complex) and not isinstance(value, numbers.Real):
+        raise ValueError(f"{name} = {value!r} must be a real number")
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise ValueError(f"{name} = {_short(value)} must be a number")
+    try:
+        number = float(value)
+    except (OverflowError, ValueError, TypeError):
+        raise ValueError(f"{name} = {_short(value)} is too large for a float") from None
+    if not math.isfinite(number):
+        raise ValueError(f"{name} = {number} must be finite")
+    return number
+
+
+def _short(value, limit: int = 40) -> str:
+    text = repr(value)
+    return text if len(text) <= limit else f"{text[:limit]}... ({len(text)} characters)"
+
+
+def _check_range(name: str, value: float, bounds: tuple[float, float]) -> None:
+    least, most = bounds
+    if not least <= value <= most:
+        raise ValueError(
+            f"{name} = {value:g} is outside its plausible range [{least:g}, {most:g}] "
+            "(scenario.PLAUSIBLE_RANGES; a typo?)"
+        )
 
 
 @dataclass(frozen=True)
@@ -29,7 +121,8 @@ class ModelParameters:
     def from_dict(cls, overrides: dict | None) -> ModelParameters:
         """Defaults with `overrides` applied, e.g. `{"supports": {"stiffness_n_per_m": 2e7}}`.
 
-        Unknown groups or fields, and non-numeric values, raise `ValueError`.
+        Unknown groups or fields, non-numeric values and values outside
+        `PLAUSIBLE_RANGES` raise `ValueError`.
         """
         params = cls()
         for group, values in (overrides or {}).items():
@@ -43,16 +136,38 @@ class ModelParameters:
                     raise ValueError(
                         f"params.{group}.{name} is unknown; allowed: {', '.join(sorted(known))}"
                     )
-                optional = name == "linear_stiffness_n_per_m" and value is None
-                if not optional and (
-                    isinstance(value, bool)
-                    or not isinstance(value, int | float)
-                    or not math.isfinite(value)
-                    or value <= 0
-                ):
-                    raise ValueError(f"params.{group}.{name} = {value!r} must be a number > 0")
             params = replace(params, **{group: replace(current, **(values or {}))})
+        params.validate()
         return params
+
+    def validate(self) -> None:
+        """Raise `ValueError` for a field that is not a number in its plausible range."""
+        for group in fields(self):
+            current = getattr(self, group.name)
+            for item in fields(current):
+                key = f"{group.name}.{item.name}"
+                value = getattr(current, item.name)
+                if value is None and key == "contact.linear_stiffness_n_per_m":
+                    continue
+                number = real_number(value, f"params.{key}")
+                if number <= 0:
+                    raise ValueError(f"params.{key} = {value!r} must be a number > 0")
+                if key in PLAUSIBLE_RANGES:
+                    _check_range(f"params.{key}", number, PLAUSIBLE_RANGES[key])
+
+    def as_floats(self) -> ModelParameters:
+        """The same parameters with every number a Python float (numpy scalars too)."""
+        groups = {}
+        for group in fields(self):
+            current = getattr(self, group.name)
+            numbers_only = {
+                item.name: float(getattr(current, item.name))
+                for item in fields(current)
+                if isinstance(getattr(current, item.name), numbers.Real)
+                and not isinstance(getattr(current, item.name), bool)
+            }
+            groups[group.name] = replace(current, **numbers_only)
+        return replace(self, **groups)
 
 
 @dataclass(frozen=True)
@@ -78,12 +193,9 @@ class Scenario:
     def validate(self, vehicle: VehicleParameters | None = None) -> None:
         """Raise `ValueError` naming the field, its value and what is allowed."""
         vehicle = vehicle or VehicleParameters()
-        for name in ("depth_mm", "wavelength_m", "axle_load_t", "speed_kmh"):
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, int | float):
-                raise ValueError(f"{name} = {value!r} must be a number")
-            if not math.isfinite(value):
-                raise ValueError(f"{name} = {value} must be finite")
+        for name in SCENARIO_RANGES:
+            real_number(getattr(self, name), name)
+        self = self.as_floats()
         if self.depth_mm < 0:
             raise ValueError(f"depth_mm = {self.depth_mm} must be >= 0 (0 is a smooth rail)")
         if self.wavelength_m <= 0:
@@ -98,6 +210,12 @@ class Scenario:
                 f"axle_load_t = {self.axle_load_t} must exceed {least:g} t "
                 "(the bogies and wheelsets alone weigh that much per axle)"
             )
+        for name, bounds in SCENARIO_RANGES.items():
+            _check_range(name, getattr(self, name), bounds)
+
+    def as_floats(self) -> Scenario:
+        """The same scenario with Python floats (numpy scalars, ints; -0.0 as 0.0)."""
+        return Scenario(**{name: float(getattr(self, name)) + 0.0 for name in SCENARIO_RANGES})
 
 
 def validate_options(discretisation: str, contact: str) -> None:

@@ -9,14 +9,27 @@ import numpy as np
 import pandas as pd
 
 from corrugation.model.system import TrackSystem, build_system
-from corrugation.scenario import ModelParameters, Scenario, validate_options
-from corrugation.solver.discretisation import choose_discretisation
+from corrugation.scenario import (
+    DEFAULT_CONTACT,
+    RESULT_BOUNDS,
+    ModelParameters,
+    Scenario,
+    validate_options,
+)
+from corrugation.solver.discretisation import DEFAULT_BUDGET, choose_discretisation, run_size
 from corrugation.solver.metrics import history_frame, metrics_from_history
 from corrugation.solver.newmark import DivergenceError, solve_fast
 from corrugation.solver.reference import solve_reference
 from corrugation.solver.static import ConvergenceError, static_equilibrium
 
-__all__ = ["MODEL_VERSION", "SimulationError", "SimulationResult", "simulate"]
+__all__ = [
+    "DEFAULT_BUDGET",
+    "MODEL_VERSION",
+    "SimulationError",
+    "SimulationResult",
+    "check_run_size",
+    "simulate",
+]
 
 # Part of every run's content hash (run_id): bump it whenever a change to the physics or
 # the discretisation rule changes any result, so that cached runs are not reused.
@@ -48,21 +61,28 @@ def static_rail_deflection_m(system: TrackSystem) -> float:
 def simulate(
     scenario: Scenario,
     discretisation: str = "converged",
-    contact: str = "linear",
+    contact: str = DEFAULT_CONTACT,
     history: bool = False,
     params: ModelParameters | None = None,
     solver: str = "fast",
+    budget: dict | None = None,
 ) -> SimulationResult:
     """Simulate the half car passing over the corrugated rail of `scenario`.
 
-    Raises `ValueError` for bad input before any work, and `SimulationError` when the
-    run diverges.
+    Raises `ValueError` for bad input before any work (a run over `budget`, by default
+    `DEFAULT_BUDGET`, included: pass e.g. `budget={"max_steps": 10**7, "max_memory_mb":
+    8000}` to allow a bigger one), and `SimulationError` when the run diverges or its
+    results leave `scenario.RESULT_BOUNDS`.
     """
     params = params or ModelParameters()
+    params.validate()
+    params = params.as_floats()
     scenario.validate(params.vehicle)
+    scenario = scenario.as_floats()
     validate_options(discretisation, contact)
     if solver not in SOLVERS:
         raise ValueError(f"solver = {solver!r} is unknown; allowed: {', '.join(SOLVERS)}")
+    check_run_size(scenario, discretisation, params, budget)
     start = time.perf_counter()
     choice = choose_discretisation(
         discretisation,
@@ -85,6 +105,47 @@ def simulate(
     )
     if not all(np.isfinite(v) for v in metrics.values()):
         raise SimulationError(f"{scenario} ({discretisation}, {contact}): non-finite metrics")
+    for name, bound in RESULT_BOUNDS.items():
+        if abs(metrics[name]) > bound:
+            raise SimulationError(
+                f"{scenario} ({discretisation}, {contact}): {name} = {metrics[name]:.4g} "
+                f"is beyond the physical bound {bound:g} (scenario.RESULT_BOUNDS): check "
+                "the model parameters"
+            )
     return SimulationResult(
         scenario=scenario, metrics=metrics, history=history_frame(result) if history else None
     )
+
+
+def check_run_size(
+    scenario: Scenario,
+    discretisation: str,
+    params: ModelParameters,
+    budget: dict | None = None,
+) -> dict:
+    """`run_size` of one run; `ValueError` with the estimate if it is over `budget`."""
+    limits = DEFAULT_BUDGET | dict(budget or {})
+    for key in limits:
+        if key not in DEFAULT_BUDGET:
+            raise ValueError(f"budget.{key} is unknown; allowed: {', '.join(DEFAULT_BUDGET)}")
+        value = limits[key]
+        if isinstance(value, bool) or not isinstance(value, int | float) or not value > 0:
+            raise ValueError(f"budget.{key} = {value!r} must be a number > 0")
+    travel = build_system(params, scenario, 2, "linear").travel_m
+    size = run_size(
+        discretisation,
+        scenario.depth_m,
+        scenario.wavelength_m,
+        scenario.speed_m_per_s,
+        params.rail,
+        travel,
+    )
+    memory_mb = size["memory_bytes"] / 2**20
+    if size["n_steps"] > limits["max_steps"] or memory_mb > limits["max_memory_mb"]:
+        raise ValueError(
+            f"the run needs {size['n_steps']} steps and {memory_mb:.0f} MiB, over the "
+            f"budget of max_steps = {limits['max_steps']:g} / max_memory_mb = "
+            f"{limits['max_memory_mb']:g} (raise it with budget=... or --max-steps / "
+            "--max-memory-mb if you mean it)"
+        )
+    return size

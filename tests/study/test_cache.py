@@ -51,6 +51,6 @@ def test_an_invalid_entry_is_a_miss_and_is_overwritten(tmp_path, content):
 
 
 def test_non_finite_metrics_are_not_cached(tmp_path):
-    with pytest.raises(ValueError, match="metric y = nan of run r1 is not finite"):
+    with pytest.raises(ValueError, match=r"metric y = nan is not finite \(run r1\)"):
         RunCache(tmp_path).put("r1", {"y": float("nan")})
     assert not list(tmp_path.rglob("*"))

@@ -113,7 +113,7 @@ BAD_INPUTS = [
     (vehicle, "parameters.speed_kmh.max", DELETE, "'max' is a required property"),
     # wrong types
     (vehicle, "shard_size", "ten", "config shard_size = 'ten': 'ten' is not of type 'integer'"),
-    (vehicle, "parameters.depth_mm.min", "0", "config parameters.depth_mm.min = '0': '0' is not"),
+    (vehicle, "parameters.depth_mm.min", "0", "config parameters.depth_mm.min = '0' was read as a"),
     (vehicle, "designs.sobol.second_order", "yes", "designs.sobol.second_order = 'yes'"),
     (vehicle, "outputs", "dynamic_factor", "config outputs = 'dynamic_factor': "),
     # out of range for the schema, names not known
@@ -254,11 +254,11 @@ BAD_INPUTS = [
 def test_the_valid_configs_pass_and_get_defaults():
     config = validated(vehicle())
     assert config["model"] == "vehicle_track"
-    assert config["fixed"] == {"discretisation": "converged", "contact": "hertz", "params": {}}
+    assert config["fixed"] == {"discretisation": "converged", "contact": "linear", "params": {}}
     assert config["shard_size"] == 40
     assert config["designs"]["sobol"] == {"n": 8, "second_order": False, "seed": 20261214}
     assert config["designs"]["morris"]["levels"] == 4
-    assert config["budget"] == {"max_steps": 200000, "max_memory_mb": 2000}
+    assert config["budget"] == {"max_steps": 200000, "max_memory_mb": 2000, "max_runs": 1000000}
     assert validated(ishigami())["histories"] == []
 
 

@@ -69,7 +69,7 @@ def test_run_id_rounds_floats_canonically():
 @pytest.mark.parametrize(
     ("path", "value"),
     [
-        ("fixed", {"contact": "linear"}),
+        ("fixed", {"contact": "hertz"}),
         ("fixed", {"discretisation": "paper"}),
         ("fixed", {"params": {"supports": {"stiffness_n_per_m": 1e8}}}),
     ],  # fmt: skip

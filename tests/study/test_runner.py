@@ -140,7 +140,8 @@ def test_a_corrupt_shard_is_removed_by_gather(study):
 
 
 def test_a_foreign_shard_is_refused_not_removed(tmp_path):
-    path = tmp_path / "shard-00000.parquet"
+    path = tmp_path / "runs" / "shard-00000.parquet"
+    path.parent.mkdir()
     table = pa.table({"run_id": ["a"]}).replace_schema_metadata(
         {b"corrugation_schema_version": b"7", b"corrugation_kind": b"shard"}
     )

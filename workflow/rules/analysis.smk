@@ -61,6 +61,7 @@ rule sobol:
         second_order=sobol_second_order,
         seed=sobol_seed,
         allow_incomplete=config.get("allow_incomplete_sobol", False),
+        made_from=made_from(config, "sobol"),
     script:
         "../scripts/sobol.py"
 
@@ -79,6 +80,7 @@ rule morris:
         outputs=config["outputs"],
         levels=morris_levels,
         seed=morris_seed,
+        made_from=made_from(config, "morris"),
     script:
         "../scripts/morris.py"
 
@@ -96,5 +98,6 @@ rule critical_speed:
     params:
         factors=grid_factors,
         outputs=config["outputs"],
+        made_from=made_from(config, "critical_speed"),
     script:
         "../scripts/critical_speed.py"

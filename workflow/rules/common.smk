@@ -1,6 +1,8 @@
 # Config validation, shard arithmetic and input functions. Runs in every job on a
-# cluster, so everything here is cheap; the results-directory check runs only in the
-# main process.
+# cluster, so everything here is cheap (the shard count comes from design.parquet's
+# footer once the design exists); the config-file and results-directory checks run only
+# in the main process.
+import re
 import sys
 
 import jsonschema
@@ -10,8 +12,10 @@ from snakemake.utils import validate
 from corrugation.study.config import (
     ConfigError,
     check_config,
+    check_yaml_file,
     design_settings,
     format_schema_error,
+    made_from,
 )
 from corrugation.study.io import SchemaVersionError
 from corrugation.study.runner import check_results_dir
@@ -31,28 +35,49 @@ def validated(config):
     return config
 
 
-def checked_results(results_dir):
-    """Remove unreadable tables (so they are made again); refuse foreign versions.
+def is_dry_run(argv):
+    """Whether the command line asks for a dry run (-n, --dry-run, or -n among short
+    flags such as -np): Snakemake says so only after the workflow is parsed."""
+    for arg in argv:
+        if arg == "--":
+            break
+        if arg in ("-n", "--dry-run", "--dryrun", "--dry_run"):
+            return True
+        if re.fullmatch(r"-[A-Za-z]+", arg) and "n" in arg[1:] and arg[1] not in "sdcjCRUOP":
+            return True
+    return False
 
-    Dry runs too (Snakemake does not say at parse time which this is): the plan they
-    show is then the plan that runs.
-    """
+
+def checked_results(results_dir, expected):
+    """Remove the tables that are damaged or were made from another config, so that
+    they are made again (not in a dry run: it says what a real run would remove, and
+    removes nothing); refuse foreign versions and foreign files at pipeline paths."""
+    dry = is_dry_run(sys.argv[1:])
     try:
-        damaged, stale = check_results_dir(results_dir)
+        damaged, stale = check_results_dir(results_dir, remove=not dry, expected=expected)
     except SchemaVersionError as error:
         raise ConfigError(str(error)) from None
+    done = "would remove (dry run: nothing removed)" if dry else "removed"
     for path in damaged:
-        print(
-            f"corrugation: removed unreadable {path}; it will be made again",
-            file=sys.stderr,
-        )
+        print(f"corrugation: {done} unreadable {path}; it is made again", file=sys.stderr)
     for path in stale:
         print(
-            f"corrugation: removed {path} too, so that it is made again",
+            f"corrugation: {done} {path}: made from another config (or before tables "
+            "carried their config's hash); it is made again, runs from the cache",
             file=sys.stderr,
         )
 
 
+def checked_config_files(paths):
+    for path in paths:
+        try:
+            check_yaml_file(path)
+        except ConfigError as error:
+            raise ConfigError(str(error)) from None
+
+
+if workflow.is_main_process:
+    checked_config_files(workflow.configfiles)
 try:
     config = validated(config)
 except ConfigError as error:
@@ -60,22 +85,17 @@ except ConfigError as error:
 STUDY = config["study"]
 RESULTS = f"results/{STUDY}"
 CACHE = "results/cache"
-N_SHARDS = shard_count(config)
+N_SHARDS = shard_count(config, f"{RESULTS}/design.parquet")
 SHARDS = shard_paths(RESULTS, N_SHARDS)
 HISTORIES = {entry["name"]: entry for entry in config["histories"]}
 # A shard job needs its biggest run's memory plus the interpreter and the tables.
 SIMULATE_MEM_MB = int(config["budget"]["max_memory_mb"]) + 1000
 SIMULATE_RUNTIME_MIN = max(10, config["shard_size"])
 
-if workflow.is_main_process:
-    try:
-        checked_results(RESULTS)
-    except ConfigError as error:
-        raise ConfigError(str(error)) from None
 
 
 wildcard_constraints:
-    shard=r"\d{5}",
+    shard=r"\d{5,}",
     name="|".join(HISTORIES) or "no-histories",
 
 
@@ -87,6 +107,27 @@ def shard_number(wildcards):
 def history_entry(wildcards):
     """The `histories:` entry of a history job."""
     return HISTORIES[wildcards.name]
+
+
+def history_made_from(wildcards):
+    """The config hash a history table carries (`config.made_from`)."""
+    return made_from(config, "history", wildcards.name)
+
+
+def pipeline_tables():
+    """Every table this study's workflow makes: path -> (kind, config hash)."""
+    study = made_from(config, "design")
+    tables = {f"{RESULTS}/design.parquet": ("design", study)}
+    tables |= {path: ("shard", study) for path in SHARDS}
+    tables[f"{RESULTS}/results.parquet"] = ("results", study)
+    for name in HISTORIES:
+        tables[f"{RESULTS}/histories/{name}.parquet"] = (
+            "history",
+            made_from(config, "history", name),
+        )
+    for kind, path in analysis_tables().items():
+        tables[path] = (kind, made_from(config, kind))
+    return tables
 
 
 def history_paths():

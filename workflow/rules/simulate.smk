@@ -16,6 +16,7 @@ rule simulate:
         model=config["model"],
         fixed=config["fixed"],
         cache=CACHE,
+        made_from=made_from(config, "shard"),
     script:
         "../scripts/simulate.py"
 
@@ -32,6 +33,8 @@ rule gather:
     localrule: True
     params:
         model=config["model"],
+        fixed=config["fixed"],
+        made_from=made_from(config, "results"),
     script:
         "../scripts/gather.py"
 
@@ -45,5 +48,6 @@ rule history:
     params:
         entry=history_entry,
         fixed=config["fixed"],
+        made_from=history_made_from,
     script:
         "../scripts/history.py"

@@ -26,8 +26,9 @@ $defs:
     items: {type: number}
     minItems: 1
   seed:
+    description: "SALib takes 0 for no seed, so 0 is refused: the bootstraps must repeat"
     type: integer
-    minimum: 0
+    minimum: 1
     maximum: 4294967295
 
 properties:
@@ -35,6 +36,7 @@ properties:
     description: "results go to results/<study>/"
     type: string
     pattern: "^[A-Za-z0-9][A-Za-z0-9_.-]*$"
+    maxLength: 200
   model:
     enum: [vehicle_track, ishigami]
     default: vehicle_track
@@ -48,8 +50,9 @@ properties:
         enum: [converged, paper]
         default: converged
       contact:
+        description: "the API's and CLI's default too (scenario.DEFAULT_CONTACT)"
         enum: [linear, hertz]
-        default: hertz
+        default: linear
       params:
         description: "MODEL.md overrides, {group: {field: value}}"
         type: object
@@ -127,7 +130,7 @@ properties:
       additionalProperties: false
       required: [name, depth_mm, wavelength_m, axle_load_t, speed_kmh]
       properties:
-        name: {type: string, pattern: "^[A-Za-z0-9][A-Za-z0-9_.-]*$"}
+        name: {type: string, pattern: "^[A-Za-z0-9][A-Za-z0-9_.-]*$", maxLength: 200}
         depth_mm: {type: number}
         wavelength_m: {type: number}
         axle_load_t: {type: number}
@@ -147,5 +150,11 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      max_steps: {type: integer, minimum: 1, default: 200000}
-      max_memory_mb: {type: number, exclusiveMinimum: 0, default: 2000}
+      max_steps: {type: integer, minimum: 1, maximum: 1000000000000, default: 200000}
+      max_memory_mb: {type: number, exclusiveMinimum: 0, maximum: 100000000, default: 2000}
+      max_runs:
+        description: the most rows a design may have (checked from the config alone)
+        type: integer
+        minimum: 1
+        maximum: 1000000000
+        default: 1000000

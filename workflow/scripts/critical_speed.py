@@ -10,4 +10,5 @@ with logged_job(snakemake.log[0], "critical_speed"):  # noqa: F821 (snakemake is
         snakemake.output.fit,  # noqa: F821
         factors=list(snakemake.params.factors),  # noqa: F821
         outputs=list(snakemake.params.outputs),  # noqa: F821
+        made_from=snakemake.params.made_from,  # noqa: F821
     )

@@ -9,4 +9,6 @@ with open(snakemake.log[0], "w") as log:  # noqa: F821 (snakemake is injected)
         model=snakemake.params.model,  # noqa: F821
         output=snakemake.output[0],  # noqa: F821
         log=log,
+        fixed=snakemake.params.fixed,  # noqa: F821
+        made_from=snakemake.params.made_from,  # noqa: F821
     )

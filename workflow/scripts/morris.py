@@ -11,4 +11,5 @@ with logged_job(snakemake.log[0], "morris"):  # noqa: F821 (snakemake is injecte
         outputs=list(snakemake.params.outputs),  # noqa: F821
         num_levels=snakemake.params.levels,  # noqa: F821
         seed=snakemake.params.seed,  # noqa: F821
+        made_from=snakemake.params.made_from,  # noqa: F821
     )

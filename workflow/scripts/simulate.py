@@ -14,6 +14,7 @@ with open(snakemake.log[0], "w") as log:  # noqa: F821 (snakemake is injected)
             cache_dir=snakemake.params.cache,  # noqa: F821
             output=snakemake.output[0],  # noqa: F821
             log=log,
+            made_from=snakemake.params.made_from,  # noqa: F821
         )
     except StorageError as error:  # a full disk: one clear line, not a traceback
         sys.exit(f"corrugation: {error}")

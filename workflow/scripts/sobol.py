@@ -13,4 +13,5 @@ with logged_job(snakemake.log[0], "sobol"):  # noqa: F821 (snakemake is injected
         second_order=snakemake.params.second_order,  # noqa: F821
         seed=snakemake.params.seed,  # noqa: F821
         allow_incomplete=snakemake.params.allow_incomplete,  # noqa: F821
+        made_from=snakemake.params.made_from,  # noqa: F821
     )

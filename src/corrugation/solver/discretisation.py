@@ -25,13 +25,18 @@ from dataclasses import dataclass
 
 from corrugation.model.rail import RailParameters
 
-__all__ = ["Discretisation", "choose_discretisation"]
+__all__ = ["DEFAULT_BUDGET", "Discretisation", "choose_discretisation", "run_size"]
 
 STEPS_PER_PERIOD = 40
 ELEMENTS_PER_BENDING_WAVE = 8
 MIN_ELEMENTS_PER_BAY = 2
 F_SYSTEM_HZ = 100.0
 PAPER_DT_S = 0.005
+FLOATS_PER_STEP = 26  # peak working memory per time step, see `run_size`
+# The most one run may cost unless the caller says otherwise: `simulate(budget=...)`,
+# `corrugation simulate --max-steps/--max-memory-mb`, and a study's `budget` (its
+# schema, workflow/schemas/config.schema.yaml, has the same defaults).
+DEFAULT_BUDGET = {"max_steps": 200_000, "max_memory_mb": 2000.0}
 
 
 @dataclass(frozen=True)
@@ -91,7 +96,11 @@ def run_size(
     """Steps, DOF and the solver's working memory for one run, without running it.
 
     The fast solver holds the dense inverse of the rail's effective matrix (n_dof² floats)
-    and ~16 history channels per step.
+    and 15 history channels per step; the metrics and the history frame add temporaries
+    of the same length, so the peak is ~24 floats per step. Measured peak resident memory
+    (`ru_maxrss` less that before the run) at 259,200 steps × 322 DOF: 48 MiB, and at
+    270,000 steps × 3,042 DOF: 107 MiB; this estimate (26 floats per step) gives 52 and
+    124 MiB, an upper bound (16 per step gave 32 MiB, 1.5× low, at the long run).
     """
     choice = choose_discretisation(name, depth_m, wavelength_m, speed_m_per_s, rail)
     _, n_steps = choice.steps(travel_m / speed_m_per_s)
@@ -100,5 +109,5 @@ def run_size(
         "n_steps": n_steps,
         "elements_per_bay": choice.elements_per_bay,
         "n_dof": n_dof,
-        "memory_bytes": 8 * (n_dof**2 + 16 * (n_steps + 1)),
+        "memory_bytes": 8 * (n_dof**2 + FLOATS_PER_STEP * (n_steps + 1)),
     }

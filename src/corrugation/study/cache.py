@@ -1,9 +1,17 @@
 """The run cache: one small JSON file per finished run, keyed by its `run_id`.
 
 `results/cache/<run_id[:2]>/<run_id>.json` holds `{"schema_version", "kind": "run",
-"run_id", "metrics"}`. Entries are written atomically (temporary file, fsync, rename),
-so a process killed mid-write leaves no entry rather than half of one; an entry that is
-unreadable, of another schema version or of another run is a miss, and is overwritten.
+"run_id", "metrics", "checksum"}`. Entries are written atomically (temporary file, fsync,
+rename), so a process killed mid-write leaves no entry rather than half of one.
+
+An entry checks itself: `checksum` is the sha256 of the canonical JSON of its run_id and
+metrics, and the metrics must be exactly the model's names, each of its type (a finite
+float, an int, a bool). An entry that is unreadable, of another schema version or of
+another run, whose checksum does not match, or whose metrics are missing, extra,
+mistyped or non-finite is a miss (`RunCache.lookup` says why), and is overwritten by the
+recomputed run. Entries written before checksums existed (same schema version) are
+still read when their metrics pass the schema check, and gain a checksum then.
+
 JSON, not Parquet: writing takes ~1 ms (mostly the fsync) against ~4 ms, reading
 ~0.02 ms against ~2 ms, and Python's float repr round-trips exactly, so a cached run
 gives bit-identical results. Only successful runs are cached: a failure may be
@@ -12,6 +20,7 @@ transient (memory, an injected fault) and is tried again next time.
 
 from __future__ import annotations
 
+import hashlib
 import json
 import math
 import os
@@ -19,44 +28,107 @@ from pathlib import Path
 
 from corrugation.study.io import SCHEMA_VERSION, atomic_path
 
-__all__ = ["RunCache"]
+__all__ = ["RunCache", "checksum", "metrics_problem"]
+
+
+def checksum(run_id: str, metrics: dict) -> str:
+    """sha256 (hex) of `{"metrics": ..., "run_id": ...}` as sorted-key JSON."""
+    text = json.dumps({"metrics": metrics, "run_id": run_id}, sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def _type_problem(name: str, value, kind: str) -> str | None:
+    if kind == "boolean":
+        return None if isinstance(value, bool) else f"{name} = {value!r} is not a bool"
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        return f"{name} = {value!r} is not a number"
+    if kind == "Int64" and not isinstance(value, int):
+        return f"{name} = {value!r} is not an integer"
+    if isinstance(value, float) and not math.isfinite(value):
+        return f"{name} = {value!r} is not finite"
+    return None
+
+
+def metrics_problem(metrics, schema: dict[str, str] | None) -> str | None:
+    """Why `metrics` does not fit `schema` ({name: "float64" | "Int64" | "boolean"}), or
+    None. Without a schema only the values are checked (numbers or bools, finite)."""
+    if not isinstance(metrics, dict):
+        return f"metrics is a {type(metrics).__name__}, not an object"
+    if schema is not None:
+        missing = [name for name in schema if name not in metrics]
+        extra = [name for name in metrics if name not in schema]
+        if missing:
+            return f"metrics lack {', '.join(missing)}"
+        if extra:
+            return f"metrics have unknown {', '.join(map(str, extra))}"
+    for name, value in metrics.items():
+        kind = (schema or {}).get(name, "boolean" if isinstance(value, bool) else "float64")
+        problem = _type_problem(name, value, kind)
+        if problem is not None:
+            return problem
+    return None
 
 
 class RunCache:
-    """The runs finished so far, shared by every study under `root`."""
+    """The runs finished so far, shared by every study under `root`.
 
-    def __init__(self, root: str | os.PathLike):
+    `schema` ({metric name: dtype}, e.g. `runner.metric_dtypes(model)`) is what every
+    entry must hold; without it, any finite numbers and bools are accepted.
+    """
+
+    def __init__(self, root: str | os.PathLike, schema: dict[str, str] | None = None):
         self.root = Path(root)
+        self.schema = schema
 
     def path(self, run_id: str) -> Path:
         """Two-character fan-out keeps directories small at 10^5 entries."""
         return self.root / run_id[:2] / f"{run_id}.json"
 
+    def lookup(self, run_id: str) -> tuple[dict | None, str | None]:
+        """`(metrics, None)` for a valid entry; `(None, None)` when there is none;
+        `(None, why)` for an entry that is bad (and will be overwritten)."""
+        path = self.path(run_id)
+        try:
+            text = path.read_text()
+        except FileNotFoundError:
+            return None, None
+        except (OSError, UnicodeDecodeError) as error:
+            return None, f"unreadable ({error})"
+        try:
+            entry = json.loads(text)
+        except ValueError:
+            return None, "not valid JSON (truncated?)"
+        if not isinstance(entry, dict):
+            return None, "not a JSON object"
+        if entry.get("schema_version") != SCHEMA_VERSION:
+            return None, f"schema version {entry.get('schema_version')!r}, not {SCHEMA_VERSION}"
+        if entry.get("kind") != "run" or entry.get("run_id") != run_id:
+            return None, f"holds run {entry.get('run_id')!r}, not {run_id}"
+        metrics = entry.get("metrics")
+        problem = metrics_problem(metrics, self.schema)
+        if problem is not None:
+            return None, problem
+        if "checksum" not in entry:  # written before checksums: add one
+            self.put(run_id, metrics)
+        elif entry["checksum"] != checksum(run_id, metrics):
+            return None, "checksum does not match its content (edited or damaged)"
+        return metrics, None
+
     def get(self, run_id: str) -> dict | None:
         """The metrics of a finished run, or None if it is not (validly) cached."""
-        try:
-            entry = json.loads(self.path(run_id).read_text())
-        except (OSError, ValueError):
-            return None
-        valid = (
-            isinstance(entry, dict)
-            and entry.get("schema_version") == SCHEMA_VERSION
-            and entry.get("kind") == "run"
-            and entry.get("run_id") == run_id
-            and isinstance(entry.get("metrics"), dict)
-        )
-        return entry["metrics"] if valid else None
+        return self.lookup(run_id)[0]
 
     def put(self, run_id: str, metrics: dict) -> None:
-        """Store a run's metrics (finite numbers and bools) atomically."""
-        for name, value in metrics.items():
-            if isinstance(value, float) and not math.isfinite(value):
-                raise ValueError(f"metric {name} = {value} of run {run_id} is not finite")
+        """Store a run's metrics (finite numbers and bools, of the schema) atomically."""
+        problem = metrics_problem(metrics, self.schema)
+        if problem is not None:
+            raise ValueError(f"metric {problem} (run {run_id}); not cached")
         entry = {
             "schema_version": SCHEMA_VERSION,
             "kind": "run",
             "run_id": run_id,
             "metrics": metrics,
+            "checksum": checksum(run_id, metrics),
         }
         with atomic_path(self.path(run_id)) as tmp:
             tmp.write_text(json.dumps(entry, sort_keys=True))

@@ -9,8 +9,11 @@ naming the key, its value and what is allowed.
 
 from __future__ import annotations
 
+import hashlib
 import itertools
+import json
 import math
+import re
 
 from corrugation.model.system import build_system
 from corrugation.scenario import MAX_SPEED_KMH, ModelParameters, Scenario
@@ -23,8 +26,11 @@ __all__ = [
     "MODEL_METRICS",
     "ConfigError",
     "check_config",
+    "check_yaml_file",
+    "design_row_count",
     "design_settings",
     "format_schema_error",
+    "made_from",
     "model_parameters",
     "over_budget",
     "run_cost",
@@ -39,6 +45,14 @@ MODEL_METRICS = {"vehicle_track": METRIC_NAMES, "ishigami": ("y", "wall_s")}
 # Timing is not a result: it changes from run to run.
 NOT_OUTPUTS = ("wall_s",)
 DESIGN_KEYS = ("model", "fixed", "parameters", "base", "designs", "shard_size")
+# A study's or a history's name: a file name under results/ (the whole string matches).
+NAME_PATTERN = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]*")
+# Longest name: it becomes `.<name>.parquet.<8 random>.tmp` (under 255 bytes) and a path.
+MAX_NAME_CHARS = 200
+# What the pipeline writes directly under results/ besides the studies.
+RESERVED_STUDY_NAMES = ("cache",)
+# An int beyond this is no setting of a study (and may not fit a float or an int64).
+MAX_CONFIG_INT = 2**53
 
 
 class ConfigError(ValueError):
@@ -48,6 +62,52 @@ class ConfigError(ValueError):
 def design_settings(config: dict) -> dict:
     """The part of the config that decides the design table (and so every shard)."""
     return {key: config[key] for key in DESIGN_KEYS if key in config}
+
+
+# Which config parts decide each kind of table (besides the model and schema versions).
+ANALYSIS_KINDS = ("sobol", "sobol_convergence", "morris", "critical_speed", "critical_speed_fit")
+
+
+def _canonical_json(value) -> str:
+    def canon(x):
+        if isinstance(x, bool) or x is None or isinstance(x, str):
+            return x
+        if isinstance(x, int | float):
+            return repr(float(x) + 0.0)
+        if isinstance(x, dict):
+            return {str(k): canon(v) for k, v in x.items()}
+        if isinstance(x, list | tuple):
+            return [canon(v) for v in x]
+        return repr(x)
+
+    return json.dumps(canon(value), sort_keys=True)
+
+
+def made_from(config: dict, kind: str, name: str | None = None) -> str:
+    """A hash (16 hex) of what decides a table of `kind`: the design settings for the
+    design, shards and results (`name` unused); the model, fixed settings and the entry
+    `name` for a history; the design settings, outputs and `allow_incomplete_sobol` for
+    the analysis tables. Every table carries it (`io.write_parquet_atomic`), and a table
+    whose hash is not the current config's is rebuilt (`runner.check_results_dir`)."""
+    from corrugation.simulation import MODEL_VERSION
+    from corrugation.study.io import SCHEMA_VERSION
+
+    if kind in ("design", "shard", "results"):
+        parts = {"design": design_settings(config)}
+    elif kind == "history":
+        entry = next(e for e in config["histories"] if e["name"] == name)
+        parts = {"model": config["model"], "fixed": config["fixed"], "entry": entry}
+    elif kind in ANALYSIS_KINDS:
+        parts = {
+            "design": design_settings(config),
+            "outputs": config["outputs"],
+            "allow_incomplete_sobol": config.get("allow_incomplete_sobol", False),
+        }
+    else:
+        raise ValueError(f"no table kind {kind!r}")
+    parts |= {"kind": "history" if kind == "history" else "study", "model_version":
+              MODEL_VERSION, "schema_version": SCHEMA_VERSION}  # fmt: skip
+    return hashlib.sha256(_canonical_json(parts).encode()).hexdigest()[:16]
 
 
 def model_parameters(config: dict) -> ModelParameters:
@@ -70,12 +130,26 @@ def format_schema_error(error) -> str:
         return f"config{where}: unknown key {extra}; allowed keys: {allowed}"
     if error.validator == "required":
         return f"config{where}: {error.message}"
+    if error.validator == "type" and isinstance(value, str) and _looks_numeric(value):
+        return (
+            f"config{where} = {value!r} was read as a string, not a number: YAML reads 1e9 "
+            "so; write 1.0e+9 (a dot and a signed exponent) or 1000000000"
+        )
     if error.validator == "enum":
         allowed = ", ".join(map(str, error.schema["enum"]))
         if "propertyNames" in error.schema_path:
             return f"config{where}: unknown name {value!r}; allowed: {allowed}"
         return f"config{where} = {value!r} is not allowed; allowed: {allowed}"
-    return f"config{where} = {_short(value)}: {error.message}"
+    message = error.message if len(error.message) <= 160 else error.message[:157] + "..."
+    return f"config{where} = {_short(value)}: {message}"
+
+
+def _looks_numeric(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
 
 
 def _short(value, limit: int = 80) -> str:
@@ -88,6 +162,9 @@ def check_config(config: dict) -> None:
 
     `config` must already have passed the schema (with its defaults filled).
     """
+    _check_numbers(config, "config")
+    _check_file_names(config)
+    _check_run_count(config)
     params = model_parameters(config)
     _check_names(config)
     _check_ranges(config)
@@ -96,6 +173,104 @@ def check_config(config: dict) -> None:
     if config["model"] == "vehicle_track":
         _check_limits(config, params)
         _check_budget(config, params)
+
+
+def _check_numbers(value, where: str) -> None:
+    """Every number in the config finite and of a sane size: one line naming the key,
+    not an OverflowError from deep inside a check."""
+    if isinstance(value, dict):
+        for key, item in value.items():
+            _check_numbers(item, f"{where}.{key}" if where != "config" else f"config {key}")
+    elif isinstance(value, list):
+        for i, item in enumerate(value):
+            _check_numbers(item, f"{where}[{i}]")
+    elif isinstance(value, bool):
+        return
+    elif isinstance(value, int) and abs(value) > MAX_CONFIG_INT:
+        digits = len(str(abs(value)))
+        raise ConfigError(
+            f"{where} = an integer of {digits} digits is too large (at most {MAX_CONFIG_INT:g})"
+        )
+    elif isinstance(value, float) and not math.isfinite(value):
+        raise ConfigError(f"{where} = {value} must be a finite number")
+
+
+def _check_file_names(config: dict) -> None:
+    named = [("study", config["study"])]
+    named += [(f"histories[{i}].name", e["name"]) for i, e in enumerate(config["histories"])]
+    for where, name in named:
+        if len(name) > MAX_NAME_CHARS:
+            raise ConfigError(
+                f"config {where} = {_short(name, 40)} has {len(name)} characters; at most "
+                f"{MAX_NAME_CHARS} (it is a file name)"
+            )
+        if NAME_PATTERN.fullmatch(name) is None:
+            raise ConfigError(
+                f"config {where} = {name!r} must be letters, digits, '_', '.', '-' only, "
+                "starting with a letter or digit (no spaces, no trailing newline)"
+            )
+    if config["study"].lower() in RESERVED_STUDY_NAMES:
+        raise ConfigError(
+            f"config study = {config['study']!r} is reserved (results/{config['study']}/ is "
+            f"the pipeline's own: {', '.join(RESERVED_STUDY_NAMES)}); choose another name"
+        )
+
+
+def design_row_count(config: dict) -> int:
+    """Rows of the design, from the config alone (no sampling): an upper bound on its
+    distinct runs."""
+    designs = config["designs"]
+    d = len(config["parameters"])
+    rows = 0
+    if "oat" in designs:
+        rows += sum(len(values) for values in designs["oat"]["levels"].values())
+    if "grid" in designs:
+        rows += math.prod(len(values) for values in designs["grid"]["factors"].values())
+    if "sobol" in designs:
+        sobol = designs["sobol"]
+        rows += sobol["n"] * ((2 * d + 2) if sobol.get("second_order") else (d + 2))
+    if "morris" in designs:
+        rows += designs["morris"]["trajectories"] * (d + 1)
+    return rows
+
+
+def _check_run_count(config: dict) -> None:
+    rows = design_row_count(config)
+    limit = config["budget"]["max_runs"]
+    if rows > limit:
+        raise ConfigError(
+            f"config designs: the design has {rows} rows, over budget.max_runs = {limit} "
+            "(a smaller sobol.n, fewer grid values or trajectories; or raise the budget)"
+        )
+
+
+def check_yaml_file(path) -> None:
+    """Refuse a YAML config file that repeats a key in one mapping (YAML keeps the last
+    silently) or opts into YTE templating; one line naming the file, the key and line."""
+    import yaml
+
+    class _Strict(yaml.SafeLoader):
+        pass
+
+    def mapping(loader, node, deep=False):
+        seen = {}
+        for key_node, _ in node.value:
+            key = loader.construct_object(key_node, deep=deep)
+            if key in seen:
+                raise ConfigError(
+                    f"config file {path}: key {key!r} is given twice (lines "
+                    f"{seen[key] + 1} and {key_node.start_mark.line + 1}); YAML would keep "
+                    "the last silently"
+                )
+            seen[key] = key_node.start_mark.line
+        return loader.construct_mapping(node, deep=deep)
+
+    _Strict.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, mapping)
+    try:
+        with open(path) as handle:
+            yaml.load(handle, Loader=_Strict)  # noqa: S506 (a SafeLoader subclass)
+    except yaml.YAMLError as error:
+        raise ConfigError(f"config file {path}: not valid YAML ({' '.join(str(error).split())})")
 
 
 def _check_names(config: dict) -> None:
@@ -170,6 +345,13 @@ def _check_designs(config: dict) -> None:
             raise ConfigError(
                 f"config designs.morris.levels = {levels} must be even and >= 2 "
                 "(e.g. 4): odd levels bias the elementary effects"
+            )
+    if "grid" in designs and config["model"] == "vehicle_track":
+        if "speed_kmh" not in designs["grid"]["factors"]:
+            raise ConfigError(
+                f"config designs.grid.factors = {list(designs['grid']['factors'])} lacks "
+                "speed_kmh: the critical-speed stage finds each wavelength's worst speed on "
+                "the grid; add e.g. speed_kmh: [50.0, 100.0, 150.0, 200.0]"
             )
     if "grid" in designs:
         for name, values in designs["grid"]["factors"].items():

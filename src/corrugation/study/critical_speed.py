@@ -146,8 +146,10 @@ def write_critical_speed_tables(
     *,
     factors: list[str],
     outputs: list[str],
+    made_from: str | None = None,
 ) -> None:
-    """Read the results table, write `critical_speed.parquet` and `critical_speed_fit.parquet`."""
+    """Read the results table, write `critical_speed.parquet` and `critical_speed_fit.parquet`
+    (tagged `made_from`, the config hash of `config.made_from`)."""
     results = read_parquet_checked(results_path, "results")
     rows = results[results["design"] == "grid"]
     if rows.empty:
@@ -157,7 +159,7 @@ def write_critical_speed_tables(
     other = grid_other_factors(list(factors))
     critical = critical_speed_table(rows, outputs, other)
     fit = resonance_fit_table(critical, other)
-    write_parquet_atomic(critical, critical_path, "critical_speed")
-    write_parquet_atomic(fit, fit_path, "critical_speed_fit")
+    write_parquet_atomic(critical, critical_path, "critical_speed", made_from)
+    write_parquet_atomic(fit, fit_path, "critical_speed_fit", made_from)
     log.info("critical speeds:\n%s", critical.to_string(index=False))
     log.info("constant-frequency fit:\n%s", fit.to_string(index=False))

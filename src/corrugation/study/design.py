@@ -31,6 +31,7 @@ __all__ = [
     "run_id",
     "run_settings",
     "sobol_design",
+    "verify_run_ids",
 ]
 
 DESIGNS = ("oat", "grid", "sobol", "morris")
@@ -38,11 +39,12 @@ RUN_ID_CHARS = 16
 
 
 def _canonical(value):
-    """Floats as `repr(float(x))`, so 0.5, 0.50 and 1/2 hash alike; dict keys sorted."""
+    """Floats as `repr(float(x) + 0.0)`, so 0.5, 0.50, 1/2 and numpy's 0.5 hash alike
+    (and -0.0 as 0.0); dict keys sorted."""
     if isinstance(value, bool) or value is None or isinstance(value, str):
         return value
     if isinstance(value, int | float | np.floating | np.integer):
-        return repr(float(value))
+        return repr(float(value) + 0.0)
     if isinstance(value, dict):
         return {str(k): _canonical(v) for k, v in sorted(value.items())}
     if isinstance(value, list | tuple):
@@ -80,7 +82,7 @@ def _run_ids(rows: list[dict], settings: dict) -> list[str]:
     ids = []
     for inputs in rows:
         # What json.dumps would write: a float's repr never needs escaping.
-        pairs = ", ".join(f'"{k}": "{float(v)!r}"' for k, v in sorted(inputs.items()))
+        pairs = ", ".join(f'"{k}": "{float(v) + 0.0!r}"' for k, v in sorted(inputs.items()))
         inputs_text = f"{{{pairs}}}"
         text = f'{{"inputs": {inputs_text}, "settings": {settings_text}}}'
         ids.append(hashlib.sha256(text.encode()).hexdigest()[:RUN_ID_CHARS])
@@ -167,3 +169,25 @@ def build_design(config: dict) -> pd.DataFrame:
     ids = _run_ids(rows, settings)
     table.insert(0, "run_id", ids)
     return table.astype({"run_id": str, "design": str, "sweep": str})
+
+
+def verify_run_ids(table: pd.DataFrame, config: dict, where: str | object = "design") -> None:
+    """Raise `ValueError` naming the first row whose `run_id` is not the hash of its
+    inputs and `run_settings(config)` (a hand-edited design would otherwise give one
+    run's numbers to another). `config` needs only `model` and `fixed`."""
+    names = MODEL_INPUTS[config["model"]]
+    settings = run_settings(config)
+    rows = table[list(names)].to_dict("records")
+    expected = np.asarray(_run_ids(rows, settings), dtype=object)
+    found = table["run_id"].to_numpy(dtype=object)
+    bad = np.flatnonzero(expected != found)
+    if bad.size:
+        i = int(bad[0])
+        row = table.iloc[i]
+        inputs = ", ".join(f"{n} = {row[n]!r}" for n in names)
+        raise ValueError(
+            f"{where}: row {i} ({row['design']} #{row['design_index']}, {inputs}) has "
+            f"run_id {found[i]} but its inputs hash to {expected[i]} ({bad.size} rows "
+            "disagree); the design was edited or made by other settings: delete it and "
+            "run the workflow again"
+        )

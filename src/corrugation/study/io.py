@@ -16,6 +16,7 @@ __all__ = [
     "SCHEMA_VERSION",
     "SchemaVersionError",
     "atomic_path",
+    "read_footer",
     "read_parquet_checked",
     "write_parquet_atomic",
 ]
@@ -23,6 +24,10 @@ __all__ = [
 # Bump when the layout of any table the pipeline writes changes incompatibly.
 SCHEMA_VERSION = "1"
 _KEY = b"corrugation_schema_version"
+_KIND = b"corrugation_kind"
+# What made the table: `config.made_from(config, kind)`, a hash of the config parts that
+# decide its content, so that a table left from an edited config is noticed.
+_MADE_FROM = b"corrugation_made_from"
 
 
 class SchemaVersionError(ValueError):
@@ -53,15 +58,42 @@ def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
         raise
 
 
-def write_parquet_atomic(frame: pd.DataFrame, path: str | os.PathLike, kind: str) -> None:
-    """Write `frame` as Parquet, tagged with the schema version and its `kind`."""
+def write_parquet_atomic(
+    frame: pd.DataFrame,
+    path: str | os.PathLike,
+    kind: str,
+    made_from: str | None = None,
+    extra: dict[str, str] | None = None,
+) -> None:
+    """Write `frame` as Parquet, tagged with the schema version, its `kind`, what it was
+    `made_from` (a config hash) and any `extra` string tags (`corrugation_<key>`)."""
     table = pa.Table.from_pandas(frame, preserve_index=False)
     meta = dict(table.schema.metadata or {})
     meta[_KEY] = SCHEMA_VERSION.encode()
-    meta[b"corrugation_kind"] = kind.encode()
+    meta[_KIND] = kind.encode()
+    if made_from is not None:
+        meta[_MADE_FROM] = made_from.encode()
+    for key, value in (extra or {}).items():
+        meta[f"corrugation_{key}".encode()] = str(value).encode()
     table = table.replace_schema_metadata(meta)
     with atomic_path(path) as tmp:
         pq.write_table(table, tmp)
+
+
+def read_footer(path: str | os.PathLike) -> dict[str, str] | None:
+    """The `corrugation_*` tags of a Parquet file's footer without the `corrugation_`
+    prefix (`{}` for a foreign file: no tags), or None if the footer cannot be read (a
+    truncated or corrupt file). Reads only the footer: cheap at parse time."""
+    try:
+        meta = pq.read_schema(path).metadata or {}
+    except (pa.ArrowInvalid, OSError):
+        return None
+    prefix = b"corrugation_"
+    return {
+        k[len(prefix) :].decode(errors="replace"): v.decode(errors="replace")
+        for k, v in meta.items()
+        if k.startswith(prefix)
+    }
 
 
 def read_parquet_checked(
@@ -82,7 +114,7 @@ def read_parquet_checked(
             f"{path}: written with schema version {found}, this version reads "
             f"{SCHEMA_VERSION}; delete the results directory or use a matching version"
         )
-    found_kind = meta.get(b"corrugation_kind", b"").decode()
+    found_kind = meta.get(_KIND, b"").decode()
     if found_kind != kind:
         raise SchemaVersionError(f"{path}: holds a {found_kind!r} table, expected {kind!r}")
     frame = table.to_pandas()

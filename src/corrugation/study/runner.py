@@ -26,11 +26,13 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from corrugation import ModelParameters, Scenario, simulate
-from corrugation.study.cache import RunCache
+from corrugation.study.cache import RunCache, metrics_problem
 from corrugation.study.config import MODEL_INPUTS, MODEL_METRICS
+from corrugation.study.design import verify_run_ids
 from corrugation.study.io import (
     SCHEMA_VERSION,
     SchemaVersionError,
+    read_footer,
     read_parquet_checked,
     write_parquet_atomic,
 )
@@ -210,6 +212,7 @@ def run_shard(
     cache_dir: str | os.PathLike,
     output: str | os.PathLike,
     log: TextIO | None = None,
+    made_from: str | None = None,
 ) -> dict:
     """Run the distinct runs of one shard, reusing and filling the run cache.
 
@@ -219,14 +222,16 @@ def run_shard(
     the cache, and a rerun reuses them.
     """
     design = read_parquet_checked(design_path, "design", [*DESIGN_COLUMNS, "shard"])
+    verify_run_ids(design, {"model": model, "fixed": fixed}, design_path)
     rows = _shard_rows(design, shard, model)
     if rows.empty:
         raise ValueError(f"shard {shard} has no runs in {design_path}")
     faults = parse_faults(os.environ.get(FAULT_ENV, ""), MODEL_INPUTS[model])
     counts = {"runs": len(rows), "computed": 0, "reused": 0, "failed": 0}
     try:
-        records = _run_rows(rows, model, fixed, RunCache(cache_dir), faults, counts, log)
-        write_parquet_atomic(_shard_frame(records, model), output, "shard")
+        cache = RunCache(cache_dir, metric_dtypes(model))
+        records = _run_rows(rows, model, fixed, cache, faults, counts, log)
+        write_parquet_atomic(_shard_frame(records, model), output, "shard", made_from)
     except OSError as error:
         raise StorageError(
             f"shard {shard}: cannot write ({error}); the {counts['computed']} runs it "
@@ -242,7 +247,7 @@ def _run_rows(rows, model, fixed, cache, faults, counts, log) -> list[dict]:
     records = []
     for i, (run_id, *values) in enumerate(rows.itertuples(index=False, name=None), start=1):
         inputs = dict(zip(MODEL_INPUTS[model], map(float, values), strict=True))
-        record, outcome = _one_run(run_id, inputs, model, fixed, params, cache, faults)
+        record, outcome = _one_run(run_id, inputs, model, fixed, params, cache, faults, log)
         counts[outcome] += 1
         records.append(record)
         status = record["error"] if outcome == "failed" else f"{record['wall_s']:.3f} s"
@@ -250,13 +255,18 @@ def _run_rows(rows, model, fixed, cache, faults, counts, log) -> list[dict]:
     return records
 
 
-def _one_run(run_id, inputs, model, fixed, params, cache, faults) -> tuple[dict, str]:
-    cached = cache.get(run_id)
+def _one_run(run_id, inputs, model, fixed, params, cache, faults, log=None) -> tuple[dict, str]:
+    cached, bad = cache.lookup(run_id)
     if cached is not None:
         return {"run_id": run_id, **cached, "status": "ok", "error": "", "cached": True}, "reused"
+    if bad is not None:
+        _log(log, f"cache entry {cache.path(run_id)} is bad ({bad}): recomputing it")
     try:
         apply_faults(faults, inputs)
         metrics = evaluate(model, inputs, fixed, params)
+        problem = metrics_problem(metrics, cache.schema)
+        if problem is not None:
+            raise ValueError(f"metric {problem}")
     except Exception as error:  # any failure of one run is data, not the end of the shard
         message = f"{type(error).__name__}: {error}".replace("\n", " ")
         return {"run_id": run_id, "status": "failed", "error": message, "cached": False}, "failed"
@@ -300,9 +310,15 @@ def gather(
     model: str,
     output: str | os.PathLike,
     log: TextIO | None = None,
+    fixed: dict | None = None,
+    made_from: str | None = None,
 ) -> dict:
-    """`results.parquet`: the design's rows with each run's metrics and status."""
+    """`results.parquet`: the design's rows with each run's metrics and status.
+
+    With `fixed` (the study's), every row's `run_id` is checked against its inputs."""
     design = read_parquet_checked(design_path, "design", [*DESIGN_COLUMNS, "shard"])
+    if fixed is not None:
+        verify_run_ids(design, {"model": model, "fixed": fixed}, design_path)
     runs = pd.concat([read_shard(p, model) for p in shard_paths], ignore_index=True)
     if runs["run_id"].duplicated().any():
         dup = runs.loc[runs["run_id"].duplicated(), "run_id"].iloc[0]
@@ -313,7 +329,7 @@ def gather(
             f"{len(missing)} runs of the design are in no shard file, e.g. {missing[0]}"
         )
     results = design.merge(runs, on="run_id", how="left", validate="many_to_one", sort=False)
-    write_parquet_atomic(results, output, "results")
+    write_parquet_atomic(results, output, "results", made_from)
     counts = {
         "rows": len(results),
         "runs": len(runs),
@@ -329,7 +345,9 @@ def gather(
     return counts
 
 
-def write_history(entry: dict, fixed: dict, output: str | os.PathLike) -> None:
+def write_history(
+    entry: dict, fixed: dict, output: str | os.PathLike, made_from: str | None = None
+) -> None:
     """`histories/<name>.parquet`: the time histories of one run of the study's model."""
     inputs = {name: float(entry[name]) for name in MODEL_INPUTS["vehicle_track"]}
     result = simulate(
@@ -339,38 +357,78 @@ def write_history(entry: dict, fixed: dict, output: str | os.PathLike) -> None:
         params=ModelParameters.from_dict(fixed.get("params")),
         history=True,
     )
-    write_parquet_atomic(result.history, output, "history")
+    write_parquet_atomic(result.history, output, "history", made_from)
+
+
+# The tables the pipeline writes under results/<study>/ (relative, POSIX): only these are
+# ever read, refused or removed by `check_results_dir`; anything else there is the user's.
+PIPELINE_TABLES = re.compile(
+    r"(design|results)\.parquet|runs/shard-\d{5,}\.parquet|(histories|analysis)/[^/]+\.parquet"
+)
 
 
 def check_results_dir(
-    results_dir: str | os.PathLike, remove: bool = True
+    results_dir: str | os.PathLike,
+    remove: bool = True,
+    expected: dict[str, tuple[str, str | None]] | None = None,
 ) -> tuple[list[str], list[str]]:
-    """Read the footer of every table under `results_dir`; refuse (`SchemaVersionError`)
-    one written by another schema version.
+    """Check the footer of each table the pipeline writes under `results_dir`.
 
-    Returns `(damaged, stale)`: the unreadable tables, and `results.parquet` if a damaged
-    table is not a history. With `remove`, both are deleted: Snakemake does not remake a
-    missing intermediate file while the final one is present, so the gathered table goes
-    too, and everything from the damaged table on is made again (runs from the cache).
+    `expected` maps each table path the workflow would make to `(kind, made_from)`;
+    without it, every file whose path is one the pipeline writes (`PIPELINE_TABLES`) is
+    checked for damage only. Files elsewhere are never opened, refused or removed.
+
+    Returns `(damaged, stale)`: the unreadable tables, and the tables made from another
+    config (`made_from` not the expected hash, or none: written before tables carried
+    it), plus `results.parquet` when a damaged or stale table upstream of it is not a
+    history. With `remove`, both are deleted, so that they are made again (their runs
+    come from the cache): Snakemake does not remake a missing intermediate file while
+    the final one is present, so the gathered table goes too. Without `remove` (a dry
+    run) nothing is touched. Raises `SchemaVersionError`, touching nothing, for a table
+    at a pipeline path written by another schema version, of another kind, or not by
+    this pipeline at all.
     """
     root = Path(results_dir)
-    damaged = []
-    for path in sorted(root.rglob("*.parquet")):
-        found = footer_version(path)
+    if expected is None:
+        paths = {
+            str(p): (None, None)
+            for p in sorted(root.rglob("*.parquet"))
+            if PIPELINE_TABLES.fullmatch(p.relative_to(root).as_posix())
+        }
+    else:
+        paths = {str(p): spec for p, spec in expected.items() if Path(p).is_file()}
+    damaged, stale = [], []
+    for path, (kind, want) in paths.items():
+        footer = read_footer(path)
+        if footer is None:
+            damaged.append(path)
+            continue
+        found = footer.get("schema_version")
         if found is None:
-            damaged.append(str(path))
-        elif found != SCHEMA_VERSION:
+            raise SchemaVersionError(
+                f"{path} is a Parquet file this pipeline did not write (no "
+                "corrugation_schema_version tag), at a path it writes; move it elsewhere "
+                "(it was left alone)"
+            )
+        if found != SCHEMA_VERSION:
             raise SchemaVersionError(
                 f"{path} was written with schema version {found} and this version writes "
                 f"{SCHEMA_VERSION}; results of the two cannot be mixed: move or delete "
                 f"{results_dir} (or use another study name)"
             )
-    gathered = root / "results.parquet"
-    upstream = [p for p in damaged if Path(p).parent != root / "histories"]
-    stale = (
-        [str(gathered)] if upstream and gathered.exists() and str(gathered) not in damaged else []
-    )
+        if kind is not None and footer.get("kind") != kind:
+            raise SchemaVersionError(
+                f"{path} holds a {footer.get('kind')!r} table where the pipeline writes a "
+                f"{kind!r} one; move it elsewhere (it was left alone)"
+            )
+        if want is not None and footer.get("made_from") != want:
+            stale.append(path)
+    gathered = str(root / "results.parquet")
+    upstream = [p for p in damaged + stale if Path(p).parent.name not in ("histories",)
+                and Path(p).parent.name != "analysis" and p != gathered]  # fmt: skip
+    if upstream and Path(gathered).is_file() and gathered not in damaged + stale:
+        stale.append(gathered)
     if remove:
         for path in damaged + stale:
-            Path(path).unlink()
+            Path(path).unlink(missing_ok=True)
     return damaged, stale

@@ -349,8 +349,10 @@ def write_sobol_tables(
     second_order: bool,
     seed: int | None,
     allow_incomplete: bool = False,
+    made_from: str | None = None,
 ) -> None:
-    """Read the results table, write `sobol.parquet` and `sobol_convergence.parquet`."""
+    """Read the results table, write `sobol.parquet` and `sobol_convergence.parquet`
+    (tagged `made_from`, the config hash of `config.made_from`)."""
     results = read_parquet_checked(results_path, "results")
     log_failures(results, "sobol", outputs)
     options = {
@@ -360,8 +362,8 @@ def write_sobol_tables(
     }
     indices = sobol_table(results, parameters, outputs, **options)
     convergence = sobol_convergence_table(results, parameters, outputs, **options)
-    write_parquet_atomic(indices, sobol_path, "sobol")
-    write_parquet_atomic(convergence, convergence_path, "sobol_convergence")
+    write_parquet_atomic(indices, sobol_path, "sobol", made_from)
+    write_parquet_atomic(convergence, convergence_path, "sobol_convergence", made_from)
     log.info("Sobol indices:\n%s", indices.to_string(index=False))
 
 
@@ -373,10 +375,11 @@ def write_morris_table(
     outputs: list[str],
     num_levels: int,
     seed: int | None,
+    made_from: str | None = None,
 ) -> None:
-    """Read the results table, write `morris.parquet`."""
+    """Read the results table, write `morris.parquet` (tagged `made_from`)."""
     results = read_parquet_checked(results_path, "results")
     log_failures(results, "morris", outputs)
     table = morris_table(results, parameters, outputs, num_levels=num_levels, seed=seed)
-    write_parquet_atomic(table, morris_path, "morris")
+    write_parquet_atomic(table, morris_path, "morris", made_from)
     log.info("Morris statistics:\n%s", table.to_string(index=False))

@@ -3,7 +3,9 @@
 Shards hold *distinct* runs: a `run_id` that appears in several rows (the OAT base
 point in every sweep, a point Morris trajectories share) goes to the shard of its first
 row, so two jobs never compute the same run. The shard count is a pure function of the
-config (it builds the design, which is cheap), so the DAG is known before any job runs.
+config, so the DAG is known before any job runs. Every job parses the workflow, so the
+count is cheap: read from `design.parquet`'s footer when that was made from this config,
+else counted from the sampled inputs without hashing them (`count_shards`).
 """
 
 from __future__ import annotations
@@ -14,8 +16,9 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from corrugation.study.design import build_design
-from corrugation.study.io import write_parquet_atomic
+from corrugation.study.config import made_from
+from corrugation.study.design import _design_frames, build_design
+from corrugation.study.io import read_footer, write_parquet_atomic
 
 __all__ = [
     "assign_shards",
@@ -51,18 +54,34 @@ def sharded_design(config: dict) -> pd.DataFrame:
 def write_design(config: dict, output: str | Path) -> pd.DataFrame:
     """`design.parquet` (kind "design"): one row per run, `shard` included."""
     table = sharded_design(config)
-    write_parquet_atomic(table, output, "design")
+    n_shards = int(table["shard"].max()) + 1
+    write_parquet_atomic(
+        table, output, "design", made_from(config, "design"), {"n_shards": str(n_shards)}
+    )
     return table
 
 
-def shard_count(config: dict) -> int:
-    """How many simulate jobs the study has, from its config alone."""
-    n_distinct = build_design(config)["run_id"].nunique()
-    return shard_count_for(n_distinct, config["shard_size"])
+def count_distinct_runs(config: dict) -> int:
+    """Distinct runs of the design: distinct input rows (-0.0 as 0.0), as the run_ids
+    would be, but without hashing every row."""
+    # every column but `sweep` is an input of the run (whatever the model's inputs are)
+    frames = [f.drop(columns="sweep", errors="ignore") for f in _design_frames(config).values()]
+    inputs = pd.concat(frames, ignore_index=True).astype(np.float64) + 0.0
+    return int((~inputs.duplicated()).sum())
+
+
+def shard_count(config: dict, design_path: str | Path | None = None) -> int:
+    """How many simulate jobs the study has, from its config alone: the count stored in
+    `design_path` if that design was made from this config, else counted."""
+    if design_path is not None and Path(design_path).exists():
+        footer = read_footer(design_path) or {}
+        if footer.get("made_from") == made_from(config, "design") and "n_shards" in footer:
+            return int(footer["n_shards"])
+    return shard_count_for(count_distinct_runs(config), config["shard_size"])
 
 
 def shard_name(shard: int) -> str:
-    """`shard-00042`: five digits keep `ls` in order up to 100,000 shards."""
+    """`shard-00042`: five digits or more (unbounded; `ls` keeps order to 100,000)."""
     return f"shard-{shard:05d}"
 
 
