@@ -79,3 +79,58 @@ def test_console_script_version_and_help():
         text=True,
     )
     assert bad.returncode == 2 and "depth_mm = nan must be finite" in bad.stderr
+
+
+# ---------------------------------------------------------------- hardening (issue 11)
+
+NOMINAL = ["simulate", "--depth-mm", "0.5", "--wavelength-m", "0.2", "--speed-kmh", "100"]
+
+
+@pytest.fixture
+def no_solve(monkeypatch):
+    import corrugation.simulation as simulation
+
+    def solver(*args, **kwargs):
+        raise AssertionError("the solver started")
+
+    monkeypatch.setattr(simulation, "SOLVERS", {"fast": solver, "reference": solver})
+
+
+@pytest.mark.parametrize(
+    ("speed", "wavelength", "needs"),
+    [("0.01", "0.2", "needs 38880000 steps"), ("100", "1e-9", "needs 1080000000000 steps")],
+)
+def test_a_run_over_the_budget_is_refused_at_once(speed, wavelength, needs, capsys, no_solve):
+    argv = ["simulate", "--depth-mm", "0.5", "--wavelength-m", wavelength, "--speed-kmh", speed]
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and needs in err and "--max-steps" in err
+
+
+def test_the_budget_has_an_explicit_override(capsys, no_solve):
+    slow = ["simulate", "--depth-mm", "0.5", "--wavelength-m", "0.2", "--speed-kmh", "10"]
+    assert main([*slow, "--max-steps", "1000"]) == 2
+    assert "over the budget of max_steps = 1000" in capsys.readouterr().err
+    with pytest.raises(AssertionError, match="the solver started"):
+        main([*slow, "--max-steps", "1e6"])
+
+
+@pytest.mark.parametrize("where", ["missing-folder", "read-only-folder", "a-directory"])
+def test_an_unwritable_history_path_is_refused_before_the_run(where, tmp_path, capsys, no_solve):
+    import os
+
+    if where == "missing-folder":
+        path = tmp_path / "no" / "such" / "h.parquet"
+    elif where == "a-directory":
+        path = tmp_path
+    else:
+        folder = tmp_path / "ro"
+        folder.mkdir()
+        folder.chmod(0o500)
+        path = folder / "h.parquet"
+        if os.access(folder, os.W_OK):  # root ignores permissions: make it a file instead
+            folder.chmod(0o700)
+            (folder / "h.parquet").mkdir()
+    assert main([*NOMINAL, "--history", str(path)]) == 2  # no solver ran (no_solve)
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("corrugation: error: --history") and err.count("\n") == 0

@@ -148,3 +148,179 @@ def test_newton_failure_in_the_time_loop_raises_simulation_error(monkeypatch):
     monkeypatch.setattr(newmark, "NEWTON_MAX_ITERATIONS", 1)
     with pytest.raises(SimulationError, match="Newton failed"):
         simulate(Scenario(1.0, 0.05, 14.875, 200.0), contact="hertz")
+
+
+# ---------------------------------------------------------------- hardening (issue 11)
+
+NOMINAL = dict(depth_mm=0.5, wavelength_m=0.2, axle_load_t=14.875, speed_kmh=100.0)
+
+
+@pytest.fixture
+def no_solve(monkeypatch):
+    """Fail the test if a solver starts: refusals must come before any work."""
+
+    def solver(*args, **kwargs):
+        raise AssertionError("the solver started")
+
+    monkeypatch.setattr(simulate_module, "SOLVERS", {"fast": solver, "reference": solver})
+
+
+def test_every_real_number_type_is_accepted_and_gives_the_same_run():
+    """numpy's scalar types are numbers too, and give bit-identical metrics."""
+    plain = simulate(Scenario(**NOMINAL), discretisation="paper").metrics
+    typed = Scenario(np.float32(0.5), np.float64(0.2), np.float64(14.875), np.int64(100))
+    metrics = simulate(typed, discretisation="paper").metrics
+    assert {k: v for k, v in metrics.items() if k != "wall_s"} == {
+        k: v for k, v in plain.items() if k != "wall_s"
+    }
+    params = ModelParameters.from_dict({"supports": {"stiffness_n_per_m": np.float32(1.1e7)}})
+    assert isinstance(params.as_floats().supports.stiffness_n_per_m, float)
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        (dict(depth_mm=10**400), "depth_mm = 1000000000"),  # an int no float holds
+        (dict(speed_kmh=complex(1, 1)), "speed_kmh = (1+1j) must be a real number"),
+        (dict(depth_mm=500.0), "depth_mm = 500 is outside its plausible range [0, 100]"),
+        (dict(wavelength_m=5e3), "wavelength_m = 5000 is outside its plausible range"),
+        (dict(axle_load_t=500.0), "axle_load_t = 500 is outside its plausible range"),
+    ],
+)
+def test_overflow_and_implausible_inputs_are_value_errors(change, message, no_solve):
+    with pytest.raises(ValueError) as error:
+        simulate(Scenario(**(NOMINAL | change)))
+    assert message in str(error.value)
+    assert "\n" not in str(error.value) and len(str(error.value)) < 300
+
+
+@pytest.mark.parametrize(
+    ("group", "name", "value"),
+    [
+        ("supports", "stiffness_n_per_m", 1e-300),  # the review's 1e16 mm deflection
+        ("supports", "stiffness_n_per_m", 1e15),
+        ("rail", "youngs_modulus_pa", 2.0),
+        ("vehicle", "car_body_mass_kg", 1e12),
+        ("contact", "hertz_coefficient_m_per_n23", 1.0),
+        ("contact", "linear_stiffness_n_per_m", 10.0),
+    ],
+)
+def test_implausible_model_parameters_are_refused_before_any_work(group, name, value, no_solve):
+    key = f"params.{group}.{name}"
+    with pytest.raises(ValueError, match=rf"{key} = \S+ is outside its plausible range"):
+        ModelParameters.from_dict({group: {name: value}})
+    # built directly, not from a dict: simulate checks too
+    from dataclasses import replace
+
+    params = ModelParameters()
+    params = replace(params, **{group: replace(getattr(params, group), **{name: value})})
+    with pytest.raises(ValueError, match="outside its plausible range"):
+        simulate(Scenario(**NOMINAL), params=params)
+
+
+def test_every_model_parameter_has_a_plausible_range_around_its_default():
+    from dataclasses import fields
+
+    from corrugation.scenario import PLAUSIBLE_RANGES
+
+    params = ModelParameters()
+    values = {
+        f"{g.name}.{f.name}": getattr(getattr(params, g.name), f.name)
+        for g in fields(params)
+        for f in fields(getattr(params, g.name))
+    }
+    numeric = {k: v for k, v in values.items() if isinstance(v, int | float)}
+    assert set(numeric) <= set(PLAUSIBLE_RANGES)
+    for key, value in numeric.items():
+        least, most = PLAUSIBLE_RANGES[key]
+        assert least * 10 <= value <= most / 10, key  # generous: a decade each side at least
+
+
+def test_a_run_whose_results_leave_physical_bounds_fails_with_the_reason(monkeypatch):
+    """Inside every plausible range a run can still come out absurd (here: a metric
+    forced to 1e16 mm); it fails naming the metric instead of returning `ok`."""
+    real = simulate_module.metrics_from_history
+
+    def absurd(*args, **kwargs):
+        return real(*args, **kwargs) | {"rail_disp_max_mm": 1e16}
+
+    monkeypatch.setattr(simulate_module, "metrics_from_history", absurd)
+    with pytest.raises(SimulationError, match=r"rail_disp_max_mm = 1e\+16 is beyond the physical"):
+        simulate(Scenario(**NOMINAL), discretisation="paper")
+
+
+@pytest.mark.parametrize(
+    ("change", "needs"),
+    [
+        (dict(speed_kmh=0.01), "needs 38880000 steps"),  # a crawl
+        (dict(wavelength_m=1e-9), "needs 1080000000000 steps"),  # a nanometre wavelength
+    ],
+)
+def test_a_run_over_the_budget_is_refused_at_once_with_the_estimate(change, needs, no_solve):
+    with pytest.raises(ValueError) as error:
+        simulate(Scenario(**(NOMINAL | change)))
+    assert needs in str(error.value) and "max_steps = 200000" in str(error.value)
+
+
+def test_the_budget_can_be_raised_explicitly(no_solve):
+    scenario = Scenario(**(NOMINAL | {"speed_kmh": 10.0}))  # 38,880 steps
+    with pytest.raises(ValueError, match="over the budget of max_steps = 1000"):
+        simulate(scenario, budget={"max_steps": 1000})
+    with pytest.raises(AssertionError, match="the solver started"):  # passes the budget
+        simulate(scenario, budget={"max_steps": 10**6})
+    with pytest.raises(ValueError, match="budget.max_step is unknown"):
+        simulate(scenario, budget={"max_step": 10})
+    with pytest.raises(ValueError, match="budget.max_memory_mb = -1 must be a number > 0"):
+        simulate(scenario, budget={"max_memory_mb": -1})
+
+
+@pytest.mark.slow
+def test_the_memory_estimate_bounds_the_measured_peak():
+    """A long run (259,200 steps) in a fresh process: its peak resident memory grows by
+    less than the estimate (the old one, 16 floats a step, was 1.5x low here)."""
+    import subprocess
+    import sys
+
+    code = (
+        "import resource\n"
+        "from corrugation import Scenario, simulate, ModelParameters\n"
+        "from corrugation.simulation import check_run_size\n"
+        "simulate(Scenario(0.5, 0.2, 14.875, 100.0), discretisation='paper')\n"
+        "before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss\n"
+        "s = Scenario(0.5, 0.2, 14.875, 1.5)\n"
+        "big = {'max_steps': 10**7, 'max_memory_mb': 10**4}\n"
+        "size = check_run_size(s, 'converged', ModelParameters(), big)\n"
+        "simulate(s, budget=big)\n"
+        "after = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss\n"
+        "print((after - before) * 1024, size['memory_bytes'], size['n_steps'])\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    measured, estimate, n_steps = map(int, out.stdout.split())
+    assert n_steps == 259200
+    assert measured <= estimate  # (a higher earlier peak can hide growth: no lower bound)
+
+
+def test_minus_zero_and_zero_give_the_same_run_id():
+    from corrugation.study.design import run_id
+
+    settings = {"model": "vehicle_track"}
+    assert run_id(NOMINAL | {"depth_mm": -0.0}, settings) == run_id(
+        NOMINAL | {"depth_mm": 0.0}, settings
+    )
+
+
+def test_one_default_contact_law_for_api_cli_and_pipeline():
+    import inspect
+    from pathlib import Path
+
+    import yaml
+
+    from corrugation.cli import _parser
+    from corrugation.scenario import DEFAULT_CONTACT
+
+    api = inspect.signature(simulate).parameters["contact"].default
+    cli = _parser().parse_args(["simulate", "--depth-mm", "0", "--wavelength-m", "1",
+                                "--speed-kmh", "1"]).contact  # fmt: skip
+    schema = Path(__file__).parents[1] / "workflow" / "schemas" / "config.schema.yaml"
+    fixed = yaml.safe_load(schema.read_text())["properties"]["fixed"]["properties"]
+    assert api == cli == fixed["contact"]["default"] == DEFAULT_CONTACT == "linear"

@@ -48,7 +48,9 @@ PLAUSIBLE_RANGES = {
     "supports.stiffness_n_per_m": (1e4, 1e10),
     "supports.damping_n_s_per_m": (1.0, 1e8),
     "vehicle.car_body_mass_kg": (1e2, 1e7),
+    "vehicle.car_body_pitch_inertia_kg_m2": (1e3, 1e10),
     "vehicle.bogie_mass_kg": (10.0, 1e6),
+    "vehicle.bogie_pitch_inertia_kg_m2": (10.0, 1e7),
     "vehicle.wheelset_mass_kg": (10.0, 1e5),
     "vehicle.secondary_stiffness_n_per_m": (1e2, 1e9),
     "vehicle.secondary_damping_n_s_per_m": (1.0, 1e8),
@@ -131,7 +133,7 @@ class ModelParameters:
                 raise ValueError(f"params.{group} is unknown; allowed groups: {allowed}")
             current = getattr(params, group)
             known = {f.name for f in fields(current)}
-            for name, value in (values or {}).items():
+            for name in values or {}:
                 if name not in known:
                     raise ValueError(
                         f"params.{group}.{name} is unknown; allowed: {', '.join(sorted(known))}"

@@ -113,7 +113,7 @@ BAD_INPUTS = [
     (vehicle, "parameters.speed_kmh.max", DELETE, "'max' is a required property"),
     # wrong types
     (vehicle, "shard_size", "ten", "config shard_size = 'ten': 'ten' is not of type 'integer'"),
-    (vehicle, "parameters.depth_mm.min", "0", "config parameters.depth_mm.min = '0' was read as a"),
+    (vehicle, "parameters.depth_mm.min", "0", "parameters.depth_mm.min = '0' was read as a"),
     (vehicle, "designs.sobol.second_order", "yes", "designs.sobol.second_order = 'yes'"),
     (vehicle, "outputs", "dynamic_factor", "config outputs = 'dynamic_factor': "),
     # out of range for the schema, names not known
@@ -248,6 +248,55 @@ BAD_INPUTS = [
         "axle_load_t = 14.875, speed_kmh = 100 needs 1080000 steps",
     ),  # fmt: skip
     (vehicle, "budget", {"max_memory_mb": 0.5}, "over budget.max_steps = 200000 / budget."),
+    # hardening (issue 11): overflow, non-finite, absurd sizes, names, strings for numbers
+    (vehicle, "budget", {"max_memory_mb": math.inf}, "config budget.max_memory_mb = inf"),
+    (vehicle, "budget", {"max_memory_mb": math.nan}, "config budget.max_memory_mb = nan must"),
+    (vehicle, "budget", {"max_steps": 10**300}, "config budget.max_steps = 1000000000"),
+    (vehicle, "budget", {"max_memory_mb": 1e300}, "config budget.max_memory_mb = 1e+300"),
+    (vehicle, "budget", {"max_runs": 0}, "config budget.max_runs = 0: 0 is less than"),
+    (
+        vehicle,
+        "fixed",
+        {"params": {"rail": {"length_m": 10**400}}},
+        "config fixed.params.rail.length_m = an integer of 401 digits is too large",
+    ),  # fmt: skip
+    (vehicle, "base.speed_kmh", 10**400, "config base.speed_kmh = an integer of 401 digits"),
+    (vehicle, "parameters.depth_mm.max", 10**309, "parameters.depth_mm.max = an integer of 310"),
+    (vehicle, "parameters.depth_mm.max", math.inf, "config parameters.depth_mm.max = inf must"),
+    (vehicle, "designs.grid.factors.speed_kmh", [50.0, math.nan], "speed_kmh[1] = nan must"),
+    (vehicle, "designs.sobol.n", 2**70, "config designs.sobol.n = an integer of 22 digits"),
+    (vehicle, "designs.sobol.n", 2**20, "the design has 6291482 rows, over budget.max_runs"),
+    (vehicle, "shard_size", 10**20, "config shard_size = an integer of 21 digits is too large"),
+    (vehicle, "study", "x" * 300, "config study = 'xxxxxxxx"),
+    (vehicle, "study", "x" * 201, "config study = "),
+    (vehicle, "study", "default\n", "config study = 'default\\n' must be letters, digits"),
+    (vehicle, "study", "cache", "config study = 'cache' is reserved"),
+    (vehicle, "study", "Cache", "config study = 'Cache' is reserved"),
+    (vehicle, "histories.0.name", "h\n", "config histories[0].name = 'h\\n' must be letters"),
+    (vehicle, "histories.0.name", "h" * 250, "config histories.0.name = 'hhhh"),
+    (vehicle, "budget", {"max_steps": "1e9"}, "= '1e9' was read as a string, not a number: YAML"),
+    (vehicle, "base.depth_mm", "5e-1", "config base.depth_mm = '5e-1' was read as a string"),
+    (vehicle, "designs.sobol.seed", 0, "config designs.sobol.seed = 0: 0 is less than"),
+    (vehicle, "designs.morris.seed", 0, "config designs.morris.seed = 0: 0 is less than"),
+    (
+        vehicle,
+        "designs.grid.factors",
+        {"wavelength_m": [0.2, 0.5]},
+        "config designs.grid.factors = ['wavelength_m'] lacks speed_kmh",
+    ),  # fmt: skip
+    (
+        vehicle,
+        "fixed",
+        {"params": {"supports": {"stiffness_n_per_m": 1e-300}}},
+        "config fixed.params.supports.stiffness_n_per_m = 1e-300 is outside its plausible",
+    ),  # fmt: skip
+    (
+        vehicle,
+        "fixed",
+        {"params": {"vehicle": {"car_body_mass_kg": 1e12}}},
+        "params.vehicle.car_body_mass_kg = 1e+12 is outside its plausible range [100, 1e+07]",
+    ),  # fmt: skip
+    (vehicle, "base.depth_mm", 500.0, "config base: depth_mm = 500 is outside its plausible"),
 ]
 
 

@@ -270,7 +270,8 @@ def check_yaml_file(path) -> None:
         with open(path) as handle:
             yaml.load(handle, Loader=_Strict)  # noqa: S506 (a SafeLoader subclass)
     except yaml.YAMLError as error:
-        raise ConfigError(f"config file {path}: not valid YAML ({' '.join(str(error).split())})")
+        reason = " ".join(str(error).split())
+        raise ConfigError(f"config file {path}: not valid YAML ({reason})") from None
 
 
 def _check_names(config: dict) -> None:
