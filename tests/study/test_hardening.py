@@ -161,6 +161,18 @@ def test_the_shard_count_comes_from_the_design_footer_when_it_was_made_from_this
     assert shard_count(other, root / "design.parquet") == 2  # another config: counted
 
 
+def test_a_parse_with_the_design_made_samples_nothing(study, monkeypatch):
+    import corrugation.study.shards as shards
+
+    config, root = study
+
+    def no_sampling(config):
+        raise AssertionError("the design was sampled at parse time")
+
+    monkeypatch.setattr(shards, "_design_frames", no_sampling)
+    assert shard_count(config, root / "design.parquet") == 4
+
+
 def test_shard_names_are_unbounded():
     assert shard_name(42) == "shard-00042"
     assert shard_name(100_000) == "shard-100000"

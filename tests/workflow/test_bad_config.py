@@ -18,6 +18,24 @@ CASES = {
         ),
         "the smallest wavelength_m that fits at speed_kmh = 200 is 0.0054",
     ),
+    # issue 11: names, sizes, strings for numbers, a grid the critical speed cannot use
+    "trailing-newline": (ishigami_config(study="ish\n"), "config study = 'ish\\n' must be"),
+    "reserved-name": (ishigami_config(study="cache"), "config study = 'cache' is reserved"),
+    "long-name": (ishigami_config(study="x" * 300), "config study = 'xxxxxxx"),
+    "huge-int": (ishigami_config(shard_size=10**400), "config shard_size = an integer of 401"),
+    "string-number": (
+        ishigami_config(budget={"max_steps": "1e9"}),
+        "config budget.max_steps = '1e9' was read as a string, not a number",
+    ),
+    "max-runs": (
+        ishigami_config(designs={"sobol": {"n": 2**20, "seed": 1}}),
+        "the design has 5242880 rows, over budget.max_runs = 1000000",
+    ),
+    "seed-0": (ishigami_config(designs={"sobol": {"n": 8, "seed": 0}}), "seed = 0: 0 is less"),
+    "grid-without-speed": (
+        vehicle_config(designs={"grid": {"factors": {"wavelength_m": [0.2, 0.5]}}}),
+        "config designs.grid.factors = ['wavelength_m'] lacks speed_kmh",
+    ),
 }
 
 
@@ -45,3 +63,37 @@ def test_a_study_config_given_with_configfile_stands_alone(workdir):
     assert "sobol" not in jobs and "morris" not in jobs  # paper.yaml has neither design
     assert jobs["history"] == "3" and jobs["simulate"] == "4"
     assert "results/paper/design.parquet" in proc.output
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("study: ish\nstudy: other\n", "key 'study' is given twice (lines 1 and 2)"),
+        ("study: ish\nshard_size: 1e9\n", "config shard_size = '1e9' was read as a string"),
+    ],
+)
+def test_a_config_file_is_read_strictly(workdir, text, message):
+    """A repeated key is refused (YAML keeps the last silently); 1e9 gets a hint."""
+    import yaml
+
+    body = yaml.safe_dump({k: v for k, v in ishigami_config().items() if k not in text})
+    (workdir.root / "config" / "config.yaml").write_text(text + body)
+    proc = workdir.run("-n", check=False)
+    assert proc.returncode != 0
+    assert sum(message in line for line in proc.output.splitlines()) == 1, proc.output
+    assert "Traceback" not in proc.output
+
+
+def test_a_yte_config_is_refused_before_its_code_runs(workdir):
+    """`__use_yte__: true` would run the template's Python while the config loads; the
+    default config is checked first, so the code never runs (no file appears)."""
+    import yaml
+
+    marker = workdir.root / "yte-ran"
+    body = yaml.safe_dump(ishigami_config())
+    template = f"__use_yte__: true\n?open({str(marker)!r}, 'w').close() or 'study': ish\n"
+    (workdir.root / "config" / "config.yaml").write_text(template + body.replace("study: ish\n", ""))
+    proc = workdir.run("-n", check=False)
+    assert proc.returncode != 0
+    assert "__use_yte__ turns on YTE templating" in proc.output, proc.output
+    assert not marker.exists()

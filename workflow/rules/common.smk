@@ -62,8 +62,9 @@ def checked_results(results_dir, expected):
         print(f"corrugation: {done} unreadable {path}; it is made again", file=sys.stderr)
     for path in stale:
         print(
-            f"corrugation: {done} {path}: made from another config (or before tables "
-            "carried their config's hash); it is made again, runs from the cache",
+            f"corrugation: {done} {path} too (made from another config or before tables "
+            "carried its hash, or after a table removed above): it is made again, its "
+            "runs from the cache",
             file=sys.stderr,
         )
 
@@ -95,7 +96,7 @@ SIMULATE_RUNTIME_MIN = max(10, config["shard_size"])
 
 
 wildcard_constraints:
-    shard=r"\d{5,}",
+    shard=r"\d{5}\d*",  # five digits or more (Snakemake reads no {5,} here)
     name="|".join(HISTORIES) or "no-histories",
 
 

@@ -246,7 +246,8 @@ def _check_run_count(config: dict) -> None:
 
 def check_yaml_file(path) -> None:
     """Refuse a YAML config file that repeats a key in one mapping (YAML keeps the last
-    silently) or opts into YTE templating; one line naming the file, the key and line."""
+    silently) or opts into YTE templating (`__use_yte__`: code that runs as the config
+    loads); one line naming the file, the key and line. Only safe YAML is constructed."""
     import yaml
 
     class _Strict(yaml.SafeLoader):
@@ -268,10 +269,16 @@ def check_yaml_file(path) -> None:
     _Strict.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, mapping)
     try:
         with open(path) as handle:
-            yaml.load(handle, Loader=_Strict)  # noqa: S506 (a SafeLoader subclass)
+            loaded = yaml.load(handle, Loader=_Strict)  # noqa: S506 (a SafeLoader subclass)
     except yaml.YAMLError as error:
         reason = " ".join(str(error).split())
         raise ConfigError(f"config file {path}: not valid YAML ({reason})") from None
+    if isinstance(loaded, dict) and loaded.get("__use_yte__"):
+        raise ConfigError(
+            f"config file {path}: __use_yte__ turns on YTE templating, which runs Python "
+            "while the config loads; this workflow refuses templated configs (write plain "
+            "YAML)"
+        )
 
 
 def _check_names(config: dict) -> None:

@@ -1,0 +1,96 @@
+"""Issue 11 end to end: a config edit is noticed whatever Snakemake remembers, a dry run
+deletes nothing, a user's files are left alone, and shard numbers are unbounded."""
+
+from __future__ import annotations
+
+import shutil
+
+import pandas as pd
+import pyarrow as pa
+import pyarrow.parquet as pq
+import pytest
+from workflow_helpers import ishigami_config
+
+from corrugation.study.io import read_parquet_checked
+
+TIMING = ["wall_s", "cached"]
+
+
+def results_of(workdir, study="ish") -> pd.DataFrame:
+    return read_parquet_checked(workdir.results(study) / "results.parquet", "results")
+
+
+def same(a: pd.DataFrame, b: pd.DataFrame) -> None:
+    pd.testing.assert_frame_equal(a.drop(columns=TIMING), b.drop(columns=TIMING), check_exact=True)
+
+
+@pytest.mark.parametrize("forget", ["delete-.snakemake", "rerun-triggers-mtime"])
+def test_a_config_edit_is_noticed_whatever_snakemake_remembers(make_workdir, forget):
+    """The review's case: edit a range after Snakemake's metadata is gone (or ignored);
+    the old design and its results must not stand for the new config."""
+    work, fresh = make_workdir(), make_workdir()
+    work.write_config(ishigami_config())
+    work.run("results/ish/results.parquet")
+    before = results_of(work)
+    edited = ishigami_config()
+    edited["parameters"]["x1"] = {"min": -1.0, "max": 1.0}
+    work.write_config(edited)
+    extra = ["--rerun-triggers", "mtime"] if forget == "rerun-triggers-mtime" else []
+    if forget == "delete-.snakemake":
+        shutil.rmtree(work.root / ".snakemake")
+
+    proc = work.run("results/ish/results.parquet", *extra)
+
+    assert "made from another config" in proc.output
+    assert "Nothing to be done" not in proc.output
+    after = results_of(work)
+    sobol = after.loc[after["design"] == "sobol", "x1"]
+    assert sobol.between(-1.0, 1.0).all()  # the new range, not the old one
+    assert not sobol.equals(before.loc[before["design"] == "sobol", "x1"])
+    fresh.write_config(edited)
+    fresh.run("results/ish/results.parquet")
+    same(after, results_of(fresh))  # what a fresh run of the new config gives
+    assert after["cached"].any()  # the runs both configs share came from the cache
+
+
+def test_a_dry_run_deletes_nothing_and_user_files_are_left_alone(workdir):
+    workdir.write_config(ishigami_config(shard_size=10))
+    workdir.run("results/ish/results.parquet")
+    root = workdir.results("ish")
+    pq.write_table(pa.table({"mine": [1, 2]}), root / "my_table.parquet")  # the user's own
+    (root / "notes.parquet").write_bytes(b"not even parquet")
+    (root / "runs" / "shard-00001.parquet.orig").write_bytes(b"a user's copy")
+    shard = root / "runs" / "shard-00002.parquet"
+    shard.write_bytes(shard.read_bytes()[:100])  # damaged: a real run remakes it
+    files = {p: p.read_bytes() for p in workdir.root.joinpath("results").rglob("*") if p.is_file()}
+
+    proc = workdir.run("-n", "results/ish/results.parquet")
+
+    assert f"would remove (dry run: nothing removed) unreadable {shard.relative_to(workdir.root)}" \
+        in proc.output  # fmt: skip
+    now = {p: p.read_bytes() for p in workdir.root.joinpath("results").rglob("*") if p.is_file()}
+    assert now == files  # not one file removed or changed by the dry run
+
+    proc = workdir.run("results/ish/results.parquet")
+
+    assert "removed unreadable" in proc.output
+    for mine in ("my_table.parquet", "notes.parquet", "runs/shard-00001.parquet.orig"):
+        assert (root / mine).read_bytes() == files[root / mine]  # still there, untouched
+    read_parquet_checked(shard, "shard")  # remade
+
+
+def test_a_user_parquet_file_in_the_study_does_not_block_it(workdir):
+    workdir.write_config(ishigami_config())
+    root = workdir.results("ish")
+    root.mkdir(parents=True)
+    pq.write_table(pa.table({"mine": [1]}), root / "my_analysis.parquet")
+    workdir.run("results/ish/results.parquet")
+    assert pq.read_table(root / "my_analysis.parquet").column("mine").to_pylist() == [1]
+
+
+def test_shard_numbers_beyond_five_digits_are_jobs_not_missing_input(workdir):
+    """The wildcard is unbounded: shard 100000 is a simulate job (with `\\d{5}` it was a
+    missing-input error)."""
+    workdir.write_config(ishigami_config())
+    proc = workdir.run("-n", "results/ish/runs/shard-100000.parquet")
+    assert "shard=100000" in proc.output and "simulate" in proc.output
