@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import math
 import numbers
-from dataclasses import dataclass, field, fields, replace
+from dataclasses import asdict, dataclass, field, fields, replace
 
 from corrugation.model.contact import CONTACT_LAWS, ContactParameters
 from corrugation.model.rail import RailParameters
@@ -151,6 +151,8 @@ class ModelParameters:
                 value = getattr(current, item.name)
                 if value is None and key == "contact.linear_stiffness_n_per_m":
                     continue
+                if isinstance(value, str):  # a named choice: its own field checks it
+                    continue
                 number = real_number(value, f"params.{key}")
                 if number <= 0:
                     raise ValueError(f"params.{key} = {value!r} must be a number > 0")
@@ -170,6 +172,14 @@ class ModelParameters:
             }
             groups[group.name] = replace(current, **numbers_only)
         return replace(self, **groups)
+
+    def identity(self) -> dict:
+        """What a run's content hash covers of the parameters: `{group: {field: value}}`.
+
+        Two parameter sets that give the same results must give the same dict, so that
+        the run cache recognises them (e.g. a study factor held at its default).
+        """
+        return asdict(self)
 
 
 @dataclass(frozen=True)

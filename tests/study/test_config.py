@@ -275,7 +275,7 @@ BAD_INPUTS = [
     (vehicle, "histories.0.name", "h\n", "config histories[0].name = 'h\\n' must be letters"),
     (vehicle, "histories.0.name", "h" * 250, "config histories.0.name = 'hhhh"),
     (vehicle, "budget", {"max_steps": "1e9"}, "= '1e9' was read as a string, not a number: YAML"),
-    (vehicle, "base.depth_mm", "5e-1", "config base.depth_mm = '5e-1' was read as a string"),
+    (vehicle, "base.depth_mm", "5e-1", "config base.depth_mm = '5e-1' must be a number (if you"),
     (vehicle, "designs.sobol.seed", 0, "config designs.sobol.seed = 0: 0 is less than"),
     (vehicle, "designs.morris.seed", 0, "config designs.morris.seed = 0: 0 is less than"),
     (

@@ -92,7 +92,8 @@ def test_a_yte_config_is_refused_before_its_code_runs(workdir):
     marker = workdir.root / "yte-ran"
     body = yaml.safe_dump(ishigami_config())
     template = f"__use_yte__: true\n?open({str(marker)!r}, 'w').close() or 'study': ish\n"
-    (workdir.root / "config" / "config.yaml").write_text(template + body.replace("study: ish\n", ""))
+    body = body.replace("study: ish\n", "")
+    (workdir.root / "config" / "config.yaml").write_text(template + body)
     proc = workdir.run("-n", check=False)
     assert proc.returncode != 0
     assert "__use_yte__ turns on YTE templating" in proc.output, proc.output

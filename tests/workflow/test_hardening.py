@@ -66,8 +66,8 @@ def test_a_dry_run_deletes_nothing_and_user_files_are_left_alone(workdir):
 
     proc = workdir.run("-n", "results/ish/results.parquet")
 
-    assert f"would remove (dry run: nothing removed) unreadable {shard.relative_to(workdir.root)}" \
-        in proc.output  # fmt: skip
+    relative = shard.relative_to(workdir.root)
+    assert f"would remove (dry run: nothing removed) unreadable {relative}" in proc.output
     now = {p: p.read_bytes() for p in workdir.root.joinpath("results").rglob("*") if p.is_file()}
     assert now == files  # not one file removed or changed by the dry run
 

@@ -66,7 +66,9 @@ def count_distinct_runs(config: dict) -> int:
     would be, but without hashing every row."""
     # every column but `sweep` is an input of the run (whatever the model's inputs are)
     frames = [f.drop(columns="sweep", errors="ignore") for f in _design_frames(config).values()]
-    inputs = pd.concat(frames, ignore_index=True).astype(np.float64) + 0.0
+    inputs = pd.concat(frames, ignore_index=True)
+    numeric = inputs.select_dtypes("number").columns
+    inputs[numeric] = inputs[numeric].astype(np.float64) + 0.0
     return int((~inputs.duplicated()).sum())
 
 
