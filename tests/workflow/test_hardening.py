@@ -8,7 +8,6 @@ import shutil
 import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
-import pytest
 from workflow_helpers import ishigami_config
 
 from corrugation.study.io import read_parquet_checked
@@ -24,37 +23,39 @@ def same(a: pd.DataFrame, b: pd.DataFrame) -> None:
     pd.testing.assert_frame_equal(a.drop(columns=TIMING), b.drop(columns=TIMING), check_exact=True)
 
 
-@pytest.mark.parametrize("forget", ["delete-.snakemake", "rerun-triggers-mtime"])
-def test_a_config_edit_is_noticed_whatever_snakemake_remembers(make_workdir, forget):
-    """The review's case: edit a range after Snakemake's metadata is gone (or ignored);
-    the old design and its results must not stand for the new config."""
+def test_a_config_edit_is_noticed_whatever_snakemake_remembers(make_workdir):
+    """The review's case: edit a range after Snakemake's metadata is gone, then again with
+    `--rerun-triggers mtime`; the old design and its results must not stand for the new
+    config (one shard each time, to keep it quick)."""
     work, fresh = make_workdir(), make_workdir()
-    work.write_config(ishigami_config())
+    work.write_config(ishigami_config(shard_size=200))
     work.run("results/ish/results.parquet")
     before = results_of(work)
-    edited = ishigami_config()
-    edited["parameters"]["x1"] = {"min": -1.0, "max": 1.0}
-    work.write_config(edited)
-    extra = ["--rerun-triggers", "mtime"] if forget == "rerun-triggers-mtime" else []
-    if forget == "delete-.snakemake":
-        shutil.rmtree(work.root / ".snakemake")
+    for forget, x1_max in (("delete-.snakemake", 1.0), ("rerun-triggers-mtime", 2.0)):
+        edited = ishigami_config(shard_size=200)
+        edited["parameters"]["x1"] = {"min": -1.0, "max": x1_max}
+        work.write_config(edited)
+        extra = ["--rerun-triggers", "mtime"] if forget == "rerun-triggers-mtime" else []
+        if forget == "delete-.snakemake":
+            shutil.rmtree(work.root / ".snakemake")
 
-    proc = work.run("results/ish/results.parquet", *extra)
+        proc = work.run("results/ish/results.parquet", *extra)
 
-    assert "made from another config" in proc.output
-    assert "Nothing to be done" not in proc.output
-    after = results_of(work)
-    sobol = after.loc[after["design"] == "sobol", "x1"]
-    assert sobol.between(-1.0, 1.0).all()  # the new range, not the old one
-    assert not sobol.equals(before.loc[before["design"] == "sobol", "x1"])
+        assert "made from another config" in proc.output, forget
+        assert "Nothing to be done" not in proc.output, forget
+        after = results_of(work)
+        sobol = after.loc[after["design"] == "sobol", "x1"]
+        assert sobol.between(-1.0, x1_max).all(), forget  # the new range, not the old one
+        assert not sobol.equals(before.loc[before["design"] == "sobol", "x1"]), forget
+        assert after["cached"].any(), forget  # runs both configs share: from the cache
+        before = after
     fresh.write_config(edited)
     fresh.run("results/ish/results.parquet")
-    same(after, results_of(fresh))  # what a fresh run of the new config gives
-    assert after["cached"].any()  # the runs both configs share came from the cache
+    same(after, results_of(fresh))  # what a fresh run of the last config gives
 
 
 def test_a_dry_run_deletes_nothing_and_user_files_are_left_alone(workdir):
-    workdir.write_config(ishigami_config(shard_size=10))
+    workdir.write_config(ishigami_config(shard_size=25))
     workdir.run("results/ish/results.parquet")
     root = workdir.results("ish")
     pq.write_table(pa.table({"mine": [1, 2]}), root / "my_table.parquet")  # the user's own
@@ -80,7 +81,7 @@ def test_a_dry_run_deletes_nothing_and_user_files_are_left_alone(workdir):
 
 
 def test_a_user_parquet_file_in_the_study_does_not_block_it(workdir):
-    workdir.write_config(ishigami_config())
+    workdir.write_config(ishigami_config(shard_size=200))
     root = workdir.results("ish")
     root.mkdir(parents=True)
     pq.write_table(pa.table({"mine": [1]}), root / "my_analysis.parquet")
