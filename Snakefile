@@ -6,7 +6,14 @@ min_version("9.0")
 
 
 # A study named with --configfile stands alone: it is not merged into the default study.
+# The default config is checked before it loads (a YTE-templated one would run code).
 if not workflow.overwrite_configfiles:
+    from corrugation.study.config import ConfigError, check_yaml_file
+
+    try:
+        check_yaml_file("config/config.yaml")
+    except ConfigError as error:
+        raise ConfigError(str(error)) from None
 
     configfile: "config/config.yaml"
 
@@ -16,6 +23,14 @@ include: "workflow/rules/design.smk"
 include: "workflow/rules/simulate.smk"
 include: "workflow/rules/analysis.smk"
 include: "workflow/rules/report.smk"
+
+
+# Every table's config hash is known only now (the analysis tables are in analysis.smk).
+if workflow.is_main_process:
+    try:
+        checked_results(RESULTS, pipeline_tables())
+    except ConfigError as error:
+        raise ConfigError(str(error)) from None
 
 
 rule all:

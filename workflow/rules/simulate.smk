@@ -19,6 +19,7 @@ rule simulate:
         fixed=config["fixed"],
         variants=variant_fixed(config),
         cache=CACHE,
+        made_from=made_from(config, "shard"),
     script:
         "../scripts/simulate.py"
 
@@ -37,6 +38,9 @@ rule gather:
         "../envs/study.yaml"
     params:
         model=config["model"],
+        fixed=config["fixed"],
+        variants=variant_fixed(config),
+        made_from=made_from(config, "results"),
     script:
         "../scripts/gather.py"
 
@@ -52,5 +56,6 @@ rule history:
     params:
         entry=history_entry,
         fixed=config["fixed"],
+        made_from=history_made_from,
     script:
         "../scripts/history.py"

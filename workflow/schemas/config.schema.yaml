@@ -33,8 +33,9 @@ $defs:
     items: {type: [number, string]}
     minItems: 1
   seed:
+    description: "SALib takes 0 for no seed, so 0 is refused: the bootstraps must repeat"
     type: integer
-    minimum: 0
+    minimum: 1
     maximum: 4294967295
   discretisation:
     description: >
@@ -63,6 +64,7 @@ properties:
     description: "results go to results/<study>/"
     type: string
     pattern: "^[A-Za-z0-9][A-Za-z0-9_.-]*$"
+    maxLength: 200
   model:
     enum: [vehicle_track, ishigami]
     default: vehicle_track
@@ -76,8 +78,9 @@ properties:
         $ref: "#/$defs/discretisation"
         default: converged
       contact:
+        description: "the API's and CLI's default too (scenario.DEFAULT_CONTACT)"
         enum: [linear, hertz]
-        default: hertz
+        default: linear
       params:
         $ref: "#/$defs/params"
         default: {}
@@ -176,7 +179,7 @@ properties:
       additionalProperties: false
       required: [name, depth_mm, wavelength_m, axle_load_t, speed_kmh]
       properties:
-        name: {type: string, pattern: "^[A-Za-z0-9][A-Za-z0-9_.-]*$"}
+        name: {type: string, pattern: "^[A-Za-z0-9][A-Za-z0-9_.-]*$", maxLength: 200}
         depth_mm: {type: number}
         wavelength_m: {type: number}
         axle_load_t: {type: number}
@@ -196,5 +199,11 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      max_steps: {type: integer, minimum: 1, default: 200000}
-      max_memory_mb: {type: number, exclusiveMinimum: 0, default: 2000}
+      max_steps: {type: integer, minimum: 1, maximum: 1000000000000, default: 200000}
+      max_memory_mb: {type: number, exclusiveMinimum: 0, maximum: 100000000, default: 2000}
+      max_runs:
+        description: the most rows a design may have (checked from the config alone)
+        type: integer
+        minimum: 1
+        maximum: 1000000000
+        default: 1000000

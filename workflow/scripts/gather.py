@@ -10,4 +10,7 @@ with logged_job(snakemake.log[0], "gather") as logger:  # noqa: F821 (snakemake 
         model=snakemake.params.model,  # noqa: F821
         output=snakemake.output[0],  # noqa: F821
         log=LineWriter(logger),
+        fixed=snakemake.params.fixed,  # noqa: F821
+        variants=snakemake.params.variants,  # noqa: F821
+        made_from=snakemake.params.made_from,  # noqa: F821
     )

@@ -16,6 +16,7 @@ with logged_job(snakemake.log[0], "simulate") as logger:  # noqa: F821 (snakemak
             output=snakemake.output[0],  # noqa: F821
             log=LineWriter(logger),
             variants=snakemake.params.variants,  # noqa: F821
+            made_from=snakemake.params.made_from,  # noqa: F821
         )
     except StorageError as error:  # a full disk: one clear line, not a traceback
         logger.error("%s", error)
