@@ -2,6 +2,7 @@
 # config, apart from common.smk so that those two stages can be included without the
 # config checks and the results-directory scan (tests/workflow/test_report_rules.py
 # does). Kept out of the rule files, which `snakemake --lint` wants free of functions.
+from corrugation.study.config import made_from
 from corrugation.study.variants import study_designs, study_grid_factors
 
 ANALYSIS_RESULTS = f"results/{config['study']}/results.parquet"

@@ -39,8 +39,11 @@ def join(items: list[str]) -> str:
     return ", ".join(items[:-1]) + " and " + items[-1]
 
 
-def fmt(value: float) -> str:
-    """`value` to four significant figures: 0.5, 14.88, 100."""
+def fmt(value: float | str) -> str:
+    """`value` to four significant figures: 0.5, 14.88, 100 (a string as it is: the
+    level of a string-valued factor or a variant's name)."""
+    if isinstance(value, str):
+        return value
     return f"{value:.4g}" if np.isfinite(value) else "–"
 
 
