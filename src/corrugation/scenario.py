@@ -3,17 +3,54 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, fields, replace
+from dataclasses import asdict, dataclass, field, fields, replace
 
 from corrugation.model.contact import CONTACT_LAWS, ContactParameters
-from corrugation.model.rail import RailParameters
-from corrugation.model.supports import SupportParameters
+from corrugation.model.rail import RAIL_THEORIES, RailParameters
+from corrugation.model.supports import SUPPORT_MODELS, SupportParameters
 from corrugation.model.vehicle import VehicleParameters, car_body_mass_kg
 
 __all__ = ["DISCRETISATIONS", "MAX_SPEED_KMH", "ModelParameters", "Scenario"]
 
 MAX_SPEED_KMH = 500.0
 DISCRETISATIONS = ("converged", "paper")
+# String-valued model parameters and the values each allows.
+CHOICE_FIELDS = {("rail", "theory"): RAIL_THEORIES, ("supports", "model"): SUPPORT_MODELS}
+# Fields that only act under one choice: (group, choice field, value) -> fields. They are
+# left out of a run's identity otherwise, so adding an option keeps every other run's hash.
+OPTION_FIELDS = {
+    ("rail", "theory", "timoshenko"): ("shear_modulus_pa", "shear_coefficient", "area_m2"),
+    ("supports", "model", "single"): ("stiffness_n_per_m", "damping_n_s_per_m"),
+    ("supports", "model", "two_layer"): (
+        "pad_stiffness_n_per_m",
+        "pad_damping_n_s_per_m",
+        "sleeper_mass_kg",
+        "ballast_stiffness_n_per_m",
+        "ballast_damping_n_s_per_m",
+    ),
+}
+# The choices MODEL.md's model makes: their names are left out of its identity too.
+DEFAULT_CHOICES = {("rail", "theory"): "euler_bernoulli", ("supports", "model"): "single"}
+
+
+def _check_value(group: str, name: str, value) -> None:
+    """One line naming the field, its value and what is allowed."""
+    if (group, name) in CHOICE_FIELDS:
+        allowed = CHOICE_FIELDS[group, name]
+        if not isinstance(value, str) or value not in allowed:
+            raise ValueError(
+                f"params.{group}.{name} = {value!r} is unknown; allowed: {', '.join(allowed)}"
+            )
+        return
+    if name == "linear_stiffness_n_per_m" and value is None:
+        return
+    if (
+        isinstance(value, bool)
+        or not isinstance(value, int | float)
+        or not math.isfinite(value)
+        or value <= 0
+    ):
+        raise ValueError(f"params.{group}.{name} = {value!r} must be a number > 0")
 
 
 @dataclass(frozen=True)
@@ -27,9 +64,11 @@ class ModelParameters:
 
     @classmethod
     def from_dict(cls, overrides: dict | None) -> ModelParameters:
-        """Defaults with `overrides` applied, e.g. `{"supports": {"stiffness_n_per_m": 2e7}}`.
+        """Defaults with `overrides` applied, e.g. `{"supports": {"stiffness_n_per_m": 2e7}}`
+        or `{"rail": {"theory": "timoshenko"}}`.
 
-        Unknown groups or fields, and non-numeric values, raise `ValueError`.
+        Unknown groups or fields, non-numeric values of numeric fields and unknown values
+        of string fields (`rail.theory`, `supports.model`) raise `ValueError`.
         """
         params = cls()
         for group, values in (overrides or {}).items():
@@ -43,16 +82,36 @@ class ModelParameters:
                     raise ValueError(
                         f"params.{group}.{name} is unknown; allowed: {', '.join(sorted(known))}"
                     )
-                optional = name == "linear_stiffness_n_per_m" and value is None
-                if not optional and (
-                    isinstance(value, bool)
-                    or not isinstance(value, int | float)
-                    or not math.isfinite(value)
-                    or value <= 0
-                ):
-                    raise ValueError(f"params.{group}.{name} = {value!r} must be a number > 0")
+                _check_value(group, name, value)
             params = replace(params, **{group: replace(current, **(values or {}))})
         return params
+
+    def validate(self) -> None:
+        """Raise `ValueError` for a field outside what it allows (e.g. set by `replace`)."""
+        for group in fields(self):
+            values = getattr(self, group.name)
+            for f in fields(values):
+                _check_value(group.name, f.name, getattr(values, f.name))
+
+    def identity(self) -> dict:
+        """What a run's content hash covers of the parameters: `{group: {field: value}}`.
+
+        Two parameter sets that give the same results must give the same dict, so that
+        the run cache recognises them (e.g. a study factor held at its default). Fields
+        of an option that is off are left out (the Timoshenko rail's shear modulus on an
+        Euler-Bernoulli rail, the pad of a single-layer support), and so are the option
+        names when they hold MODEL.md's choice: the default model's identity is the one
+        it had before the options existed, and its cached runs stay valid.
+        """
+        identity = asdict(self)
+        for (group, name, value), option_fields in OPTION_FIELDS.items():
+            if getattr(getattr(self, group), name) != value:
+                for key in option_fields:
+                    identity[group].pop(key)
+        for (group, name), value in DEFAULT_CHOICES.items():
+            if identity[group][name] == value:
+                identity[group].pop(name)
+        return identity
 
 
 @dataclass(frozen=True)

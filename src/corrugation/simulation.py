@@ -59,6 +59,7 @@ def simulate(
     run diverges.
     """
     params = params or ModelParameters()
+    params.validate()
     scenario.validate(params.vehicle)
     validate_options(discretisation, contact)
     if solver not in SOLVERS:
@@ -70,6 +71,7 @@ def simulate(
         scenario.wavelength_m,
         scenario.speed_m_per_s,
         params.rail,
+        params.supports,
     )
     system = build_system(params, scenario, choice.elements_per_bay, contact)
     dt, n_steps = choice.steps(system.duration_s)

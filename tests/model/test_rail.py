@@ -94,7 +94,7 @@ def test_static_point_load_matches_exact_discrete_support_solution_and_winkler()
     load = 72_963.0
     mesh = RailMesh(RAIL, 1)
     m, k_r = rail_matrices(mesh)
-    k_s, _ = support_matrices(mesh, supports)
+    k_s = support_matrices(mesh, supports).stiffness
     f = np.zeros(mesh.n_dof)
     mid = mesh.node_at(24.0)
     f[2 * mid] = load

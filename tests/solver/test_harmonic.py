@@ -24,7 +24,7 @@ def frequency_domain_forces(system, frequency_hz, x_wheels):
     omega = 2 * np.pi * frequency_hz
     n_r = system.n_rail_dof
     dyn_rail = (
-        system.rail_stiffness - omega**2 * system.rail_mass + 1j * omega * system.rail_damping
+        system.track_stiffness - omega**2 * system.track_mass + 1j * omega * system.track_damping
     ).tocsc()
     b = system.contact_matrix(x_wheels).toarray()
     n_mat = -b[:n_r].T  # rows N_i

@@ -4,11 +4,20 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numba as nb
 import numpy as np
 
-__all__ = ["CONTACT_LAWS", "ContactParameters", "contact_force", "linearised_stiffness"]
+__all__ = [
+    "CONTACT_LAWS",
+    "LAW_CODES",
+    "ContactParameters",
+    "contact_force",
+    "contact_force_into",
+    "linearised_stiffness",
+]
 
 CONTACT_LAWS = ("linear", "hertz")
+LAW_CODES = {"linear": 0, "hertz": 1}  # the laws' numbers in compiled code
 
 
 @dataclass(frozen=True)
@@ -43,3 +52,20 @@ def contact_force(
     positive = np.maximum(delta, 0.0)
     root = np.sqrt(positive / hertz_coefficient)
     return root**3, 1.5 * root / hertz_coefficient
+
+
+@nb.njit(cache=True)
+def contact_force_into(delta, law, kh, g, force, tangent):
+    """`contact_force` for compiled callers: forces and tangents into `force`, `tangent`;
+    `law` is `LAW_CODES[name]`."""
+    for i in range(delta.size):
+        if law == 0:
+            force[i] = kh * delta[i]
+            tangent[i] = kh
+        elif delta[i] > 0.0:
+            root = np.sqrt(delta[i] / g)
+            force[i] = root * root * root
+            tangent[i] = 1.5 * root / g
+        else:
+            force[i] = 0.0
+            tangent[i] = 0.0

@@ -2,11 +2,18 @@
 
 from __future__ import annotations
 
+import numba as nb
 import numpy as np
 
-__all__ = ["corrugation_dip"]
+__all__ = ["corrugation_dip", "dip_at"]
 
 
 def corrugation_dip(x_m, depth_m: float, wavelength_m: float):
     """Sinusoidal dip `r(x) = (d/2)(1 - cos(2πx/λ))`, positive downward (MODEL.md)."""
     return 0.5 * depth_m * (1.0 - np.cos(2.0 * np.pi * np.asarray(x_m) / wavelength_m))
+
+
+@nb.njit(cache=True)
+def dip_at(x_m, depth_m, wavelength_m):
+    """`r(x)` at one point, for the fast solver's kernel (same formula)."""
+    return 0.5 * depth_m * (1.0 - np.cos(2.0 * np.pi * x_m / wavelength_m))

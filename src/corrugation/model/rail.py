@@ -1,20 +1,41 @@
-"""The rail: an Euler-Bernoulli beam of Hermite (cubic) elements (paper eq. 4-7)."""
+"""The rail: a beam of two-DOF-per-node elements, Euler-Bernoulli (Hermite cubics, paper
+eq. 4-7, the default) or Timoshenko (shear and rotary inertia).
+
+The Timoshenko element is the interdependent interpolation element (IIE) of Friedman &
+Kosmatka (1993, Computers & Structures 47:473) and Reddy (1997): cubic deflection and
+quadratic rotation interpolations linked through `Φ = 12 EI / (κ G A l²)`, so that the
+shear strain is constant over the element and the element is free of shear locking. It
+reduces to the Hermite element at `Φ = 0`. DOF `2j` is the deflection `w` of node `j`,
+DOF `2j + 1` its rotation (`θ = dw/dx` for Euler-Bernoulli; the cross-section's rotation
+`ψ` for Timoshenko).
+"""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numba as nb
 import numpy as np
 import scipy.sparse as sp
 
 __all__ = [
+    "RAIL_DOF_PER_NODE",
+    "RAIL_THEORIES",
     "RailMesh",
     "RailParameters",
     "element_mass",
     "element_stiffness",
+    "locate_element",
     "rail_matrices",
+    "rotation_shape_functions",
     "shape_functions",
+    "shape_functions_into",
+    "timoshenko_element_matrices",
 ]
+
+RAIL_THEORIES = ("euler_bernoulli", "timoshenko")
+RAIL_DOF_PER_NODE = 2
+QUADRATURE_POINTS = 4  # Gauss-Legendre: exact for the degree-6 integrands of the IIE
 
 
 @dataclass(frozen=True)
@@ -26,10 +47,35 @@ class RailParameters:
     mass_per_length_kg_per_m: float = 55.0
     length_m: float = 48.0
     sleeper_spacing_m: float = 0.6
+    theory: str = "euler_bernoulli"
+    # Timoshenko only (a UIC54-like rail: 55 kg/m over 6.977e-3 m² is steel's 7,883 kg/m³).
+    shear_modulus_pa: float = 7.7e10
+    shear_coefficient: float = 0.34
+    area_m2: float = 6.977e-3
 
     @property
     def bending_stiffness_n_m2(self) -> float:
         return self.youngs_modulus_pa * self.second_moment_m4
+
+    @property
+    def is_timoshenko(self) -> bool:
+        return self.theory == "timoshenko"
+
+    @property
+    def shear_stiffness_n(self) -> float:
+        """`κ G A`, the Timoshenko rail's shear stiffness."""
+        return self.shear_coefficient * self.shear_modulus_pa * self.area_m2
+
+    @property
+    def rotary_inertia_kg_m(self) -> float:
+        """`ρ I = m̄ I / A`, the rotary inertia per length (Timoshenko)."""
+        return self.mass_per_length_kg_per_m * self.second_moment_m4 / self.area_m2
+
+    def shear_parameter(self, element_length_m: float) -> float:
+        """`Φ = 12 EI / (κ G A l²)` of an element; 0 for Euler-Bernoulli."""
+        if not self.is_timoshenko:
+            return 0.0
+        return 12.0 * self.bending_stiffness_n_m2 / (self.shear_stiffness_n * element_length_m**2)
 
     @property
     def n_bays(self) -> int:
@@ -41,7 +87,7 @@ class RailParameters:
 class RailMesh:
     """A uniform mesh with `elements_per_bay` elements in every sleeper bay.
 
-    DOF `2j` is the deflection `w` of node `j`, DOF `2j + 1` its rotation `θ = dw/dx`.
+    DOF `2j` is the deflection `w` of node `j`, DOF `2j + 1` its rotation.
     """
 
     rail: RailParameters
@@ -57,11 +103,16 @@ class RailMesh:
 
     @property
     def n_dof(self) -> int:
-        return 2 * self.n_nodes
+        return RAIL_DOF_PER_NODE * self.n_nodes
 
     @property
     def element_length_m(self) -> float:
         return self.rail.sleeper_spacing_m / self.elements_per_bay
+
+    @property
+    def shear_parameter(self) -> float:
+        """`Φ` of every element (uniform mesh); 0 for Euler-Bernoulli."""
+        return self.rail.shear_parameter(self.element_length_m)
 
     @property
     def node_x_m(self) -> np.ndarray:
@@ -80,8 +131,14 @@ class RailMesh:
 
     def locate(self, x_m: float) -> tuple[int, float]:
         """Element holding `x_m` and the local coordinate `e` from its left node."""
-        e = min(max(int(x_m // self.element_length_m), 0), self.n_elements - 1)
-        return e, x_m - e * self.element_length_m
+        return locate_element(x_m, self.element_length_m, self.n_elements)
+
+
+@nb.njit(cache=True)
+def locate_element(x_m, element_length_m, n_elements):
+    """Element holding `x_m` (clamped to the rail) and the local coordinate from its left node."""
+    e = min(max(int(x_m // element_length_m), 0), n_elements - 1)
+    return e, x_m - e * element_length_m
 
 
 def element_mass(mass_per_length: float, length: float) -> np.ndarray:
@@ -110,29 +167,134 @@ def element_stiffness(bending_stiffness: float, length: float) -> np.ndarray:
     )
 
 
-def shape_functions(e: float, length: float) -> np.ndarray:
-    """Cubic Hermite shape functions `N(e)` at local coordinate `e` (paper eq. 5).
+@nb.njit(cache=True)
+def shape_functions_into(e, length, phi, out):
+    """Deflection shape functions `N(e)` at local coordinate `e` into `out` (4,).
 
-    The paper prints `N_2 = e[1 - 2(e/l) + 2(e/l)^2]`; the Hermite function (and the one
-    consistent with eq. 6-7) is `e[1 - 2(e/l) + (e/l)^2]`, used here.
+    `phi = 0`: the cubic Hermite functions of paper eq. 5 (the paper prints
+    `N_2 = e[1 - 2(e/l) + 2(e/l)^2]`; the Hermite function, consistent with eq. 6-7, is
+    `e[1 - 2(e/l) + (e/l)^2]`). `phi > 0`: the IIE's deflection functions (Friedman &
+    Kosmatka 1993), e.g. `N_1 = (1 + Φ - Φs - 3s² + 2s³) / (1 + Φ)`, `s = e/l`.
+    The Hermite branch keeps its own arithmetic so that default results stay bit for bit.
     """
     s = e / length
-    return np.array(
+    if phi == 0.0:
+        out[0] = 1.0 - 3.0 * s * s + 2.0 * s * s * s
+        out[1] = e * (1.0 - 2.0 * s + s * s)
+        out[2] = 3.0 * s * s - 2.0 * s * s * s
+        out[3] = e * (s * s - s)
+        return
+    ss = s * s
+    sss = ss * s
+    scale = 1.0 / (1.0 + phi)
+    out[0] = ((1.0 + phi) - phi * s - 3.0 * ss + 2.0 * sss) * scale
+    out[1] = length * (sss - (2.0 + 0.5 * phi) * ss + (1.0 + 0.5 * phi) * s) * scale
+    out[2] = (3.0 * ss - 2.0 * sss + phi * s) * scale
+    out[3] = length * (sss - (1.0 - 0.5 * phi) * ss - 0.5 * phi * s) * scale
+
+
+def shape_functions(e: float, length: float, phi: float = 0.0) -> np.ndarray:
+    """Deflection shape functions `N(e)` (4,), as `shape_functions_into` computes them.
+
+    The Hermite case (`phi = 0`) keeps the arithmetic MODEL_VERSION 1 used on this path
+    (`s**2`, `s**3`), which rounds differently from the compiled kernel's `s*s*s` in the
+    last bit; contact-loss runs amplify such differences, and default results must not
+    change.
+    """
+    if phi == 0.0:
+        s = e / length
+        return np.array(
+            [
+                1.0 - 3.0 * s**2 + 2.0 * s**3,
+                e * (1.0 - 2.0 * s + s**2),
+                3.0 * s**2 - 2.0 * s**3,
+                e * (s**2 - s),
+            ]
+        )
+    out = np.empty(4)
+    shape_functions_into(float(e), float(length), float(phi), out)
+    return out
+
+
+def rotation_shape_functions(e, length: float, phi: float) -> np.ndarray:
+    """The IIE's rotation functions `ψ = N_ψ(e) q_e` (Friedman & Kosmatka 1993), (4, ...).
+
+    At `phi = 0` they are the derivatives of the Hermite functions.
+    """
+    s = np.asarray(e, dtype=float) / length
+    scale = 1.0 / (1.0 + phi)
+    return scale * np.array(
         [
-            1.0 - 3.0 * s**2 + 2.0 * s**3,
-            e * (1.0 - 2.0 * s + s**2),
-            3.0 * s**2 - 2.0 * s**3,
-            e * (s**2 - s),
+            6.0 * (s**2 - s) / length,
+            3.0 * s**2 - (4.0 + phi) * s + 1.0 + phi,
+            -6.0 * (s**2 - s) / length,
+            3.0 * s**2 - (2.0 - phi) * s,
         ]
     )
+
+
+def _deflection_derivatives(e, length: float, phi: float) -> np.ndarray:
+    """`dN/dx` of the deflection functions at `e` (4, ...)."""
+    s = np.asarray(e, dtype=float) / length
+    scale = 1.0 / (1.0 + phi)
+    return scale * np.array(
+        [
+            (6.0 * s**2 - 6.0 * s - phi) / length,
+            3.0 * s**2 - (4.0 + phi) * s + 1.0 + 0.5 * phi,
+            (-6.0 * s**2 + 6.0 * s + phi) / length,
+            3.0 * s**2 - (2.0 - phi) * s - 0.5 * phi,
+        ]
+    )
+
+
+def timoshenko_element_matrices(rail: RailParameters, length: float) -> tuple:
+    """Consistent mass (translation and rotary inertia) and stiffness of one IIE element.
+
+    `M = ∫ (ρA N_wᵀN_w + ρI N_ψᵀN_ψ) dx`, `K = ∫ (EI N_ψ'ᵀN_ψ' + κGA γᵀγ) dx` with the shear
+    strain `γ = N_w' - N_ψ` (constant: no shear locking), by Gauss-Legendre quadrature.
+    `K` equals the closed form of Friedman & Kosmatka (1993, eq. 20).
+    """
+    phi = rail.shear_parameter(length)
+    points, weights = np.polynomial.legendre.leggauss(QUADRATURE_POINTS)
+    e = 0.5 * length * (points + 1.0)
+    w = 0.5 * length * weights
+    n_w = np.stack([shape_functions(x, length, phi) for x in e], axis=1)
+    n_psi = rotation_shape_functions(e, length, phi)
+    s = e / length
+    scale = 1.0 / (1.0 + phi)
+    d_psi = (
+        scale
+        * np.array(
+            [
+                6.0 * (2.0 * s - 1.0) / length,
+                6.0 * s - (4.0 + phi),
+                -6.0 * (2.0 * s - 1.0) / length,
+                6.0 * s - (2.0 - phi),
+            ]
+        )
+        / length
+    )
+    gamma = _deflection_derivatives(e, length, phi) - n_psi
+    mass = (
+        rail.mass_per_length_kg_per_m * (n_w * w) @ n_w.T
+        + rail.rotary_inertia_kg_m * (n_psi * w) @ n_psi.T
+    )
+    stiffness = (
+        rail.bending_stiffness_n_m2 * (d_psi * w) @ d_psi.T
+        + rail.shear_stiffness_n * (gamma * w) @ gamma.T
+    )
+    return mass, stiffness
 
 
 def rail_matrices(mesh: RailMesh) -> tuple[sp.csr_matrix, sp.csr_matrix]:
     """Assembled rail mass and bending stiffness matrices `(M_r, K_r)`, free ends."""
     rail = mesh.rail
-    me = element_mass(rail.mass_per_length_kg_per_m, mesh.element_length_m)
-    ke = element_stiffness(rail.bending_stiffness_n_m2, mesh.element_length_m)
-    first_dof = 2 * np.arange(mesh.n_elements)
+    if rail.is_timoshenko:
+        me, ke = timoshenko_element_matrices(rail, mesh.element_length_m)
+    else:
+        me = element_mass(rail.mass_per_length_kg_per_m, mesh.element_length_m)
+        ke = element_stiffness(rail.bending_stiffness_n_m2, mesh.element_length_m)
+    first_dof = RAIL_DOF_PER_NODE * np.arange(mesh.n_elements)
     dofs = first_dof[:, None] + np.arange(4)[None, :]
     rows = np.repeat(dofs, 4, axis=1).ravel()
     cols = np.tile(dofs, (1, 4)).ravel()

@@ -1,4 +1,19 @@
-"""Discrete sleeper supports: a mass-less spring and dashpot to ground at every sleeper."""
+"""The rail's supports at every sleeper: one spring-dashpot layer (MODEL.md, the default)
+or two layers (rail pad, sleeper mass, ballast).
+
+`single`: a mass-less spring `k_s` and dashpot `c_s` from the rail's `w` DOF to ground.
+`two_layer`: the rail pad (`k_p`, `c_p`) from the rail's `w` DOF to a sleeper mass `m_s`
+(one per rail seat, i.e. half a sleeper), and the ballast (`k_b`, `c_b`) from it to ground
+(the discretely supported two-layer track of Knothe & Grassie 1993, Fig. 6, and of
+Thompson 2009, §3.4). The sleeper DOFs follow the rail's in the track's state vector:
+track DOF `n_rail + k` is the deflection of sleeper `k` (positive downward).
+
+Defaults of the two-layer model (docs/track-models.md gives the sources): pad stiffness
+and damping, and a half-sleeper mass, of a concrete-sleeper ballasted track; the ballast
+stiffness is chosen so that pad and ballast in series equal MODEL.md's `k_s` (the same
+static deflection), and its damping so that the support's low-frequency damping is near
+MODEL.md's `c_s`.
+"""
 
 from __future__ import annotations
 
@@ -7,26 +22,90 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-from corrugation.model.rail import RailMesh
+from corrugation.model.rail import RAIL_DOF_PER_NODE, RailMesh
 
-__all__ = ["SupportParameters", "support_matrices"]
+__all__ = [
+    "SUPPORT_MODELS",
+    "SupportMatrices",
+    "SupportParameters",
+    "n_support_dof",
+    "support_matrices",
+]
+
+SUPPORT_MODELS = ("single", "two_layer")
 
 
 @dataclass(frozen=True)
 class SupportParameters:
-    """Support stiffness and damping per sleeper (MODEL.md, not in the paper)."""
+    """Support stiffness and damping per sleeper (MODEL.md, not in the paper), or the
+    two-layer track's pad, sleeper and ballast (per rail seat)."""
 
     stiffness_n_per_m: float = 1.1e7
     damping_n_s_per_m: float = 2.0e4
+    model: str = "single"
+    # two_layer only
+    pad_stiffness_n_per_m: float = 1.2e8
+    pad_damping_n_s_per_m: float = 3.0e4
+    sleeper_mass_kg: float = 150.0
+    ballast_stiffness_n_per_m: float = 1.21e7
+    ballast_damping_n_s_per_m: float = 2.4e4
+
+    @property
+    def is_two_layer(self) -> bool:
+        return self.model == "two_layer"
+
+    @property
+    def series_stiffness_n_per_m(self) -> float:
+        """The static stiffness of one support: `k_s`, or `k_p k_b / (k_p + k_b)`."""
+        if not self.is_two_layer:
+            return self.stiffness_n_per_m
+        kp, kb = self.pad_stiffness_n_per_m, self.ballast_stiffness_n_per_m
+        return kp * kb / (kp + kb)
 
 
-def support_matrices(
-    mesh: RailMesh, supports: SupportParameters
-) -> tuple[sp.csr_matrix, sp.csr_matrix]:
-    """Support stiffness and damping `(K_s, C_s)` acting on the `w` DOF of sleeper nodes."""
-    dofs = 2 * mesh.sleeper_nodes
-    n = mesh.n_dof
-    ones = np.ones(dofs.size)
-    k = sp.csr_matrix((supports.stiffness_n_per_m * ones, (dofs, dofs)), shape=(n, n))
-    c = sp.csr_matrix((supports.damping_n_s_per_m * ones, (dofs, dofs)), shape=(n, n))
-    return k, c
+@dataclass(frozen=True)
+class SupportMatrices:
+    """What the supports add to the track's matrices, each `n_track x n_track`."""
+
+    mass: sp.csr_matrix
+    damping: sp.csr_matrix
+    stiffness: sp.csr_matrix
+
+
+def n_support_dof(mesh: RailMesh, supports: SupportParameters) -> int:
+    """DOFs the supports add to the rail's: one sleeper mass per sleeper (two-layer)."""
+    return mesh.sleeper_nodes.size if supports.is_two_layer else 0
+
+
+def _spring_layer(rows_a, rows_b, value, n):
+    """Springs (or dashpots) of `value` between DOFs `rows_a` and `rows_b` (-1: ground)."""
+    rows, cols, vals = [rows_a], [rows_a], [np.full(rows_a.size, value)]
+    if rows_b is not None:
+        rows += [rows_b, rows_a, rows_b]
+        cols += [rows_b, rows_b, rows_a]
+        vals += [np.full(rows_a.size, v) for v in (value, -value, -value)]
+    return sp.csr_matrix(
+        (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n)
+    )
+
+
+def support_matrices(mesh: RailMesh, supports: SupportParameters) -> SupportMatrices:
+    """The supports' mass, damping and stiffness on the track's DOFs (rail, then sleepers)."""
+    rail_w = RAIL_DOF_PER_NODE * mesh.sleeper_nodes
+    n_s = n_support_dof(mesh, supports)
+    n = mesh.n_dof + n_s
+    if not supports.is_two_layer:
+        return SupportMatrices(
+            mass=sp.csr_matrix((n, n)),
+            damping=_spring_layer(rail_w, None, supports.damping_n_s_per_m, n),
+            stiffness=_spring_layer(rail_w, None, supports.stiffness_n_per_m, n),
+        )
+    sleeper = mesh.n_dof + np.arange(n_s)
+    mass = sp.csr_matrix((np.full(n_s, supports.sleeper_mass_kg), (sleeper, sleeper)), (n, n))
+    damping = _spring_layer(rail_w, sleeper, supports.pad_damping_n_s_per_m, n) + _spring_layer(
+        sleeper, None, supports.ballast_damping_n_s_per_m, n
+    )
+    stiffness = _spring_layer(rail_w, sleeper, supports.pad_stiffness_n_per_m, n) + _spring_layer(
+        sleeper, None, supports.ballast_stiffness_n_per_m, n
+    )
+    return SupportMatrices(mass=mass, damping=damping.tocsr(), stiffness=stiffness.tocsr())

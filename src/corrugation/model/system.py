@@ -12,25 +12,51 @@ import scipy.sparse as sp
 
 from corrugation.model.contact import linearised_stiffness
 from corrugation.model.profile import corrugation_dip
-from corrugation.model.rail import RailMesh, rail_matrices, shape_functions
-from corrugation.model.supports import support_matrices
-from corrugation.model.vehicle import static_wheel_load_n, vehicle_matrices, wheel_offsets_m
+from corrugation.model.rail import (
+    RAIL_DOF_PER_NODE,
+    RailMesh,
+    rail_matrices,
+    shape_functions,
+)
+from corrugation.model.supports import SupportParameters, n_support_dof, support_matrices
+from corrugation.model.vehicle import (
+    WHEEL_DOFS,
+    static_wheel_load_n,
+    vehicle_matrices,
+    wheel_offsets_m,
+)
 
-__all__ = ["SETTLING_DISTANCE_M", "END_MARGIN_M", "START_MARGIN_M", "TrackSystem", "build_system"]
+__all__ = [
+    "END_MARGIN_M",
+    "FIRST_WHEEL_DOF",
+    "N_VEHICLE_DOF",
+    "SETTLING_DISTANCE_M",
+    "START_MARGIN_M",
+    "TrackSystem",
+    "build_system",
+    "track_matrices",
+]
 
 START_MARGIN_M = 3.0  # rear wheel at x = 3 m at the start
 END_MARGIN_M = 3.0  # the run ends when the front wheel reaches x = L - 3 m
 SETTLING_DISTANCE_M = 3.0  # travel left out of every extreme
+N_VEHICLE_DOF = 10
+FIRST_WHEEL_DOF = int(WHEEL_DOFS[0])  # the vehicle's DOF of wheelset 1
+N_WHEELS = WHEEL_DOFS.size
 
 
 @dataclass(frozen=True)
 class TrackSystem:
-    """Everything a solver needs for one run, in SI units."""
+    """Everything a solver needs for one run, in SI units.
+
+    The state is the track's DOFs (the rail's, then any the supports add: sleeper masses)
+    followed by the vehicle's `N_VEHICLE_DOF`.
+    """
 
     mesh: RailMesh
-    rail_mass: sp.csr_matrix
-    rail_damping: sp.csr_matrix
-    rail_stiffness: sp.csr_matrix  # bending plus supports
+    track_mass: sp.csr_matrix
+    track_damping: sp.csr_matrix
+    track_stiffness: sp.csr_matrix  # bending plus supports
     vehicle_mass: np.ndarray
     vehicle_damping: np.ndarray
     vehicle_stiffness: np.ndarray
@@ -55,8 +81,13 @@ class TrackSystem:
         return self.mesh.n_dof
 
     @property
+    def n_track_dof(self) -> int:
+        """Rail DOFs plus the supports' (sleeper masses); the vehicle's DOFs follow."""
+        return self.track_mass.shape[0]
+
+    @property
     def mid_dof(self) -> int:
-        return 2 * self.mesh.node_at(0.5 * self.mesh.rail.length_m)
+        return RAIL_DOF_PER_NODE * self.mesh.node_at(0.5 * self.mesh.rail.length_m)
 
     def wheel_positions(self, t_s) -> np.ndarray:
         """Wheel positions `x_i(t)` (shape (..., 4)), front to rear."""
@@ -70,10 +101,11 @@ class TrackSystem:
         """First rail DOF of each wheel's element and the shape functions, (4,), (4, 4)."""
         first = np.empty(len(x_wheels), dtype=np.int64)
         shapes = np.empty((len(x_wheels), 4))
+        phi = self.mesh.shear_parameter
         for i, x in enumerate(x_wheels):
             element, local = self.mesh.locate(float(x))
-            first[i] = 2 * element
-            shapes[i] = shape_functions(local, self.mesh.element_length_m)
+            first[i] = RAIL_DOF_PER_NODE * element
+            shapes[i] = shape_functions(local, self.mesh.element_length_m, phi)
         return first, shapes
 
     def rail_under_wheels(self, q_rail: np.ndarray, t_s: float) -> np.ndarray:
@@ -84,18 +116,34 @@ class TrackSystem:
     def contact_matrix(self, x_wheels: np.ndarray) -> sp.csr_matrix:
         """`B` (n_dof x 4): column i maps the state to `b_iᵀ y = z_wi - w(x_i)`."""
         first, shapes = self.wheel_interpolation(x_wheels)
-        n_r = self.n_rail_dof
-        rows = np.concatenate([(first[:, None] + np.arange(4)).ravel(), n_r + 6 + np.arange(4)])
-        cols = np.concatenate([np.repeat(np.arange(4), 4), np.arange(4)])
-        vals = np.concatenate([-shapes.ravel(), np.ones(4)])
-        return sp.csr_matrix((vals, (rows, cols)), shape=(n_r + 10, 4))
+        n_t = self.n_track_dof
+        wheels = np.arange(N_WHEELS)
+        rows = np.concatenate(
+            [(first[:, None] + np.arange(4)).ravel(), n_t + FIRST_WHEEL_DOF + wheels]
+        )
+        cols = np.concatenate([np.repeat(wheels, 4), wheels])
+        vals = np.concatenate([-shapes.ravel(), np.ones(N_WHEELS)])
+        return sp.csr_matrix((vals, (rows, cols)), shape=(n_t + N_VEHICLE_DOF, N_WHEELS))
+
+
+def track_matrices(
+    mesh: RailMesh, supports: SupportParameters
+) -> tuple[sp.csr_matrix, sp.csr_matrix, sp.csr_matrix]:
+    """The track's `(M, C, K)`: rail and supports, on the rail's DOFs then the sleepers'."""
+    m_r, k_r = rail_matrices(mesh)
+    extra = n_support_dof(mesh, supports)
+    s = support_matrices(mesh, supports)
+    if extra:
+        m_r = sp.block_diag([m_r, sp.csr_matrix((extra, extra))], format="csr")
+        k_r = sp.block_diag([k_r, sp.csr_matrix((extra, extra))], format="csr")
+        m_r = m_r + s.mass
+    return m_r.tocsr(), s.damping.tocsr(), (k_r + s.stiffness).tocsr()
 
 
 def build_system(params, scenario, elements_per_bay: int, law: str) -> TrackSystem:
     """Assemble the system for `scenario` (a `Scenario`) with model `params`."""
     mesh = RailMesh(params.rail, elements_per_bay)
-    m_r, k_r = rail_matrices(mesh)
-    k_s, c_s = support_matrices(mesh, params.supports)
+    m_t, c_t, k_t = track_matrices(mesh, params.supports)
     m_v, c_v, k_v, gravity = vehicle_matrices(params.vehicle, scenario.axle_load_t)
     offsets = wheel_offsets_m(params.vehicle)
     p0 = static_wheel_load_n(scenario.axle_load_t)
@@ -108,9 +156,9 @@ def build_system(params, scenario, elements_per_bay: int, law: str) -> TrackSyst
         )
     return TrackSystem(
         mesh=mesh,
-        rail_mass=m_r,
-        rail_damping=c_s,
-        rail_stiffness=(k_r + k_s).tocsr(),
+        track_mass=m_t,
+        track_damping=c_t,
+        track_stiffness=k_t,
         vehicle_mass=m_v,
         vehicle_damping=c_v,
         vehicle_stiffness=k_v,

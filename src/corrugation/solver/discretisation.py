@@ -9,6 +9,14 @@ with STEPS_PER_PERIOD steps per period, and a mesh whose element length is at mo
 1/ELEMENTS_PER_BENDING_WAVE of the free rail's bending wavelength at `f_max`
 (`λ_b = 2π (EI / (m̄ ω²))^(1/4)`), with at least MIN_ELEMENTS_PER_BAY per bay.
 
+The track options keep the rule's form: a Timoshenko rail's bending wave is shorter at
+the same frequency (shear and rotary inertia), so `λ_b` comes from the Timoshenko
+dispersion relation (`timoshenko_wavenumber`), which gives more elements where it
+matters; a two-layer support adds the sleepers' own frequency on pad and ballast,
+`√((k_p + k_b)/m_s) / 2π` (~150 Hz by default), to the frequencies `f_max` covers.
+tests/solver/test_track_convergence.py halves Δt and the element length for both
+options at the design's hardest corners.
+
 `v/a` is the sleeper-passing frequency; F_SYSTEM_HZ covers the system's own response
 (the wheel-on-track resonance near 80 Hz) for a smooth rail or long wavelengths. The
 constants were found by halving Δt and the element length at the 16 corners of the
@@ -24,6 +32,7 @@ import math
 from dataclasses import dataclass
 
 from corrugation.model.rail import RailParameters
+from corrugation.model.supports import SupportParameters
 
 __all__ = ["Discretisation", "choose_discretisation"]
 
@@ -48,14 +57,46 @@ class Discretisation:
         return duration_s / n_steps, n_steps
 
 
+def sleeper_frequency_hz(supports: SupportParameters | None) -> float:
+    """A two-layer support's sleeper on pad and ballast, `√((k_p + k_b)/m_s) / 2π`; else 0."""
+    if supports is None or not supports.is_two_layer:
+        return 0.0
+    stiffness = supports.pad_stiffness_n_per_m + supports.ballast_stiffness_n_per_m
+    return math.sqrt(stiffness / supports.sleeper_mass_kg) / (2.0 * math.pi)
+
+
 def highest_frequency_hz(
-    depth_m: float, wavelength_m: float, speed_m_per_s: float, rail: RailParameters
+    depth_m: float,
+    wavelength_m: float,
+    speed_m_per_s: float,
+    rail: RailParameters,
+    supports: SupportParameters | None = None,
 ) -> float:
     excitation = speed_m_per_s / wavelength_m if depth_m > 0 else 0.0
-    return max(excitation, speed_m_per_s / rail.sleeper_spacing_m, F_SYSTEM_HZ)
+    return max(
+        excitation,
+        speed_m_per_s / rail.sleeper_spacing_m,
+        F_SYSTEM_HZ,
+        sleeper_frequency_hz(supports),
+    )
+
+
+def timoshenko_wavenumber(frequency_hz: float, rail: RailParameters) -> float:
+    """The propagating bending wavenumber `k` (rad/m) of a free Timoshenko beam:
+    `EI k⁴ - (ρA EI/κGA + ρI) ω² k² + ρA ω² (ρI ω²/κGA - 1) = 0`, the larger root in `k²`
+    (Graff, Wave Motion in Elastic Solids, 1975, §3.4)."""
+    omega2 = (2.0 * math.pi * frequency_hz) ** 2
+    ei, rho_a = rail.bending_stiffness_n_m2, rail.mass_per_length_kg_per_m
+    rho_i, shear = rail.rotary_inertia_kg_m, rail.shear_stiffness_n
+    b = -(rho_a * ei / shear + rho_i) * omega2
+    c = rho_a * omega2 * (rho_i * omega2 / shear - 1.0)
+    return math.sqrt((-b + math.sqrt(b * b - 4.0 * ei * c)) / (2.0 * ei))
 
 
 def bending_wavelength_m(frequency_hz: float, rail: RailParameters) -> float:
+    """The free rail's bending wavelength at `frequency_hz` for its beam theory."""
+    if rail.is_timoshenko:
+        return 2.0 * math.pi / timoshenko_wavenumber(frequency_hz, rail)
     omega = 2.0 * math.pi * frequency_hz
     return (
         2.0
@@ -65,12 +106,17 @@ def bending_wavelength_m(frequency_hz: float, rail: RailParameters) -> float:
 
 
 def choose_discretisation(
-    name: str, depth_m: float, wavelength_m: float, speed_m_per_s: float, rail: RailParameters
+    name: str,
+    depth_m: float,
+    wavelength_m: float,
+    speed_m_per_s: float,
+    rail: RailParameters,
+    supports: SupportParameters | None = None,
 ) -> Discretisation:
     """The discretisation `name` ('paper' or 'converged') for one run."""
     if name == "paper":
         return Discretisation(PAPER_DT_S, 1)
-    f_max = highest_frequency_hz(depth_m, wavelength_m, speed_m_per_s, rail)
+    f_max = highest_frequency_hz(depth_m, wavelength_m, speed_m_per_s, rail, supports)
     per_bay = (
         rail.sleeper_spacing_m * ELEMENTS_PER_BENDING_WAVE / bending_wavelength_m(f_max, rail)
     )
@@ -87,18 +133,20 @@ def run_size(
     speed_m_per_s: float,
     rail: RailParameters,
     travel_m: float,
+    supports: SupportParameters | None = None,
 ) -> dict[str, int | float]:
     """Steps, DOF and the solver's working memory for one run, without running it.
 
-    The fast solver holds the dense inverse of the rail's effective matrix (n_dof² floats)
-    and ~16 history channels per step.
+    The fast solver holds the dense inverse of the rail's effective matrix (n_rail² floats;
+    sleeper DOFs are condensed out) and ~16 history channels per step.
     """
-    choice = choose_discretisation(name, depth_m, wavelength_m, speed_m_per_s, rail)
+    choice = choose_discretisation(name, depth_m, wavelength_m, speed_m_per_s, rail, supports)
     _, n_steps = choice.steps(travel_m / speed_m_per_s)
-    n_dof = 2 * (rail.n_bays * choice.elements_per_bay + 1)
+    n_rail = 2 * (rail.n_bays * choice.elements_per_bay + 1)
+    n_sleepers = rail.n_bays + 1 if supports is not None and supports.is_two_layer else 0
     return {
         "n_steps": n_steps,
         "elements_per_bay": choice.elements_per_bay,
-        "n_dof": n_dof,
-        "memory_bytes": 8 * (n_dof**2 + 16 * (n_steps + 1)),
+        "n_dof": n_rail + n_sleepers,
+        "memory_bytes": 8 * (n_rail**2 + 16 * (n_steps + 1)),
     }

@@ -1,26 +1,43 @@
 """The fast solver: Newmark average acceleration with the contact as a rank-4 coupling.
 
 Without the contact springs the effective matrix `A = K + a0 M + a1 C` is constant and
-block diagonal: a banded rail block (half-bandwidth 3) and a dense 10x10 vehicle block.
-Each step solves the rail once with the factorised band, condenses the system onto the
-four contact compressions `δ` (`δ + F P(δ) = δ0`, `F = Bᵀ A⁻¹ B`, 4x4), solves that
-small system (one solve for the linear law, Newton for Hertz), and corrects the rail
-with a second band solve. This is the reference solver's algebra, reordered.
+block diagonal: the track block and a dense 10x10 vehicle block. The track block is a
+banded rail block (half-bandwidth 3) plus, for a two-layer track, support DOFs (sleeper
+masses) that each couple to one rail DOF and to nothing else; they are condensed out
+exactly (`S = A_rr - A_rs A_ss⁻¹ A_sr` only changes the rail's diagonal), so the rail
+keeps its band. Each step (`_time_loop`) runs four named steps:
+
+- `predictor`: Newmark's effective loads of rail, supports and vehicle;
+- `condense`: the contact-free solution (supports condensed, one band solve for the
+  rail, the vehicle's 10x10 inverse), and the system condensed onto the four contact
+  compressions `δ` (`δ + F P(δ) = δ0`, `F = Bᵀ A⁻¹ B`, 4x4);
+- `solve_contact`: that small system, one solve for the linear law, Newton for Hertz;
+- `correct`: the rail corrected by the contact forces through the rows of `S⁻¹`, the
+  supports back-substituted, the vehicle corrected, and Newmark's velocity and
+  acceleration updates.
+
+This is the reference solver's algebra, reordered. The shape functions, the roughness
+and the contact law are the model's own compiled functions (`model/`), not copies.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numba as nb
 import numpy as np
 import scipy.linalg as sla
+import scipy.sparse as sp
 
-from corrugation.model.system import TrackSystem
+from corrugation.model.contact import LAW_CODES, contact_force_into
+from corrugation.model.profile import dip_at
+from corrugation.model.rail import RAIL_DOF_PER_NODE, locate_element, shape_functions_into
+from corrugation.model.system import FIRST_WHEEL_DOF, TrackSystem
 from corrugation.solver.history import History, newmark_constants
 from corrugation.solver.static import NEWTON_MAX_ITERATIONS, static_equilibrium
 
-__all__ = ["DivergenceError", "solve_fast"]
+__all__ = ["DivergenceError", "SupportCoupling", "solve_fast", "support_coupling"]
 
-LAW_CODES = {"linear": 0, "hertz": 1}
 NEWTON_TOLERANCE_M = 1e-16
 HALF_BANDWIDTH = 3
 INFLUENCE_TOLERANCE = 1e-17
@@ -140,211 +157,234 @@ def _solve_small(m, x):
 
 
 @nb.njit(cache=True)
-def _contact_law(delta, law, kh, g, force, tangent):
-    """Contact forces and tangents into `force`, `tangent` (see model/contact.py)."""
-    for i in range(delta.size):
-        if law == 0:
-            force[i] = kh * delta[i]
-            tangent[i] = kh
-        elif delta[i] > 0.0:
-            root = np.sqrt(delta[i] / g)
-            force[i] = root * root * root
-            tangent[i] = 1.5 * root / g
-        else:
-            force[i] = 0.0
-            tangent[i] = 0.0
+def wheel_kinematics(t, path, first, shapes, rough):
+    """Each wheel's element (its first rail DOF), shape functions and roughness at `t`."""
+    x0, speed, offsets, element_length, n_elements, phi, depth, wavelength = path
+    x_v = x0 + speed * t
+    for i in range(offsets.size):
+        x = x_v + offsets[i]
+        e, local = locate_element(x, element_length, n_elements)
+        first[i] = RAIL_DOF_PER_NODE * e
+        shape_functions_into(local, element_length, phi, shapes[i])
+        rough[i] = dip_at(x, depth, wavelength)
 
 
 @nb.njit(cache=True)
-def _time_loop(
-    n_steps,
-    dt,
-    coeffs,
-    rail_mass_band,
-    rail_damping_diag,
-    unit,
-    inv_d,
-    rail_inverse,
-    veh_mass,
-    veh_damping,
-    veh_inverse,
-    veh_load,
-    z_static,
-    q,
-    qd,
-    qdd,
-    z,
-    zd,
-    zdd,
-    x0,
-    speed,
-    offsets,
-    element_length,
-    n_elements,
-    depth,
-    wavelength,
-    law,
-    kh,
-    g,
-    mid,
-    out_mid,
-    out_under,
-    out_force,
-    out_wheel,
-    out_acc,
-    max_newton,
-    tol,
-    window,
-):
-    a0, a1, a2, a3, a4, a5, a6, a7 = coeffs
-    n_r = q.size
-    h = np.empty(n_r)
-    rhs_r = np.empty(n_r)
-    u_r = np.empty(n_r)
-    q_new = np.empty(n_r)
-    first = np.empty(4, dtype=np.int64)
-    shapes = np.empty((4, 4))
-    rough = np.empty(4)
-    delta0 = np.empty(4)
-    flex = np.empty((4, 4))
-    rhs_v = np.empty(10)
-    hv = np.empty(10)
-    gv = np.empty(10)
-    u_v = np.empty(10)
-    delta = np.empty(4)
-    delta_prev = np.empty(4)
-    force = np.empty(4)
-    tangent = np.empty(4)
-    step = np.empty(4)
-    jac = np.empty((4, 4))
-    for i in range(4):  # previous compressions start Newton
-        delta[i] = (
-            z_static[6 + i]
-            + z[6 + i]
-            - out_under[0, i]
-            - 0.5 * depth * (1.0 - np.cos(2.0 * np.pi * (x0 + offsets[i]) / wavelength))
+def predictor(coeffs, rail, sup, veh, state, work):
+    """Newmark's effective loads `M (a0 y + a2 ẏ + a3 ÿ) + C (a1 y + a4 ẏ + a5 ÿ) + f`
+    of the rail (`work.rhs_r`), the supports (`rhs_s`) and the vehicle (`rhs_v`)."""
+    a0, a1, a2, a3, a4, a5 = coeffs[0], coeffs[1], coeffs[2], coeffs[3], coeffs[4], coeffs[5]
+    mass_band, damping_diag = rail[0], rail[1]
+    sup_dof, sup_mass, sup_damping, sup_coupling = sup[0], sup[1], sup[2], sup[3]
+    veh_mass, veh_damping, veh_load = veh[0], veh[1], veh[3]
+    q, qd, qdd, s, sd, sdd, z, zd, zdd = state
+    h, rhs_r, rhs_s, rhs_v, hv, gv = work[0], work[1], work[2], work[3], work[4], work[5]
+    for j in range(q.size):
+        h[j] = a0 * q[j] + a2 * qd[j] + a3 * qdd[j]
+    _band_matvec(mass_band, h, rhs_r)
+    for j in range(q.size):
+        rhs_r[j] += damping_diag[j] * (a1 * q[j] + a4 * qd[j] + a5 * qdd[j])
+    for k in range(s.size):  # sleeper k and the pad between it and rail DOF sup_dof[k]
+        r = sup_dof[k]
+        g_s = a1 * s[k] + a4 * sd[k] + a5 * sdd[k]
+        g_r = a1 * q[r] + a4 * qd[r] + a5 * qdd[r]
+        rhs_r[r] += sup_coupling[k] * g_s
+        rhs_s[k] = (
+            sup_mass[k] * (a0 * s[k] + a2 * sd[k] + a3 * sdd[k])
+            + sup_damping[k] * g_s
+            + sup_coupling[k] * g_r
         )
-    delta_prev[:] = delta
-    two_pi = 2.0 * np.pi
+    n_v = z.size
+    for k in range(n_v):
+        hv[k] = a0 * z[k] + a2 * zd[k] + a3 * zdd[k]
+        gv[k] = a1 * z[k] + a4 * zd[k] + a5 * zdd[k]
+    for j in range(n_v):
+        total = veh_load[j]
+        for k in range(n_v):
+            total += veh_mass[j, k] * hv[k] + veh_damping[j, k] * gv[k]
+        rhs_v[j] = total
+
+
+@nb.njit(cache=True)
+def condense(rail, sup, veh, work, first, shapes, rough, delta0, flex):
+    """The contact-free solution `u = A⁻¹ rhs` (supports condensed onto the rail's
+    diagonal, one band solve) and its condensation onto the contact compressions:
+    `δ0 = z_w + u_w - N u_r - r` and the flexibility `F = N S⁻¹ Nᵀ + A_v⁻¹` at the wheels."""
+    unit, inv_d, inverse = rail[2], rail[3], rail[4]
+    sup_dof, sup_a_ss, sup_a_rs = sup[0], sup[4], sup[5]
+    veh_inverse, z_static = veh[2], veh[4]
+    rhs_r, rhs_s, rhs_v, u_r, u_v = work[1], work[2], work[3], work[6], work[7]
+    for k in range(sup_dof.size):  # S u_r = rhs_r - A_rs A_ss⁻¹ rhs_s
+        rhs_r[sup_dof[k]] -= sup_a_rs[k] / sup_a_ss[k] * rhs_s[k]
+    n_v = rhs_v.size
+    for j in range(n_v):
+        total = 0.0
+        for k in range(n_v):
+            total += veh_inverse[j, k] * rhs_v[k]
+        u_v[j] = total
+    _band_solve(unit, inv_d, rhs_r, u_r)
+    n_w = delta0.size
+    for i in range(n_w):
+        w = 0.0
+        for k in range(4):
+            w += shapes[i, k] * u_r[first[i] + k]
+        wheel = FIRST_WHEEL_DOF + i
+        delta0[i] = z_static[wheel] + u_v[wheel] - w - rough[i]
+    for i in range(n_w):
+        for j in range(n_w):
+            total = 0.0
+            for p in range(4):
+                for r in range(4):
+                    total += shapes[i, p] * inverse[first[i] + p, first[j] + r] * shapes[j, r]
+            flex[i, j] = total + veh_inverse[FIRST_WHEEL_DOF + i, FIRST_WHEEL_DOF + j]
+
+
+@nb.njit(cache=True)
+def solve_contact(contact, flex, delta0, delta, delta_prev, force, tangent, jac, step):
+    """The contact forces `P` from `δ + F P(δ) = δ0`: one 4x4 solve for the linear law
+    (`(F + I/K_H) P = δ0`), Newton's method for Hertz. False when Newton fails."""
+    law, kh, g, max_newton, tol = contact
+    n_w = delta0.size
+    if law == 0:
+        for i in range(n_w):
+            for j in range(n_w):
+                jac[i, j] = flex[i, j]
+            jac[i, i] += 1.0 / kh
+            force[i] = delta0[i]
+        _solve_small(jac, force)
+        return True
+    for i in range(n_w):  # start from the compressions extrapolated in time
+        guess = 2.0 * delta[i] - delta_prev[i]
+        delta_prev[i] = delta[i]
+        delta[i] = guess
+    for _ in range(max_newton):
+        contact_force_into(delta, law, kh, g, force, tangent)
+        for i in range(n_w):
+            residual = delta[i] - delta0[i]
+            for j in range(n_w):
+                residual += flex[i, j] * force[j]
+                jac[i, j] = flex[i, j] * tangent[j]
+            jac[i, i] += 1.0
+            step[i] = -residual
+        _solve_small(jac, step)
+        worst = 0.0
+        for i in range(n_w):
+            delta[i] += step[i]
+            worst = max(worst, abs(step[i]))
+        if worst <= tol:
+            contact_force_into(delta, law, kh, g, force, tangent)
+            return True
+    return False
+
+
+@nb.njit(cache=True)
+def _newmark_update(coeffs, y_new, y, yd, ydd):
+    """`ÿ = a0 (y_new - y) - a2 ẏ - a3 ÿ`, `ẏ += a6 ÿ_old + a7 ÿ`, `y = y_new`."""
+    a0, a2, a3, a6, a7 = coeffs[0], coeffs[2], coeffs[3], coeffs[6], coeffs[7]
+    for j in range(y.size):
+        acc = a0 * (y_new[j] - y[j]) - a2 * yd[j] - a3 * ydd[j]
+        yd[j] += a6 * ydd[j] + a7 * acc
+        ydd[j] = acc
+        y[j] = y_new[j]
+
+
+@nb.njit(cache=True)
+def correct(coeffs, rail, sup, veh, state, work, first, shapes, force):
+    """The new state: `q = u_r + S⁻¹ Nᵀ P` over the window where the rows of `S⁻¹` are
+    not negligible, the supports from `A_ss s = rhs_s - A_sr q`, the vehicle
+    `z = u_v - A_v⁻¹ Bᵀ P`, then Newmark's velocity and acceleration updates."""
+    inverse, window = rail[4], rail[5]
+    sup_dof, sup_a_ss, sup_a_rs = sup[0], sup[4], sup[5]
+    veh_inverse = veh[2]
+    q, qd, qdd, s, sd, sdd, z, zd, zdd = state
+    rhs_s, u_r, u_v, q_new, s_new, z_new = work[2], work[6], work[7], work[8], work[9], work[10]
+    n_r = q.size
+    for j in range(n_r):
+        q_new[j] = u_r[j]
+    for i in range(force.size):
+        lo = max(first[i] - window, 0)
+        hi = min(first[i] + 4 + window, n_r)
+        for k in range(4):
+            c = shapes[i, k] * force[i]
+            row = inverse[first[i] + k]
+            for j in range(lo, hi):
+                q_new[j] += c * row[j]
+    for k in range(s.size):
+        s_new[k] = (rhs_s[k] - sup_a_rs[k] * q_new[sup_dof[k]]) / sup_a_ss[k]
+    for j in range(z.size):
+        total = u_v[j]
+        for i in range(force.size):
+            total -= veh_inverse[j, FIRST_WHEEL_DOF + i] * force[i]
+        z_new[j] = total
+    _newmark_update(coeffs, q_new, q, qd, qdd)
+    _newmark_update(coeffs, s_new, s, sd, sdd)
+    _newmark_update(coeffs, z_new, z, zd, zdd)
+
+
+@nb.njit(cache=True)
+def record(n, state, z_static, first, shapes, force, mid, out):
+    """Store step `n`'s outputs; False when any is non-finite."""
+    q, z, zdd = state[0], state[6], state[8]
+    out_mid, out_under, out_force, out_wheel, out_acc = out
+    finite = True
+    for i in range(force.size):
+        w = 0.0
+        for k in range(4):
+            w += shapes[i, k] * q[first[i] + k]
+        out_under[n, i] = w
+        out_force[n, i] = force[i]
+        out_wheel[n, i] = z_static[FIRST_WHEEL_DOF + i] + z[FIRST_WHEEL_DOF + i]
+        if not np.isfinite(force[i]) or not np.isfinite(w):
+            finite = False
+    out_mid[n] = q[mid]
+    out_acc[n] = zdd[0]
+    return finite
+
+
+@nb.njit(cache=True)
+def _time_loop(n_steps, dt, coeffs, rail, sup, veh, path, contact, state, mid, out):
+    """Integrate `n_steps`; 0 on success, else the step at which it failed."""
+    q, s, z = state[0], state[3], state[6]
+    n_w = path[2].size
+    n_v = z.size
+    work = (
+        np.empty(q.size),  # h
+        np.empty(q.size),  # rhs_r
+        np.empty(s.size),  # rhs_s
+        np.empty(n_v),  # rhs_v
+        np.empty(n_v),  # hv
+        np.empty(n_v),  # gv
+        np.empty(q.size),  # u_r
+        np.empty(n_v),  # u_v
+        np.empty(q.size),  # q_new
+        np.empty(s.size),  # s_new
+        np.empty(n_v),  # z_new
+    )
+    first = np.empty(n_w, dtype=np.int64)
+    shapes = np.empty((n_w, 4))
+    rough = np.empty(n_w)
+    delta0 = np.empty(n_w)
+    flex = np.empty((n_w, n_w))
+    delta = np.empty(n_w)
+    force = np.empty(n_w)
+    tangent = np.empty(n_w)
+    step = np.empty(n_w)
+    jac = np.empty((n_w, n_w))
+    wheel_kinematics(0.0, path, first, shapes, rough)
+    z_static = veh[4]
+    out_under = out[1]
+    for i in range(n_w):  # the static compressions start Newton
+        wheel = FIRST_WHEEL_DOF + i
+        delta[i] = z_static[wheel] + z[wheel] - out_under[0, i] - rough[i]
+    delta_prev = delta.copy()
     for n in range(1, n_steps + 1):
-        t = n * dt
-        x_v = x0 + speed * t
-        for i in range(4):
-            x = x_v + offsets[i]
-            e = int(x // element_length)
-            e = min(max(e, 0), n_elements - 1)
-            loc = x - e * element_length
-            s = loc / element_length
-            first[i] = 2 * e
-            shapes[i, 0] = 1.0 - 3.0 * s * s + 2.0 * s * s * s
-            shapes[i, 1] = loc * (1.0 - 2.0 * s + s * s)
-            shapes[i, 2] = 3.0 * s * s - 2.0 * s * s * s
-            shapes[i, 3] = loc * (s * s - s)
-            rough[i] = 0.5 * depth * (1.0 - np.cos(two_pi * x / wavelength))
-        # Effective loads (Newmark predictor terms).
-        for j in range(n_r):
-            h[j] = a0 * q[j] + a2 * qd[j] + a3 * qdd[j]
-        _band_matvec(rail_mass_band, h, rhs_r)
-        for j in range(n_r):
-            rhs_r[j] += rail_damping_diag[j] * (a1 * q[j] + a4 * qd[j] + a5 * qdd[j])
-        for k in range(10):
-            hv[k] = a0 * z[k] + a2 * zd[k] + a3 * zdd[k]
-            gv[k] = a1 * z[k] + a4 * zd[k] + a5 * zdd[k]
-        for j in range(10):
-            s = veh_load[j]
-            for k in range(10):
-                s += veh_mass[j, k] * hv[k] + veh_damping[j, k] * gv[k]
-            rhs_v[j] = s
-        for j in range(10):
-            s = 0.0
-            for k in range(10):
-                s += veh_inverse[j, k] * rhs_v[k]
-            u_v[j] = s
-        _band_solve(unit, inv_d, rhs_r, u_r)
-        # Condense onto the four contact compressions.
-        for i in range(4):
-            w = 0.0
-            for k in range(4):
-                w += shapes[i, k] * u_r[first[i] + k]
-            delta0[i] = z_static[6 + i] + u_v[6 + i] - w - rough[i]
-        for i in range(4):
-            for j in range(4):
-                s = 0.0
-                for p in range(4):
-                    for r in range(4):
-                        s += shapes[i, p] * rail_inverse[first[i] + p, first[j] + r] * shapes[j, r]
-                flex[i, j] = s + veh_inverse[6 + i, 6 + j]
-        if law == 0:
-            for i in range(4):
-                for j in range(4):
-                    jac[i, j] = flex[i, j]
-                jac[i, i] += 1.0 / kh
-                force[i] = delta0[i]
-            _solve_small(jac, force)
-        else:
-            for i in range(4):  # start from the compressions extrapolated in time
-                guess = 2.0 * delta[i] - delta_prev[i]
-                delta_prev[i] = delta[i]
-                delta[i] = guess
-            converged = False
-            for _ in range(max_newton):
-                _contact_law(delta, law, kh, g, force, tangent)
-                for i in range(4):
-                    s = delta[i] - delta0[i]
-                    for j in range(4):
-                        s += flex[i, j] * force[j]
-                        jac[i, j] = flex[i, j] * tangent[j]
-                    jac[i, i] += 1.0
-                    step[i] = -s
-                _solve_small(jac, step)
-                worst = 0.0
-                for i in range(4):
-                    delta[i] += step[i]
-                    worst = max(worst, abs(step[i]))
-                if worst <= tol:
-                    converged = True
-                    break
-            if not converged:
-                return n
-            _contact_law(delta, law, kh, g, force, tangent)
-        # Correct the rail with the contact forces: q = u + A⁻¹ Nᵀ P, over the window
-        # where the rows of A⁻¹ are not negligible.
-        for j in range(n_r):
-            q_new[j] = u_r[j]
-        for i in range(4):
-            lo = max(first[i] - window, 0)
-            hi = min(first[i] + 4 + window, n_r)
-            for k in range(4):
-                c = shapes[i, k] * force[i]
-                row = rail_inverse[first[i] + k]
-                for j in range(lo, hi):
-                    q_new[j] += c * row[j]
-        for j in range(n_r):
-            acc = a0 * (q_new[j] - q[j]) - a2 * qd[j] - a3 * qdd[j]
-            qd[j] += a6 * qdd[j] + a7 * acc
-            qdd[j] = acc
-            q[j] = q_new[j]
-        for j in range(10):
-            s = u_v[j]
-            for i in range(4):
-                s -= veh_inverse[j, 6 + i] * force[i]
-            acc = a0 * (s - z[j]) - a2 * zd[j] - a3 * zdd[j]
-            zd[j] += a6 * zdd[j] + a7 * acc
-            zdd[j] = acc
-            z[j] = s
-        finite = True
-        for i in range(4):
-            w = 0.0
-            for k in range(4):
-                w += shapes[i, k] * q[first[i] + k]
-            out_under[n, i] = w
-            out_force[n, i] = force[i]
-            out_wheel[n, i] = z_static[6 + i] + z[6 + i]
-            if not np.isfinite(force[i]) or not np.isfinite(w):
-                finite = False
-        out_mid[n] = q[mid]
-        out_acc[n] = zdd[0]
-        if not finite:
+        wheel_kinematics(n * dt, path, first, shapes, rough)
+        predictor(coeffs, rail, sup, veh, state, work)
+        condense(rail, sup, veh, work, first, shapes, rough, delta0, flex)
+        if not solve_contact(contact, flex, delta0, delta, delta_prev, force, tangent, jac, step):
+            return n
+        correct(coeffs, rail, sup, veh, state, work, first, shapes, force)
+        if not record(n, state, z_static, first, shapes, force, mid, out):
             return n
     return 0
 
@@ -374,13 +414,86 @@ def influence_half_width(inverse: np.ndarray, tolerance: float = INFLUENCE_TOLER
     return width
 
 
+@dataclass(frozen=True)
+class SupportCoupling:
+    """Track DOFs beyond the rail's (sleeper masses), each coupled to one rail DOF.
+
+    Per support DOF `k`: the rail DOF it couples to, its mass and damping to ground plus
+    the pad's (`M_ss`, `C_ss`), the pad's coupling damping `C_rs`, and the effective
+    matrix's entries `A_ss`, `A_rs`.
+    """
+
+    rail_dof: np.ndarray
+    mass: np.ndarray
+    damping: np.ndarray
+    coupling_damping: np.ndarray
+    effective: np.ndarray
+    effective_coupling: np.ndarray
+
+    def schur_diagonal(self, n_rail: int) -> np.ndarray:
+        """`diag(A_rs A_ss⁻¹ A_sr)` on the rail's DOFs, to subtract from `A_rr`."""
+        out = np.zeros(n_rail)
+        np.add.at(out, self.rail_dof, self.effective_coupling**2 / self.effective)
+        return out
+
+    def as_tuple(self) -> tuple:
+        return (
+            self.rail_dof,
+            self.mass,
+            self.damping,
+            self.coupling_damping,
+            self.effective,
+            self.effective_coupling,
+        )
+
+
+def _diagonal_only(matrix, what: str) -> np.ndarray:
+    diagonal = matrix.diagonal()
+    if abs(matrix - sp.diags(diagonal)).sum() != 0.0:
+        raise ValueError(f"the fast solver needs a diagonal {what}")
+    return np.ascontiguousarray(diagonal)
+
+
+def support_coupling(system: TrackSystem, effective) -> SupportCoupling:
+    """The support DOFs' coupling to the rail, read from the track's matrices.
+
+    Raises `ValueError` for a track model the kernel cannot condense: support DOFs
+    coupled to each other, to more than one rail DOF, or through mass.
+    """
+    n_r = system.n_rail_dof
+    coupling = sp.csr_matrix(effective[n_r:, :n_r])
+    damping = sp.csr_matrix(system.track_damping[n_r:, :n_r])
+    if sp.csr_matrix(system.track_mass[n_r:, :n_r]).count_nonzero():
+        raise ValueError("the fast solver needs support DOFs without mass coupling to the rail")
+    if (np.diff(coupling.indptr) > 1).any():
+        raise ValueError("the fast solver needs each support DOF coupled to one rail DOF")
+    rail_dof = np.zeros(coupling.shape[0], dtype=np.int64)
+    values = np.zeros(coupling.shape[0])
+    for k in range(coupling.shape[0]):
+        lo, hi = coupling.indptr[k], coupling.indptr[k + 1]
+        if hi > lo:
+            rail_dof[k], values[k] = coupling.indices[lo], coupling.data[lo]
+    return SupportCoupling(
+        rail_dof=rail_dof,
+        mass=_diagonal_only(system.track_mass[n_r:, n_r:], "support mass"),
+        damping=_diagonal_only(system.track_damping[n_r:, n_r:], "support damping"),
+        coupling_damping=np.array([damping[k, r] for k, r in enumerate(rail_dof)], dtype=float),
+        effective=_diagonal_only(effective[n_r:, n_r:], "support stiffness"),
+        effective_coupling=values,
+    )
+
+
 def solve_fast(system: TrackSystem, dt: float, n_steps: int) -> History:
     """Integrate the coupled system from static equilibrium over `n_steps` of `dt`."""
     coeffs = newmark_constants(dt).as_array
-    n_r = system.n_rail_dof
-    effective_rail = (
-        system.rail_stiffness + coeffs[0] * system.rail_mass + coeffs[1] * system.rail_damping
-    )
+    n_r, n_t = system.n_rail_dof, system.n_track_dof
+    effective_track = (
+        system.track_stiffness + coeffs[0] * system.track_mass + coeffs[1] * system.track_damping
+    ).tocsr()
+    sup = support_coupling(system, effective_track)
+    effective_rail = effective_track[:n_r, :n_r]
+    if n_t > n_r:
+        effective_rail = effective_rail - sp.diags(sup.schur_diagonal(n_r))
     unit, inv_d = ldl_band(lower_band(effective_rail))
     rail_inverse = band_inverse(unit, inv_d)
     effective_vehicle = (
@@ -391,58 +504,52 @@ def solve_fast(system: TrackSystem, dt: float, n_steps: int) -> History:
     veh_inverse = np.linalg.inv(effective_vehicle)
     y, force = static_equilibrium(system)
     # The vehicle is integrated from its static equilibrium (see solver/reference.py).
-    q, z_static = y[:n_r].copy(), y[n_r:].copy()
+    q, s, z_static = y[:n_r].copy(), y[n_r:n_t].copy(), y[n_t:].copy()
     vehicle_load = system.vehicle_gravity_n - system.vehicle_stiffness @ z_static
     time = np.arange(n_steps + 1) * dt
-    out_mid = np.empty(n_steps + 1)
-    out_under = np.empty((n_steps + 1, 4))
-    out_force = np.empty((n_steps + 1, 4))
-    out_wheel = np.empty((n_steps + 1, 4))
-    out_acc = np.empty(n_steps + 1)
-    out_mid[0] = q[system.mid_dof]
-    out_under[0] = system.rail_under_wheels(q, 0.0)
-    out_force[0] = force
-    out_wheel[0] = z_static[6:]
-    out_acc[0] = 0.0
-    failed_at = _time_loop(
-        n_steps,
-        dt,
-        coeffs,
-        lower_band(system.rail_mass),
-        np.ascontiguousarray(system.rail_damping.diagonal()),
+    out = (
+        np.empty(n_steps + 1),
+        np.empty((n_steps + 1, 4)),
+        np.empty((n_steps + 1, 4)),
+        np.empty((n_steps + 1, 4)),
+        np.empty(n_steps + 1),
+    )
+    out[0][0] = q[system.mid_dof]
+    out[1][0] = system.rail_under_wheels(q, 0.0)
+    out[2][0] = force
+    out[3][0] = z_static[FIRST_WHEEL_DOF : FIRST_WHEEL_DOF + 4]
+    out[4][0] = 0.0
+    n_v = z_static.size
+    rail = (
+        lower_band(system.track_mass[:n_r, :n_r]),
+        _diagonal_only(system.track_damping[:n_r, :n_r], "rail damping"),
         unit,
         inv_d,
         rail_inverse,
-        system.vehicle_mass,
-        system.vehicle_damping,
-        veh_inverse,
-        vehicle_load,
-        z_static,
-        q,
-        np.zeros(n_r),
-        np.zeros(n_r),
-        np.zeros(10),
-        np.zeros(10),
-        np.zeros(10),
+        influence_half_width(rail_inverse),
+    )
+    veh = (system.vehicle_mass, system.vehicle_damping, veh_inverse, vehicle_load, z_static)
+    path = (
         system.start_position_m,
         system.speed_m_per_s,
         system.wheel_offsets_m,
         system.mesh.element_length_m,
         system.mesh.n_elements,
+        system.mesh.shear_parameter,
         system.depth_m,
         system.wavelength_m,
+    )
+    contact = (
         LAW_CODES[system.law],
         system.contact_stiffness_n_per_m,
         system.hertz_coefficient,
-        system.mid_dof,
-        out_mid,
-        out_under,
-        out_force,
-        out_wheel,
-        out_acc,
         NEWTON_MAX_ITERATIONS,
         NEWTON_TOLERANCE_M,
-        influence_half_width(rail_inverse),
+    )
+    state = (q, np.zeros(n_r), np.zeros(n_r), s, np.zeros(s.size), np.zeros(s.size))
+    state += (np.zeros(n_v), np.zeros(n_v), np.zeros(n_v))
+    failed_at = _time_loop(
+        n_steps, dt, coeffs, rail, sup.as_tuple(), veh, path, contact, state, system.mid_dof, out
     )
     if failed_at:
         raise DivergenceError(
@@ -452,9 +559,9 @@ def solve_fast(system: TrackSystem, dt: float, n_steps: int) -> History:
     return History(
         time_s=time,
         vehicle_position_m=system.start_position_m + system.speed_m_per_s * time,
-        rail_mid_m=out_mid,
-        rail_under_wheel_m=out_under,
-        contact_force_n=out_force,
-        wheel_disp_m=out_wheel,
-        carbody_acc_m_per_s2=out_acc,
+        rail_mid_m=out[0],
+        rail_under_wheel_m=out[1],
+        contact_force_n=out[2],
+        wheel_disp_m=out[3],
+        carbody_acc_m_per_s2=out[4],
     )

@@ -16,7 +16,7 @@ import numpy as np
 import scipy.sparse.linalg as spla
 
 from corrugation.model.contact import contact_force
-from corrugation.model.system import TrackSystem
+from corrugation.model.system import FIRST_WHEEL_DOF, TrackSystem
 from corrugation.solver.history import History, newmark_constants
 from corrugation.solver.static import (
     external_load,
@@ -61,14 +61,14 @@ def solve_reference(system: TrackSystem, dt: float, n_steps: int) -> History:
     kh = system.contact_stiffness_n_per_m
     y_static, force = static_equilibrium(system)
     shift = np.zeros_like(y_static)
-    shift[system.n_rail_dof :] = y_static[system.n_rail_dof :]
+    shift[system.n_track_dof :] = y_static[system.n_track_dof :]
     f = f - k @ shift
     y = y_static - shift
     v = np.zeros_like(y)
     acc = np.zeros_like(y)  # at rest in static equilibrium
-    n_r, mid = system.n_rail_dof, system.mid_dof
+    n_t, mid = system.n_track_dof, system.mid_dof
     rec = _Recorder(n_steps + 1)
-    rec.store(0, 0.0, system, y + shift, force, acc, n_r, mid)
+    rec.store(0, 0.0, system, y + shift, force, acc, n_t, mid)
     for n in range(1, n_steps + 1):
         t = n * dt
         x = system.wheel_positions(t)
@@ -83,7 +83,7 @@ def solve_reference(system: TrackSystem, dt: float, n_steps: int) -> History:
         acc_new = a[0] * (y_new - y) - a[2] * v - a[3] * acc
         v = v + a[6] * acc + a[7] * acc_new
         y, acc = y_new, acc_new
-        rec.store(n, t, system, y + shift, force, acc, n_r, mid)
+        rec.store(n, t, system, y + shift, force, acc, n_t, mid)
     return rec.history(system)
 
 
@@ -98,14 +98,15 @@ class _Recorder:
         self.wheel = np.empty((n, 4))
         self.acc = np.empty(n)
 
-    def store(self, n, t, system, y, force, acc, n_r, mid):
-        q = y[:n_r]
+    def store(self, n, t, system, y, force, acc, n_t, mid):
+        q = y[:n_t]
         self.t[n] = t
         self.mid[n] = q[mid]
         self.under[n] = system.rail_under_wheels(q, t)
         self.force[n] = force
-        self.wheel[n] = y[n_r + 6 : n_r + 10]
-        self.acc[n] = acc[n_r]
+        wheels = n_t + FIRST_WHEEL_DOF
+        self.wheel[n] = y[wheels : wheels + 4]
+        self.acc[n] = acc[n_t]
 
     def history(self, system: TrackSystem) -> History:
         return History(

@@ -7,7 +7,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from corrugation.model.contact import contact_force
-from corrugation.model.system import TrackSystem
+from corrugation.model.system import N_VEHICLE_DOF, TrackSystem
 
 __all__ = ["ConvergenceError", "full_matrices", "static_equilibrium"]
 
@@ -19,22 +19,22 @@ class ConvergenceError(RuntimeError):
 
 
 def full_matrices(system: TrackSystem) -> tuple[sp.csr_matrix, sp.csr_matrix, sp.csr_matrix]:
-    """Block-diagonal `(M, C, K)` of rail and vehicle, without the contact springs."""
+    """Block-diagonal `(M, C, K)` of track and vehicle, without the contact springs."""
 
     def block(rail, vehicle):
         return sp.block_diag([rail, sp.csr_matrix(vehicle)], format="csr")
 
     return (
-        block(system.rail_mass, system.vehicle_mass),
-        block(system.rail_damping, system.vehicle_damping),
-        block(system.rail_stiffness, system.vehicle_stiffness),
+        block(system.track_mass, system.vehicle_mass),
+        block(system.track_damping, system.vehicle_damping),
+        block(system.track_stiffness, system.vehicle_stiffness),
     )
 
 
 def external_load(system: TrackSystem) -> np.ndarray:
     """Gravity on the vehicle bodies; the rail carries no self-weight (MODEL.md)."""
-    f = np.zeros(system.n_rail_dof + 10)
-    f[system.n_rail_dof :] = system.vehicle_gravity_n
+    f = np.zeros(system.n_track_dof + N_VEHICLE_DOF)
+    f[system.n_track_dof :] = system.vehicle_gravity_n
     return f
 
 
@@ -56,7 +56,7 @@ def solve_contact_newton(matrix, rhs, b, roughness, system, y_start, tolerance_m
 
 
 def static_equilibrium(system: TrackSystem) -> tuple[np.ndarray, np.ndarray]:
-    """Displacements `y` (rail then vehicle) and contact forces at rest at `t = 0`."""
+    """Displacements `y` (track then vehicle) and contact forces at rest at `t = 0`."""
     _, _, k = full_matrices(system)
     x = system.wheel_positions(0.0)
     b = system.contact_matrix(x)

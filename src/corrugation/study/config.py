@@ -266,6 +266,7 @@ def run_cost(values: dict, discretisation: str, params: ModelParameters, travel:
         values["speed_kmh"] / 3.6,
         params.rail,
         travel,
+        supports=params.supports,
     )
     return {"n_steps": size["n_steps"], "memory_mb": size["memory_bytes"] / 2**20}
 

@@ -8,7 +8,6 @@ SALib samples the unit cube (`space.unit_problem`); `space.from_unit` maps the s
 
 from __future__ import annotations
 
-import dataclasses
 import hashlib
 import itertools
 import json
@@ -58,7 +57,7 @@ def run_settings(config: dict) -> dict:
     """
     if config["model"] == "ishigami":
         return {"model": "ishigami"}
-    params = dataclasses.asdict(model_parameters(config))
+    params = model_parameters(config).identity()
     return {
         "model": config["model"],
         "model_version": MODEL_VERSION,

@@ -1,0 +1,141 @@
+"""The track's point receptance: the rail's deflection per unit harmonic force, no vehicle.
+
+`H(ω) = [(K - ω² M + iω C)⁻¹]_jj` at rail DOF `j`, from the same finite-element matrices
+the time-domain solvers use (rail and supports, `model/system.track_matrices`), on a mesh
+fine enough for the highest frequency asked. Convention `x(t) = Re(H F e^{iωt})`, so the
+phase of `H` is the displacement's lag behind the force (0 below resonance, -180° above
+a lightly damped one).
+
+Also the frequencies a receptance figure marks: the pinned-pinned resonance of the rail
+between two sleepers (closed forms), and an estimate of the P2 resonance (the wheel's
+unsprung mass bouncing on the contact spring and the track).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import scipy.optimize as so
+import scipy.sparse.linalg as spla
+
+from corrugation.model.contact import linearised_stiffness
+from corrugation.model.rail import RAIL_DOF_PER_NODE, RailMesh, RailParameters
+from corrugation.model.system import track_matrices
+from corrugation.model.vehicle import static_wheel_load_n
+from corrugation.scenario import ModelParameters
+from corrugation.solver.discretisation import bending_wavelength_m
+
+__all__ = [
+    "POSITIONS",
+    "p2_frequency_hz",
+    "pinned_pinned_frequency_hz",
+    "receptance",
+    "receptance_mesh",
+]
+
+POSITIONS = ("midspan", "sleeper")
+ELEMENTS_PER_WAVE = 12
+MIN_ELEMENTS_PER_BAY = 4
+P2_SEARCH_HZ = (5.0, 500.0)
+
+
+def receptance_mesh(rail: RailParameters, f_max_hz: float) -> RailMesh:
+    """A mesh with at least ELEMENTS_PER_WAVE elements per bending wavelength at
+    `f_max_hz`, an even number per bay (midspan on a node), at least MIN_ELEMENTS_PER_BAY."""
+    per_bay = rail.sleeper_spacing_m * ELEMENTS_PER_WAVE / bending_wavelength_m(f_max_hz, rail)
+    n = max(MIN_ELEMENTS_PER_BAY, math.ceil(per_bay - 1e-9))
+    return RailMesh(rail, n + n % 2)
+
+
+def point_x_m(rail: RailParameters, at: str) -> float:
+    """The sleeper nearest the rail's middle, or the middle of the bay after it."""
+    sleeper = rail.sleeper_spacing_m * (rail.n_bays // 2)
+    return sleeper if at == "sleeper" else sleeper + 0.5 * rail.sleeper_spacing_m
+
+
+def _check(frequencies_hz: np.ndarray, at: str) -> None:
+    if at not in POSITIONS:
+        raise ValueError(f"at = {at!r} is unknown; allowed: {', '.join(POSITIONS)}")
+    if frequencies_hz.size == 0 or not np.all(np.isfinite(frequencies_hz)):
+        raise ValueError(f"frequencies_hz = {frequencies_hz!r} must be finite numbers > 0")
+    if (frequencies_hz <= 0).any():
+        raise ValueError(f"frequencies_hz: {frequencies_hz.min()} must be > 0 Hz")
+
+
+def receptance(frequencies_hz, at: str = "midspan", params: ModelParameters | None = None):
+    """Complex vertical point receptance (m/N) of the track alone at the middle of the
+    rail, above a sleeper (`at="sleeper"`) or midway between two (`"midspan"`).
+
+    Returns an array shaped like `frequencies_hz`. Raises `ValueError` for bad input.
+    """
+    params = params or ModelParameters()
+    params.validate()
+    freqs = np.atleast_1d(np.asarray(frequencies_hz, dtype=float))
+    _check(freqs, at)
+    mesh = receptance_mesh(params.rail, float(freqs.max()))
+    mass, damping, stiffness = track_matrices(mesh, params.supports)
+    dof = RAIL_DOF_PER_NODE * mesh.node_at(point_x_m(params.rail, at))
+    unit = np.zeros(mass.shape[0], dtype=complex)
+    unit[dof] = 1.0
+    out = np.empty(freqs.size, dtype=complex)
+    for i, f in enumerate(freqs):
+        omega = 2.0 * math.pi * f
+        dynamic = (stiffness - omega**2 * mass + 1j * omega * damping).tocsc()
+        out[i] = spla.splu(dynamic).solve(unit)[dof]
+    return out.reshape(np.shape(frequencies_hz)) if np.ndim(frequencies_hz) else out[0]
+
+
+def pinned_pinned_frequency_hz(rail: RailParameters) -> float:
+    """The rail's pinned-pinned resonance: one bay `a` as a simply supported span.
+
+    Euler-Bernoulli: `f = (π / 2a²) √(EI / m̄)`. Timoshenko: the lower root `Ω = ω²` of
+    the simply supported span's frequency equation (`k = π/a`),
+    `(ρA ρI/κGA) Ω² - [(ρA EI/κGA + ρI) k² + ρA] Ω + EI k⁴ = 0`.
+    """
+    a, ei, rho_a = (
+        rail.sleeper_spacing_m,
+        rail.bending_stiffness_n_m2,
+        rail.mass_per_length_kg_per_m,
+    )
+    if not rail.is_timoshenko:
+        return math.pi / (2.0 * a**2) * math.sqrt(ei / rho_a)
+    k = math.pi / a
+    rho_i, shear = rail.rotary_inertia_kg_m, rail.shear_stiffness_n
+    qa = rho_a * rho_i / shear
+    qb = -((rho_a * ei / shear + rho_i) * k**2 + rho_a)
+    qc = ei * k**4
+    omega2 = (-qb - math.sqrt(qb * qb - 4.0 * qa * qc)) / (2.0 * qa)
+    return math.sqrt(omega2) / (2.0 * math.pi)
+
+
+def p2_frequency_hz(params: ModelParameters | None = None, axle_load_t: float = 14.875) -> float:
+    """Estimate of the P2 resonance: one wheel's unsprung mass `m_u` (half a wheelset)
+    on the linearised contact spring `K_H` and the track above a sleeper.
+
+    The lowest peak of the contact force per unit roughness,
+    `|P/r| = 1 / |H_sleeper(f) + 1/K_H - 1/(m_u ω²)|` (wheel, contact and track
+    receptances in series; Thompson 2009, §5.2), between 5 and 500 Hz (above its last
+    peak `|P/r|` rises towards `K_H`); the vehicle's suspension is left out (it is far
+    softer). `K_H` is Hertz's tangent at the static
+    wheel load of `axle_load_t`, unless the contact parameters fix it.
+    """
+    params = params or ModelParameters()
+    unsprung_kg = 0.5 * params.vehicle.wheelset_mass_kg
+    contact_flexibility = 1.0 / linearised_stiffness(
+        params.contact, static_wheel_load_n(axle_load_t)
+    )
+
+    def coupled(f):
+        omega2 = (2.0 * math.pi * np.asarray(f)) ** 2
+        h = receptance(f, "sleeper", params)
+        return np.abs(h + contact_flexibility - 1.0 / (unsprung_kg * omega2))
+
+    grid = np.geomspace(*P2_SEARCH_HZ, 80)
+    values = coupled(grid)
+    peaks = np.nonzero((values[1:-1] < values[:-2]) & (values[1:-1] <= values[2:]))[0] + 1
+    if peaks.size == 0:
+        raise ValueError(f"no P2 resonance between {P2_SEARCH_HZ[0]} and {P2_SEARCH_HZ[1]} Hz")
+    lo, hi = grid[peaks[0] - 1], grid[peaks[0] + 1]
+    best = so.minimize_scalar(lambda f: float(coupled(f)), bounds=(lo, hi), method="bounded")
+    return float(best.x)
