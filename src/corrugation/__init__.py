@@ -1,12 +1,13 @@
 """corrugation: how rail corrugation, axle load and speed drive the track's response.
 
-The public API is `Scenario` and `simulate`; see README.md.
+The public API is `Scenario`, `simulate` and the track's `receptance`; see README.md.
 """
 
 from importlib.metadata import PackageNotFoundError, version
 
 from corrugation.scenario import ModelParameters, Scenario
 from corrugation.simulation import MODEL_VERSION, SimulationError, SimulationResult, simulate
+from corrugation.solver.receptance import receptance
 
 try:
     __version__ = version("corrugation")
@@ -20,5 +21,6 @@ __all__ = [
     "SimulationError",
     "SimulationResult",
     "__version__",
+    "receptance",
     "simulate",
 ]
