@@ -79,3 +79,30 @@ def test_console_script_version_and_help():
         text=True,
     )
     assert bad.returncode == 2 and "depth_mm = nan must be finite" in bad.stderr
+
+
+def test_receptance_command_writes_a_table_that_is_the_api(tmp_path):
+    from corrugation import ModelParameters, receptance
+
+    path = tmp_path / "r.csv"
+    args = ["receptance", "--out", str(path), "--points", "5", "--supports-model", "two_layer"]
+    assert main([*args, "--param", "supports.sleeper_mass_kg=200"]) == 0
+    table = pd.read_csv(path)
+    assert len(table) == 5 and table["frequency_hz"].iloc[-1] == pytest.approx(2000.0)
+    params = ModelParameters.from_dict(
+        {"supports": {"model": "two_layer", "sleeper_mass_kg": 200}}
+    )
+    h = receptance(table["frequency_hz"].to_numpy(), "sleeper", params)
+    assert table["sleeper_magnitude_m_per_n"].to_numpy() == pytest.approx(abs(h), rel=1e-12)
+
+
+def test_track_options_reach_simulate_and_bad_ones_are_one_line(capsys):
+    base = "simulate --depth-mm 0.5 --wavelength-m 0.2 --speed-kmh 100 --discretisation paper"
+    assert main([*base.split(), "--json", "--rail-theory", "timoshenko"]) == 0
+    timoshenko = json.loads(capsys.readouterr().out)
+    assert main([*base.split(), "--json"]) == 0
+    default = json.loads(capsys.readouterr().out)
+    assert timoshenko["static_rail_disp_mm"] > default["static_rail_disp_mm"]  # shear
+    assert main([*base.split(), "--param", "supports.model=three_layer"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and "allowed: single, two_layer" in err

@@ -8,7 +8,9 @@ import sys
 
 from corrugation import __version__
 from corrugation.model.contact import CONTACT_LAWS
-from corrugation.scenario import DISCRETISATIONS, MAX_SPEED_KMH, Scenario
+from corrugation.model.rail import RAIL_THEORIES
+from corrugation.model.supports import SUPPORT_MODELS
+from corrugation.scenario import DISCRETISATIONS, MAX_SPEED_KMH, ModelParameters, Scenario
 
 __all__ = ["main"]
 
@@ -82,7 +84,90 @@ def _parser() -> argparse.ArgumentParser:
         metavar="FILE.parquet",
         help="also write the time histories to this Parquet file",
     )
+    _track_arguments(sim)
+    rec = sub.add_parser(
+        "receptance",
+        help="write the track's point receptance (no vehicle) as a CSV table",
+        description="The complex vertical point receptance (m/N) of the track alone at the "
+        "middle of the rail, above a sleeper and at midspan, on log-spaced frequencies. "
+        "Columns: frequency_hz, then per position magnitude (m/N), phase (deg), real and "
+        "imaginary parts.",
+    )
+    rec.add_argument("--f-min-hz", type=float, default=10.0, help="lowest frequency (> 0)")
+    rec.add_argument("--f-max-hz", type=float, default=2000.0, help="highest frequency")
+    rec.add_argument("--points", type=int, default=400, help="number of frequencies (>= 2)")
+    rec.add_argument("--out", metavar="FILE.csv", required=True, help="the table to write")
+    _track_arguments(rec)
     return parser
+
+
+def _track_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--rail-theory",
+        choices=RAIL_THEORIES,
+        default=None,
+        help="rail beam theory: 'euler_bernoulli' (MODEL.md, default) or 'timoshenko'",
+    )
+    parser.add_argument(
+        "--supports-model",
+        choices=SUPPORT_MODELS,
+        default=None,
+        help="supports: 'single' spring-dashpot (MODEL.md, default) or 'two_layer' "
+        "(pad, sleeper mass, ballast)",
+    )
+    parser.add_argument(
+        "--param",
+        action="append",
+        default=[],
+        metavar="GROUP.FIELD=VALUE",
+        help="any model parameter, e.g. supports.sleeper_mass_kg=200 (repeatable)",
+    )
+
+
+def _number_or_text(text: str):
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
+def model_parameters(args: argparse.Namespace) -> ModelParameters:
+    """`ModelParameters` from --rail-theory, --supports-model and --param; `ValueError`
+    (one line) for a malformed or unknown one."""
+    overrides: dict[str, dict] = {}
+    if args.rail_theory:
+        overrides.setdefault("rail", {})["theory"] = args.rail_theory
+    if args.supports_model:
+        overrides.setdefault("supports", {})["model"] = args.supports_model
+    for item in args.param:
+        name, sep, value = item.partition("=")
+        group, dot, field = name.partition(".")
+        if not sep or not dot or not field:
+            raise ValueError(f"--param {item!r} must be written GROUP.FIELD=VALUE")
+        overrides.setdefault(group, {})[field] = _number_or_text(value)
+    return ModelParameters.from_dict(overrides)
+
+
+def _receptance_table(args: argparse.Namespace, params: ModelParameters):
+    import numpy as np
+    import pandas as pd
+
+    from corrugation.solver.receptance import POSITIONS, receptance
+
+    if not 0 < args.f_min_hz < args.f_max_hz or args.points < 2:
+        raise ValueError(
+            f"--f-min-hz {args.f_min_hz}, --f-max-hz {args.f_max_hz}, --points {args.points}: "
+            "need 0 < f_min < f_max and at least 2 points"
+        )
+    freqs = np.geomspace(args.f_min_hz, args.f_max_hz, args.points)
+    table = {"frequency_hz": freqs}
+    for at in POSITIONS:
+        h = receptance(freqs, at, params)
+        table[f"{at}_magnitude_m_per_n"] = np.abs(h)
+        table[f"{at}_phase_deg"] = np.degrees(np.angle(h))
+        table[f"{at}_real_m_per_n"] = h.real
+        table[f"{at}_imag_m_per_n"] = h.imag
+    return pd.DataFrame(table)
 
 
 def _table(metrics: dict) -> str:
@@ -96,6 +181,15 @@ def _table(metrics: dict) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
+    try:
+        params = model_parameters(args)
+        if args.command == "receptance":
+            _receptance_table(args, params).to_csv(args.out, index=False)
+            print(f"wrote {args.out}")
+            return 0
+    except ValueError as error:
+        print(f"corrugation: error: {error}", file=sys.stderr)
+        return 2
     from corrugation.simulation import SimulationError, simulate  # numba loads only here
 
     scenario = Scenario(
@@ -110,6 +204,7 @@ def main(argv: list[str] | None = None) -> int:
             discretisation=args.discretisation,
             contact=args.contact,
             history=args.history is not None,
+            params=params,
         )
     except ValueError as error:
         print(f"corrugation: error: {error}", file=sys.stderr)
