@@ -34,6 +34,7 @@ EXPECTED = {
     "sobol_s2",
     "sobol_convergence",
     "morris",
+    "track_receptance",
 }
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 
@@ -59,7 +60,10 @@ def test_only_figures_whose_data_exists(synthetic_study, tmp_path):
     tables = {k: v for k, v in synthetic_study["tables"].items() if k.startswith("sobol")}
     written = make_figures(config, sobol_only, tables, {}, tmp_path / "figures")
     names = {p.stem for p in written}
-    assert names == {"sobol_indices", "sobol_s2", "sobol_convergence", "contact_loss_by_design"}
+    assert names == {
+        "sobol_indices", "sobol_s2", "sobol_convergence", "contact_loss_by_design",
+        "track_receptance",
+    }  # fmt: skip
 
 
 def test_ishigami_study_without_contact_metrics(tmp_path):
@@ -95,7 +99,7 @@ def test_every_figure_is_described_and_ordered():
     assert describe_figure("oat_speed_kmh")[0].endswith("speed v")
     assert describe_figure("contact_loss_grid")[0] == FIGURE_KINDS["contact_loss_grid"][0]
     order = sorted(EXPECTED, key=figure_sort_key)
-    assert order[0] == "history_rail_under_wheel" and order[-1] == "morris"
+    assert order[0] == "history_rail_under_wheel" and order[-1] == "track_receptance"
     with pytest.raises(ValueError, match="no entry in FIGURE_KINDS"):
         describe_figure("mystery")
 

@@ -73,10 +73,10 @@ def test_rules_write_every_table_figure_and_report(finished):
     for kind in ("sobol", "sobol_convergence", "morris", "critical_speed", "critical_speed_fit"):
         table = read_parquet_checked(base / "analysis" / f"{kind}.parquet", kind)
         assert not table.empty, kind
-    assert len(list((base / "figures").glob("*.png"))) == 15
+    assert len(list((base / "figures").glob("*.png"))) == 16  # 15 + the track receptance
     assert (base / "report" / "report.pdf").read_bytes().startswith(b"%PDF-")
     html = (base / "report" / "report.html").read_text()
-    assert html.count("data:image/png;base64,") == 15
+    assert html.count("data:image/png;base64,") == 16
     for log in ("sobol", "morris", "critical_speed", "figures", "report"):
         assert (base / "logs" / f"{log}.log").stat().st_size > 0, log
     assert (

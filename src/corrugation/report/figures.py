@@ -19,6 +19,7 @@ import pandas as pd
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
+from corrugation.report.track_figures import TRACK_FIGURE_KINDS, track_figures
 from corrugation.study.critical_speed import KMH_PER_MS, grid_other_factors
 from corrugation.study.factors import factor_label, is_factor
 from corrugation.study.io import atomic_path, read_parquet_checked
@@ -148,6 +149,7 @@ FIGURE_KINDS = {
         "steps), with the 95 % interval of μ*. Far right: influential; high σ: non-linear "
         "or interacting. Dashed: σ = μ*.",
     ),
+    **TRACK_FIGURE_KINDS,
 }
 
 FIGURE_ORDER = [
@@ -163,6 +165,7 @@ FIGURE_ORDER = [
     "sobol_s2",
     "sobol_convergence",
     "morris",
+    *TRACK_FIGURE_KINDS,
 ]
 
 
@@ -702,6 +705,7 @@ def study_figures(
             *contact_loss_figures(results, factors),
             *sobol_figures(tables.get("sobol"), tables.get("sobol_convergence")),
             *morris_figure(tables.get("morris")),
+            *track_figures(config, results),
         ]
 
 

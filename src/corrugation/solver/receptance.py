@@ -16,8 +16,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import scipy.linalg as sla
 import scipy.optimize as so
-import scipy.sparse.linalg as spla
+import scipy.sparse as sp
 
 from corrugation.model.contact import linearised_stiffness
 from corrugation.model.rail import RAIL_DOF_PER_NODE, RailMesh, RailParameters
@@ -38,6 +39,7 @@ POSITIONS = ("midspan", "sleeper")
 ELEMENTS_PER_WAVE = 12
 MIN_ELEMENTS_PER_BAY = 4
 P2_SEARCH_HZ = (5.0, 500.0)
+HALF_BANDWIDTH = 3  # of the rail's matrices: two DOF per node, one element's coupling
 
 
 def receptance_mesh(rail: RailParameters, f_max_hz: float) -> RailMesh:
@@ -63,11 +65,45 @@ def _check(frequencies_hz: np.ndarray, at: str) -> None:
         raise ValueError(f"frequencies_hz: {frequencies_hz.min()} must be > 0 Hz")
 
 
+class _TrackParts:
+    """A track matrix split as the solvers see it: the rail's band (full band storage,
+    `band[u + i - j, j] = A[i, j]`), and the support DOFs' diagonal and their coupling
+    to one rail DOF each (the layout of `model/supports.py`)."""
+
+    def __init__(self, matrix, n_rail: int, coupled_dof: np.ndarray):
+        matrix = sp.csr_matrix(matrix)
+        u = HALF_BANDWIDTH
+        self.band = np.zeros((2 * u + 1, n_rail))
+        rail = matrix[:n_rail, :n_rail]
+        for k in range(-u, u + 1):
+            d = rail.diagonal(k)
+            if k >= 0:
+                self.band[u - k, k:] = d
+            else:
+                self.band[u - k, : n_rail + k] = d
+        block = matrix[n_rail:, n_rail:]
+        self.support = block.diagonal()
+        self.coupling = np.array(
+            [matrix[n_rail + j, r] for j, r in enumerate(coupled_dof)], dtype=float
+        )
+
+
+def _coupled_dofs(stiffness, n_rail: int) -> np.ndarray:
+    """The rail DOF each support DOF couples to; `ValueError` for another layout."""
+    coupling = sp.csr_matrix(stiffness[n_rail:, :n_rail])
+    block = sp.csr_matrix(stiffness[n_rail:, n_rail:])
+    if (np.diff(coupling.indptr) != 1).any() or block.count_nonzero() != block.shape[0]:
+        raise ValueError("receptance needs support DOFs each coupled to one rail DOF only")
+    return coupling.indices.copy()
+
+
 def receptance(frequencies_hz, at: str = "midspan", params: ModelParameters | None = None):
     """Complex vertical point receptance (m/N) of the track alone at the middle of the
     rail, above a sleeper (`at="sleeper"`) or midway between two (`"midspan"`).
 
     Returns an array shaped like `frequencies_hz`. Raises `ValueError` for bad input.
+    The support DOFs (sleepers) are condensed out exactly at each frequency, `Z_rr -
+    Z_rs Z_ss⁻¹ Z_sr` (only the rail's diagonal changes), and the rail's band is solved.
     """
     params = params or ModelParameters()
     params.validate()
@@ -75,14 +111,21 @@ def receptance(frequencies_hz, at: str = "midspan", params: ModelParameters | No
     _check(freqs, at)
     mesh = receptance_mesh(params.rail, float(freqs.max()))
     mass, damping, stiffness = track_matrices(mesh, params.supports)
+    n_r = mesh.n_dof
+    coupled = _coupled_dofs(stiffness, n_r)
+    m, c, k = (_TrackParts(a, n_r, coupled) for a in (mass, damping, stiffness))
     dof = RAIL_DOF_PER_NODE * mesh.node_at(point_x_m(params.rail, at))
-    unit = np.zeros(mass.shape[0], dtype=complex)
+    unit = np.zeros(n_r, dtype=complex)
     unit[dof] = 1.0
+    u = HALF_BANDWIDTH
     out = np.empty(freqs.size, dtype=complex)
     for i, f in enumerate(freqs):
         omega = 2.0 * math.pi * f
-        dynamic = (stiffness - omega**2 * mass + 1j * omega * damping).tocsc()
-        out[i] = spla.splu(dynamic).solve(unit)[dof]
+        band = k.band - omega**2 * m.band + 1j * omega * c.band
+        z_ss = k.support - omega**2 * m.support + 1j * omega * c.support
+        z_rs = k.coupling - omega**2 * m.coupling + 1j * omega * c.coupling
+        np.subtract.at(band[u], coupled, z_rs**2 / z_ss)
+        out[i] = sla.solve_banded((u, u), band, unit, check_finite=False)[dof]
     return out.reshape(np.shape(frequencies_hz)) if np.ndim(frequencies_hz) else out[0]
 
 
