@@ -2,9 +2,11 @@
 
     python benchmarks/bench_solver.py [--repeats 10] [--contact linear]
 
-Times the canonical converged case (100 km/h, λ 0.2 m, 0.5 mm, 14 t), the hardest
-corner of the default design (200 km/h, λ 0.05 m, 1 mm) and the reference solver on
-the canonical case. The JIT compile is measured apart: this script points numba's
+Times the canonical converged case (100 km/h, λ 0.2 m, 0.5 mm, 14 t), the same case
+with the track options on (Timoshenko rail on two-layer supports: 81 sleeper DOFs more),
+the hardest corner of the default design (200 km/h, λ 0.05 m, 1 mm) and the reference
+solver on the canonical case. The options' cost is reported as a ratio measured in
+the same run. The JIT compile is measured apart: this script points numba's
 cache at a fresh folder, so its first call compiles; a second process then loads
 the compiled code from that cache, as every shard process of a study does.
 """
@@ -22,10 +24,13 @@ import time
 CACHE = tempfile.mkdtemp(prefix="corrugation-numba-")
 os.environ["NUMBA_CACHE_DIR"] = CACHE
 
-from corrugation import Scenario, simulate  # noqa: E402
+from corrugation import ModelParameters, Scenario, simulate  # noqa: E402
 
 CANONICAL = Scenario(depth_mm=0.5, wavelength_m=0.2, axle_load_t=14.0, speed_kmh=100.0)
 HARDEST = Scenario(depth_mm=1.0, wavelength_m=0.05, axle_load_t=14.0, speed_kmh=200.0)
+BOTH_OPTIONS = ModelParameters.from_dict(
+    {"rail": {"theory": "timoshenko"}, "supports": {"model": "two_layer"}}
+)
 CACHE_LOAD = (
     "import time; t=time.perf_counter(); from corrugation import Scenario, simulate; "
     "t1=time.perf_counter(); simulate(Scenario(0.5, 0.2, 14.0, 100.0), contact='{contact}'); "
@@ -60,14 +65,18 @@ def main() -> None:
     ).stdout.split()
     import_s, cached_first_s = float(out[0]), float(out[1])
 
+    simulate(CANONICAL, contact=args.contact, params=BOTH_OPTIONS)  # compile its types
     rows = []
-    for label, scenario, solver, repeats in (
-        ("canonical, fast", CANONICAL, "fast", args.repeats),
-        ("hardest corner, fast", HARDEST, "fast", max(1, args.repeats // 2)),
-        ("canonical, reference", CANONICAL, "reference", 1),
+    for label, scenario, solver, repeats, params in (
+        ("canonical, fast", CANONICAL, "fast", args.repeats, None),
+        ("canonical, both options", CANONICAL, "fast", args.repeats, BOTH_OPTIONS),
+        ("hardest corner, fast", HARDEST, "fast", max(1, args.repeats // 2), None),
+        ("canonical, reference", CANONICAL, "reference", 1, None),
     ):
-        wall, metrics = timed(scenario, repeats, contact=args.contact, solver=solver)
-        rows.append((label, wall, metrics))
+        wall, metrics = timed(
+            scenario, repeats, contact=args.contact, solver=solver, params=params
+        )
+        rows.append((label, wall, metrics, params))
 
     print(
         f"contact law: {args.contact}; median of {args.repeats} runs (hardest: "
@@ -77,13 +86,20 @@ def main() -> None:
     print(
         f"first call with the on-disk cache (import {import_s:.2f} s):   {cached_first_s:8.3f} s"
     )
-    print(f"{'case':<24}{'steps':>8}{'DOF':>6}{'wall/run [s]':>14}{'steps/s':>12}")
-    for label, wall, m in rows:
-        dof = 2 * (80 * m["elements_per_bay"] + 1) + 10
-        print(f"{label:<24}{m['n_steps']:>8}{dof:>6}{wall:>14.4f}{m['n_steps'] / wall:>12.0f}")
-    ratio = rows[2][1] / rows[0][1]
+    print(f"{'case':<26}{'steps':>8}{'DOF':>6}{'wall/run [s]':>14}{'steps/s':>12}")
+    for label, wall, m, params in rows:
+        sleepers = 81 if params is not None and params.supports.is_two_layer else 0
+        dof = 2 * (80 * m["elements_per_bay"] + 1) + sleepers + 10
+        print(f"{label:<26}{m['n_steps']:>8}{dof:>6}{wall:>14.4f}{m['n_steps'] / wall:>12.0f}")
+    ratio = rows[3][1] / rows[0][1]
     print(f"fast / reference speed-up on the canonical case: {ratio:.0f}x")
-    same = abs(rows[0][2]["rail_disp_max_mm"] - rows[2][2]["rail_disp_max_mm"])
+    options = rows[1][1] / rows[0][1]
+    per_step = options * rows[0][2]["n_steps"] / rows[1][2]["n_steps"]
+    print(
+        f"both track options / default, canonical case: {options:.2f}x per run "
+        f"({per_step:.2f}x per step; the sleepers' own frequency shortens the step)"
+    )
+    same = abs(rows[0][2]["rail_disp_max_mm"] - rows[3][2]["rail_disp_max_mm"])
     print(f"|Δ rail_disp_max_mm| fast vs reference: {same:.2e} mm")
 
 

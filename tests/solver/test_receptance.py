@@ -69,8 +69,8 @@ def test_stiff_pad_and_light_sleeper_is_the_single_layer_support(at):
 def two_layer_foundation_receptance(f_hz, params):
     """Infinite Euler-Bernoulli beam on a continuous two-layer foundation (pad, sleeper
     mass, ballast smeared over `a`): `H = 1/(8 EI β³)`, `β⁴ = (s(ω) - m̄ω²)/(4EI)` with
-    `s = Z_p (Z_b - ω² m_s) / (Z_p + Z_b - ω² m_s)`, `Z = (k + iωc)/a` (Knothe & Grassie
-    1993, eq. 6, with the pad and ballast in series through the sleeper)."""
+    `s = Z_p (Z_b - ω² m_s) / (Z_p + Z_b - ω² m_s)`, `Z = (k + iωc)/a`: the pad and the
+    ballast in series through the sleeper mass (Hetényi's beam on a two-layer foundation)."""
     s, rail = params.supports, params.rail
     a, ei = rail.sleeper_spacing_m, rail.bending_stiffness_n_m2
     omega = 2 * math.pi * f_hz

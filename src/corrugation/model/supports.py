@@ -4,9 +4,10 @@ or two layers (rail pad, sleeper mass, ballast).
 `single`: a mass-less spring `k_s` and dashpot `c_s` from the rail's `w` DOF to ground.
 `two_layer`: the rail pad (`k_p`, `c_p`) from the rail's `w` DOF to a sleeper mass `m_s`
 (one per rail seat, i.e. half a sleeper), and the ballast (`k_b`, `c_b`) from it to ground
-(the discretely supported two-layer track of Knothe & Grassie 1993, Fig. 6, and of
-Thompson 2009, §3.4). The sleeper DOFs follow the rail's in the track's state vector:
-track DOF `n_rail + k` is the deflection of sleeper `k` (positive downward).
+(the discretely supported two-layer track of the track-dynamics literature, e.g.
+Knothe & Grassie 1993, Thompson 2009). The sleeper DOFs follow the rail's in the
+track's state vector: track DOF `n_rail + k` is the deflection of sleeper `k` (positive
+downward).
 
 Defaults of the two-layer model (docs/track-models.md gives the sources): pad stiffness
 and damping, and a half-sleeper mass, of a concrete-sleeper ballasted track; the ballast

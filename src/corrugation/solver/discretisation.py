@@ -84,7 +84,7 @@ def highest_frequency_hz(
 def timoshenko_wavenumber(frequency_hz: float, rail: RailParameters) -> float:
     """The propagating bending wavenumber `k` (rad/m) of a free Timoshenko beam:
     `EI k⁴ - (ρA EI/κGA + ρI) ω² k² + ρA ω² (ρI ω²/κGA - 1) = 0`, the larger root in `k²`
-    (Graff, Wave Motion in Elastic Solids, 1975, §3.4)."""
+    (Graff, Wave Motion in Elastic Solids, 1975)."""
     omega2 = (2.0 * math.pi * frequency_hz) ** 2
     ei, rho_a = rail.bending_stiffness_n_m2, rail.mass_per_length_kg_per_m
     rho_i, shear = rail.rotary_inertia_kg_m, rail.shear_stiffness_n

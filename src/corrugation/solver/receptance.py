@@ -158,9 +158,9 @@ def p2_frequency_hz(params: ModelParameters | None = None, axle_load_t: float = 
 
     The lowest peak of the contact force per unit roughness,
     `|P/r| = 1 / |H_sleeper(f) + 1/K_H - 1/(m_u ω²)|` (wheel, contact and track
-    receptances in series; Thompson 2009, §5.2), between 5 and 500 Hz (above its last
-    peak `|P/r|` rises towards `K_H`); the vehicle's suspension is left out (it is far
-    softer). `K_H` is Hertz's tangent at the static
+    receptances in series, as in Thompson 2009's wheel-rail interaction), between 5 and
+    500 Hz (above its last peak `|P/r|` rises towards `K_H`); the vehicle's suspension
+    is left out (it is far softer). `K_H` is Hertz's tangent at the static
     wheel load of `axle_load_t`, unless the contact parameters fix it.
     """
     params = params or ModelParameters()
