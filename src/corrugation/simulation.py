@@ -41,8 +41,8 @@ class SimulationResult:
 def static_rail_deflection_m(system: TrackSystem) -> float:
     """Largest `w(x_i)` over the wheels, smooth rail, static, at the start position."""
     system = replace(system, depth_m=0.0)
-    y, _ = static_equilibrium(system)
-    return float(system.rail_under_wheels(y[: system.n_rail_dof], 0.0).max())
+    y, force = static_equilibrium(system)
+    return float(system.rail_under_wheels(y[: system.n_rail_dof], 0.0, force).max())
 
 
 def simulate(

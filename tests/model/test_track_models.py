@@ -120,3 +120,47 @@ def test_identity_leaves_out_inactive_option_fields():
         {"supports": {"model": "two_layer", "stiffness_n_per_m": 1.0}}
     )
     assert softer.identity() == two
+
+
+def test_shear_kink_flexibility_is_the_condensed_split_element_less_its_bending_part():
+    """Split an element at e into two IIE elements, hold its ends, condense the common
+    node: the point flexibility there, less a³b³/(3EI l³), is a b/(κGA l)."""
+    from corrugation.model.rail import shear_kink_flexibility
+
+    length, e = 0.3, 0.07
+    _, ka = timoshenko_element_matrices(TIMOSHENKO, e)
+    _, kb = timoshenko_element_matrices(TIMOSHENKO, length - e)
+    inner = ka[2:, 2:] + kb[:2, :2]
+    flexibility = np.linalg.inv(inner)[0, 0]
+    bending = e**3 * (length - e) ** 3 / (3 * TIMOSHENKO.bending_stiffness_n_m2 * length**3)
+    ei, kga = TIMOSHENKO.bending_stiffness_n_m2, TIMOSHENKO.shear_stiffness_n
+    kink = shear_kink_flexibility(e, length, ei, kga)
+    assert kink == pytest.approx(flexibility - bending, rel=1e-9)
+    assert kink == pytest.approx(e * (length - e) / (kga * length), rel=0.02)  # the shear span
+    assert shear_kink_flexibility(e, length, ei, 0.0) == 0.0  # Euler-Bernoulli: no kink
+
+
+def test_timoshenko_deflection_under_a_load_inside_an_element_is_statically_exact():
+    """N(e) q + g(e) P on a coarse mesh, plus the bending part a³b³/(3EI l³) P that the
+    default model leaves out too, equals the deflection on a mesh with a node under the
+    load (both statically exact): the shear kink is carried, not smoothed."""
+    import scipy.sparse.linalg as spla
+
+    from corrugation.model.rail import shear_kink_flexibility
+
+    supports = SupportParameters()
+    x, load = 24.0 + 0.6 / 8, 7e4  # a quarter into an element of the 2-per-bay mesh
+    values = []
+    for per_bay in (2, 8):
+        mesh = RailMesh(TIMOSHENKO, per_bay)
+        _, _, k = track_matrices(mesh, supports)
+        element, local = mesh.locate(x)
+        n = shape_functions(local, mesh.element_length_m, mesh.shear_parameter)
+        f = np.zeros(k.shape[0])
+        f[2 * element : 2 * element + 4] = load * n
+        q = spla.spsolve(k.tocsc(), f)
+        el, ei = mesh.element_length_m, TIMOSHENKO.bending_stiffness_n_m2
+        kink = shear_kink_flexibility(local, el, ei, TIMOSHENKO.shear_stiffness_n)
+        bending = local**3 * (el - local) ** 3 / (3 * ei * el**3)
+        values.append(n @ q[2 * element : 2 * element + 4] + (kink + bending) * load)
+    assert values[0] == pytest.approx(values[1], rel=1e-9)

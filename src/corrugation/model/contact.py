@@ -13,6 +13,7 @@ __all__ = [
     "ContactParameters",
     "contact_force",
     "contact_force_into",
+    "contact_force_in_series",
     "linearised_stiffness",
 ]
 
@@ -52,6 +53,39 @@ def contact_force(
     positive = np.maximum(delta, 0.0)
     root = np.sqrt(positive / hertz_coefficient)
     return root**3, 1.5 * root / hertz_coefficient
+
+
+def contact_force_in_series(
+    approach_m: np.ndarray,
+    law: str,
+    stiffness: float,
+    hertz_coefficient: float,
+    flexibility_m_per_n: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Contact force and its tangent `dP/ds` when a flexibility `g` (m/N, per wheel)
+    acts in series with the contact: `P = P(δ)` with `δ = s - g P`, `s` the approach
+    of wheel and (interpolated) rail. With `g = 0` it is `contact_force(s)`.
+
+    The Timoshenko rail's shear kink under the wheel is such a flexibility
+    (`model/rail.shear_kink_flexibility`). Hertz: `δ + g P(δ) = s` by Newton's method,
+    monotone from `δ = s` (the left side is increasing and convex).
+    """
+    s = np.asarray(approach_m, dtype=float)
+    g = np.asarray(flexibility_m_per_n, dtype=float)
+    if not g.any():
+        return contact_force(s, law, stiffness, hertz_coefficient)
+    if law == "linear":
+        effective = stiffness / (1.0 + stiffness * g)
+        return effective * s, effective
+    delta = s.copy()
+    for _ in range(100):
+        force, tangent = contact_force(delta, law, stiffness, hertz_coefficient)
+        step = (delta + g * force - s) / (1.0 + g * tangent)
+        delta -= step
+        if np.all(np.abs(step) <= 1e-18 + 1e-15 * np.abs(s)):
+            break
+    force, tangent = contact_force(delta, law, stiffness, hertz_coefficient)
+    return force, tangent / (1.0 + g * tangent)
 
 
 @nb.njit(cache=True)

@@ -30,6 +30,7 @@ __all__ = [
     "rotation_shape_functions",
     "shape_functions",
     "shape_functions_into",
+    "shear_kink_flexibility",
     "timoshenko_element_matrices",
 ]
 
@@ -302,3 +303,51 @@ def rail_matrices(mesh: RailMesh) -> tuple[sp.csr_matrix, sp.csr_matrix]:
     m = sp.coo_matrix((np.tile(me.ravel(), mesh.n_elements), (rows, cols)), shape=(n, n))
     k = sp.coo_matrix((np.tile(ke.ravel(), mesh.n_elements), (rows, cols)), shape=(n, n))
     return m.tocsr(), k.tocsr()
+
+
+@nb.njit(cache=True)
+def _iie_stiffness(ei, kga, length, out):
+    """Friedman & Kosmatka's IIE stiffness of one element (their closed form) into `out`."""
+    phi = 12.0 * ei / (kga * length * length)
+    c = ei / ((1.0 + phi) * length**3)
+    el = length
+    out[0, 0], out[0, 1], out[0, 2], out[0, 3] = 12.0, 6.0 * el, -12.0, 6.0 * el
+    out[1, 1], out[1, 2], out[1, 3] = (4.0 + phi) * el * el, -6.0 * el, (2.0 - phi) * el * el
+    out[2, 2], out[2, 3] = 12.0, -6.0 * el
+    out[3, 3] = (4.0 + phi) * el * el
+    for i in range(4):
+        for j in range(i, 4):
+            out[i, j] *= c
+            out[j, i] = out[i, j]
+
+
+@nb.njit(cache=True)
+def shear_kink_flexibility(e, length, ei, kga):
+    """What a Timoshenko rail deflects under a point load at `e` beyond the IIE's cubic
+    interpolation of its nodal values, per newton (m/N); 0 when `kga = 0` (an
+    Euler-Bernoulli rail).
+
+    Under a point load the Timoshenko beam's slope jumps by `P/κGA` (a shear kink) that
+    no cubic in the element holds, so `N(e) q` alone misses a local deflection of order
+    `P l/κGA` and converges only linearly with the element length. The exact static
+    deflection under the load is `N(e) q + g_T(e) P`, `g_T` the element's own point
+    flexibility with its ends held (the element split at `e` into two IIE elements,
+    exact in statics, their common node condensed). Returned is `g_T` less its
+    Euler-Bernoulli part `a³b³/(3 EI l³)` (`a = e`, `b = l - e`), which the default
+    model leaves out too (it converges as `l³`), so that a Timoshenko rail of huge shear
+    stiffness is the default model. About `a b/(κGA l)`; the load point's inertia is
+    neglected.
+    """
+    a = e
+    b = length - e
+    if kga == 0.0 or a <= 1e-9 * length or b <= 1e-9 * length:
+        return 0.0
+    ka = np.empty((4, 4))
+    kb = np.empty((4, 4))
+    _iie_stiffness(ei, kga, a, ka)
+    _iie_stiffness(ei, kga, b, kb)
+    k00 = ka[2, 2] + kb[0, 0]
+    k01 = ka[2, 3] + kb[0, 1]
+    k11 = ka[3, 3] + kb[1, 1]
+    timoshenko = k11 / (k00 * k11 - k01 * k01)
+    return timoshenko - a**3 * b**3 / (3.0 * ei * length**3)

@@ -17,6 +17,7 @@ from corrugation.model.rail import (
     RailMesh,
     rail_matrices,
     shape_functions,
+    shear_kink_flexibility,
 )
 from corrugation.model.supports import SupportParameters, n_support_dof, support_matrices
 from corrugation.model.vehicle import (
@@ -108,10 +109,37 @@ class TrackSystem:
             shapes[i] = shape_functions(local, self.mesh.element_length_m, phi)
         return first, shapes
 
-    def rail_under_wheels(self, q_rail: np.ndarray, t_s: float) -> np.ndarray:
-        """The rail deflection under each wheel at time `t_s`, `w(x_i) = N(x_i) q_e`."""
-        first, shapes = self.wheel_interpolation(self.wheel_positions(t_s))
-        return np.array([shapes[i] @ q_rail[first[i] : first[i] + 4] for i in range(4)])
+    @property
+    def bending_stiffness_n_m2(self) -> float:
+        return self.mesh.rail.bending_stiffness_n_m2
+
+    @property
+    def kink_shear_stiffness_n(self) -> float:
+        """`κGA` of a Timoshenko rail, whose shear kink under a wheel the contact
+        carries (`shear_kink_flexibility`); 0 for Euler-Bernoulli (no kink)."""
+        rail = self.mesh.rail
+        return rail.shear_stiffness_n if rail.is_timoshenko else 0.0
+
+    def kink_flexibility(self, x_wheels: np.ndarray) -> np.ndarray:
+        """Each wheel's shear-kink flexibility (m/N), in series with its contact."""
+        kga, length = self.kink_shear_stiffness_n, self.mesh.element_length_m
+        ei = self.bending_stiffness_n_m2
+        return np.array(
+            [
+                shear_kink_flexibility(self.mesh.locate(float(x))[1], length, ei, kga)
+                for x in x_wheels
+            ]
+        )
+
+    def rail_under_wheels(self, q_rail: np.ndarray, t_s: float, force_n=None) -> np.ndarray:
+        """The rail deflection under each wheel at time `t_s`, `w(x_i) = N(x_i) q_e`, plus
+        a Timoshenko rail's shear kink under the contact forces `force_n` (if given)."""
+        x = self.wheel_positions(t_s)
+        first, shapes = self.wheel_interpolation(x)
+        w = np.array([shapes[i] @ q_rail[first[i] : first[i] + 4] for i in range(4)])
+        if force_n is None or not self.kink_shear_stiffness_n:
+            return w
+        return w + self.kink_flexibility(x) * np.asarray(force_n)
 
     def contact_matrix(self, x_wheels: np.ndarray) -> sp.csr_matrix:
         """`B` (n_dof x 4): column i maps the state to `b_iᵀ y = z_wi - w(x_i)`."""

@@ -238,8 +238,8 @@ def _ok(rows: pd.DataFrame) -> pd.DataFrame:
     return rows[rows["status"] == "ok"]
 
 
-def _format_value(value: float) -> str:
-    return f"{value:.5g}"
+def _format_value(value: float | str) -> str:
+    return value if isinstance(value, str) else f"{value:.5g}"  # str: a track-model factor
 
 
 def _base_text(base: dict, skip: set[str]) -> str:

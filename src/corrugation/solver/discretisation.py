@@ -12,8 +12,11 @@ with STEPS_PER_PERIOD steps per period, and a mesh whose element length is at mo
 The track options keep the rule's form: a Timoshenko rail's bending wave is shorter at
 the same frequency (shear and rotary inertia), so `λ_b` comes from the Timoshenko
 dispersion relation (`timoshenko_wavenumber`), which gives more elements where it
-matters; a two-layer support adds the sleepers' own frequency on pad and ballast,
-`√((k_p + k_b)/m_s) / 2π` (~150 Hz by default), to the frequencies `f_max` covers.
+matters, and a Timoshenko rail gets more elements per wavelength (its moving-load
+response converges more slowly; the shear kink under the wheel is carried by the
+contact, `model/rail.shear_kink_flexibility`); a two-layer support adds the sleepers'
+own frequency on pad and ballast, `√((k_p + k_b)/m_s) / 2π` (~150 Hz by default), to the
+frequencies `f_max` covers.
 tests/solver/test_track_convergence.py halves Δt and the element length for both
 options at the design's hardest corners.
 
@@ -39,6 +42,11 @@ __all__ = ["Discretisation", "choose_discretisation"]
 STEPS_PER_PERIOD = 40
 ELEMENTS_PER_BENDING_WAVE = 8
 MIN_ELEMENTS_PER_BAY = 2
+# A Timoshenko rail needs a finer mesh: halving at the 200 km/h corners changed the
+# extremes by up to 2.3x their tolerance with the Euler-Bernoulli constants, 0.35-0.84x
+# with these (tests/solver/test_track_convergence.py).
+TIMOSHENKO_ELEMENTS_PER_BENDING_WAVE = 14
+TIMOSHENKO_MIN_ELEMENTS_PER_BAY = 3
 F_SYSTEM_HZ = 100.0
 PAPER_DT_S = 0.005
 
@@ -117,12 +125,15 @@ def choose_discretisation(
     if name == "paper":
         return Discretisation(PAPER_DT_S, 1)
     f_max = highest_frequency_hz(depth_m, wavelength_m, speed_m_per_s, rail, supports)
-    per_bay = (
-        rail.sleeper_spacing_m * ELEMENTS_PER_BENDING_WAVE / bending_wavelength_m(f_max, rail)
+    per_wave, least = (
+        (TIMOSHENKO_ELEMENTS_PER_BENDING_WAVE, TIMOSHENKO_MIN_ELEMENTS_PER_BAY)
+        if rail.is_timoshenko
+        else (ELEMENTS_PER_BENDING_WAVE, MIN_ELEMENTS_PER_BAY)
     )
+    per_bay = rail.sleeper_spacing_m * per_wave / bending_wavelength_m(f_max, rail)
     return Discretisation(
         dt_target_s=1.0 / (STEPS_PER_PERIOD * f_max),
-        elements_per_bay=max(MIN_ELEMENTS_PER_BAY, math.ceil(per_bay - 1e-9)),
+        elements_per_bay=max(least, math.ceil(per_bay - 1e-9)),
     )
 
 

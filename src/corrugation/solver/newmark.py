@@ -31,7 +31,12 @@ import scipy.sparse as sp
 
 from corrugation.model.contact import LAW_CODES, contact_force_into
 from corrugation.model.profile import dip_at
-from corrugation.model.rail import RAIL_DOF_PER_NODE, locate_element, shape_functions_into
+from corrugation.model.rail import (
+    RAIL_DOF_PER_NODE,
+    locate_element,
+    shape_functions_into,
+    shear_kink_flexibility,
+)
 from corrugation.model.system import FIRST_WHEEL_DOF, TrackSystem
 from corrugation.solver.history import History, newmark_constants
 from corrugation.solver.static import NEWTON_MAX_ITERATIONS, static_equilibrium
@@ -157,9 +162,10 @@ def _solve_small(m, x):
 
 
 @nb.njit(cache=True)
-def wheel_kinematics(t, path, first, shapes, rough):
-    """Each wheel's element (its first rail DOF), shape functions and roughness at `t`."""
-    x0, speed, offsets, element_length, n_elements, phi, depth, wavelength = path
+def wheel_kinematics(t, path, first, shapes, rough, kink):
+    """Each wheel's element (its first rail DOF), shape functions, roughness and the
+    rail's shear-kink flexibility under it (0 for Euler-Bernoulli) at `t`."""
+    x0, speed, offsets, element_length, n_elements, phi, depth, wavelength, ei, kga = path
     x_v = x0 + speed * t
     for i in range(offsets.size):
         x = x_v + offsets[i]
@@ -167,6 +173,7 @@ def wheel_kinematics(t, path, first, shapes, rough):
         first[i] = RAIL_DOF_PER_NODE * e
         shape_functions_into(local, element_length, phi, shapes[i])
         rough[i] = dip_at(x, depth, wavelength)
+        kink[i] = shear_kink_flexibility(local, element_length, ei, kga)
 
 
 @nb.njit(cache=True)
@@ -206,10 +213,11 @@ def predictor(coeffs, rail, sup, veh, state, work):
 
 
 @nb.njit(cache=True)
-def condense(rail, sup, veh, work, first, shapes, rough, delta0, flex):
+def condense(rail, sup, veh, work, first, shapes, rough, kink, delta0, flex):
     """The contact-free solution `u = A⁻¹ rhs` (supports condensed onto the rail's
     diagonal, one band solve) and its condensation onto the contact compressions:
-    `δ0 = z_w + u_w - N u_r - r` and the flexibility `F = N S⁻¹ Nᵀ + A_v⁻¹` at the wheels."""
+    `δ0 = z_w + u_w - N u_r - r` and the flexibility `F = N S⁻¹ Nᵀ + A_v⁻¹ + diag(g)` at
+    the wheels (`g`: a Timoshenko rail's shear kink, in series with each contact)."""
     unit, inv_d, inverse = rail[2], rail[3], rail[4]
     sup_dof, sup_a_ss, sup_a_rs = sup[0], sup[4], sup[5]
     veh_inverse, z_static = veh[2], veh[4]
@@ -237,6 +245,7 @@ def condense(rail, sup, veh, work, first, shapes, rough, delta0, flex):
                 for r in range(4):
                     total += shapes[i, p] * inverse[first[i] + p, first[j] + r] * shapes[j, r]
             flex[i, j] = total + veh_inverse[FIRST_WHEEL_DOF + i, FIRST_WHEEL_DOF + j]
+        flex[i, i] += kink[i]
 
 
 @nb.njit(cache=True)
@@ -322,7 +331,7 @@ def correct(coeffs, rail, sup, veh, state, work, first, shapes, force):
 
 
 @nb.njit(cache=True)
-def record(n, state, z_static, first, shapes, force, mid, out):
+def record(n, state, z_static, first, shapes, kink, force, mid, out):
     """Store step `n`'s outputs; False when any is non-finite."""
     q, z, zdd = state[0], state[6], state[8]
     out_mid, out_under, out_force, out_wheel, out_acc = out
@@ -331,6 +340,7 @@ def record(n, state, z_static, first, shapes, force, mid, out):
         w = 0.0
         for k in range(4):
             w += shapes[i, k] * q[first[i] + k]
+        w += kink[i] * force[i]
         out_under[n, i] = w
         out_force[n, i] = force[i]
         out_wheel[n, i] = z_static[FIRST_WHEEL_DOF + i] + z[FIRST_WHEEL_DOF + i]
@@ -363,6 +373,7 @@ def _time_loop(n_steps, dt, coeffs, rail, sup, veh, path, contact, state, mid, o
     first = np.empty(n_w, dtype=np.int64)
     shapes = np.empty((n_w, 4))
     rough = np.empty(n_w)
+    kink = np.empty(n_w)
     delta0 = np.empty(n_w)
     flex = np.empty((n_w, n_w))
     delta = np.empty(n_w)
@@ -370,7 +381,7 @@ def _time_loop(n_steps, dt, coeffs, rail, sup, veh, path, contact, state, mid, o
     tangent = np.empty(n_w)
     step = np.empty(n_w)
     jac = np.empty((n_w, n_w))
-    wheel_kinematics(0.0, path, first, shapes, rough)
+    wheel_kinematics(0.0, path, first, shapes, rough, kink)
     z_static = veh[4]
     out_under = out[1]
     for i in range(n_w):  # the static compressions start Newton
@@ -378,13 +389,13 @@ def _time_loop(n_steps, dt, coeffs, rail, sup, veh, path, contact, state, mid, o
         delta[i] = z_static[wheel] + z[wheel] - out_under[0, i] - rough[i]
     delta_prev = delta.copy()
     for n in range(1, n_steps + 1):
-        wheel_kinematics(n * dt, path, first, shapes, rough)
+        wheel_kinematics(n * dt, path, first, shapes, rough, kink)
         predictor(coeffs, rail, sup, veh, state, work)
-        condense(rail, sup, veh, work, first, shapes, rough, delta0, flex)
+        condense(rail, sup, veh, work, first, shapes, rough, kink, delta0, flex)
         if not solve_contact(contact, flex, delta0, delta, delta_prev, force, tangent, jac, step):
             return n
         correct(coeffs, rail, sup, veh, state, work, first, shapes, force)
-        if not record(n, state, z_static, first, shapes, force, mid, out):
+        if not record(n, state, z_static, first, shapes, kink, force, mid, out):
             return n
     return 0
 
@@ -515,7 +526,7 @@ def solve_fast(system: TrackSystem, dt: float, n_steps: int) -> History:
         np.empty(n_steps + 1),
     )
     out[0][0] = q[system.mid_dof]
-    out[1][0] = system.rail_under_wheels(q, 0.0)
+    out[1][0] = system.rail_under_wheels(q, 0.0, force)
     out[2][0] = force
     out[3][0] = z_static[FIRST_WHEEL_DOF : FIRST_WHEEL_DOF + 4]
     out[4][0] = 0.0
@@ -538,6 +549,8 @@ def solve_fast(system: TrackSystem, dt: float, n_steps: int) -> History:
         system.mesh.shear_parameter,
         system.depth_m,
         system.wavelength_m,
+        system.bending_stiffness_n_m2,
+        system.kink_shear_stiffness_n,
     )
     contact = (
         LAW_CODES[system.law],

@@ -13,9 +13,10 @@ accelerations (from Newmark's `a0 (z_new - z)`, `a0 ~ 1e8`) in rounding.
 from __future__ import annotations
 
 import numpy as np
+import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from corrugation.model.contact import contact_force
+from corrugation.model.contact import contact_force_in_series
 from corrugation.model.system import FIRST_WHEEL_DOF, TrackSystem
 from corrugation.solver.history import History, newmark_constants
 from corrugation.solver.static import (
@@ -75,11 +76,18 @@ def solve_reference(system: TrackSystem, dt: float, n_steps: int) -> History:
         b = system.contact_matrix(x)
         r = system.roughness(x) - b.T @ shift
         rhs = f + m @ (a[0] * y + a[2] * v + a[3] * acc) + c @ (a[1] * y + a[4] * v + a[5] * acc)
-        if system.law == "linear":
+        kink = system.kink_flexibility(x)
+        if system.law == "linear" and kink.any():
+            k_eff = kh / (1.0 + kh * kink)
+            coupled = (effective + (b @ sp.diags(k_eff)) @ b.T).tocsc()
+            y_new = spla.spsolve(coupled, rhs + b @ (k_eff * r))
+        elif system.law == "linear":
             y_new = spla.spsolve((effective + kh * (b @ b.T)).tocsc(), rhs + kh * (b @ r))
         else:
-            y_new = solve_contact_newton(effective, rhs, b, r, system, y, NEWTON_TOLERANCE_M)
-        force, _ = contact_force(b.T @ y_new - r, system.law, kh, system.hertz_coefficient)
+            y_new = solve_contact_newton(effective, rhs, b, r, system, y, NEWTON_TOLERANCE_M, t)
+        force, _ = contact_force_in_series(
+            b.T @ y_new - r, system.law, kh, system.hertz_coefficient, kink
+        )
         acc_new = a[0] * (y_new - y) - a[2] * v - a[3] * acc
         v = v + a[6] * acc + a[7] * acc_new
         y, acc = y_new, acc_new
@@ -102,7 +110,7 @@ class _Recorder:
         q = y[:n_t]
         self.t[n] = t
         self.mid[n] = q[mid]
-        self.under[n] = system.rail_under_wheels(q, t)
+        self.under[n] = system.rail_under_wheels(q, t, force)
         self.force[n] = force
         wheels = n_t + FIRST_WHEEL_DOF
         self.wheel[n] = y[wheels : wheels + 4]

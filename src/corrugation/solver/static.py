@@ -6,7 +6,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from corrugation.model.contact import contact_force
+from corrugation.model.contact import contact_force_in_series
 from corrugation.model.system import N_VEHICLE_DOF, TrackSystem
 
 __all__ = ["ConvergenceError", "full_matrices", "static_equilibrium"]
@@ -38,13 +38,15 @@ def external_load(system: TrackSystem) -> np.ndarray:
     return f
 
 
-def solve_contact_newton(matrix, rhs, b, roughness, system, y_start, tolerance_m):
-    """Solve `matrix y + B P(Bᵀy - r) = rhs` by Newton's method on the full system."""
+def solve_contact_newton(matrix, rhs, b, roughness, system, y_start, tolerance_m, time_s):
+    """Solve `matrix y + B P(Bᵀy - r) = rhs` by Newton's method on the full system
+    (`P` with any shear-kink flexibility in series, at the wheels' positions at `time_s`)."""
     y = y_start.copy()
+    kink = system.kink_flexibility(system.wheel_positions(time_s))
     for _ in range(NEWTON_MAX_ITERATIONS):
         delta = b.T @ y - roughness
-        force, tangent = contact_force(
-            delta, system.law, system.contact_stiffness_n_per_m, system.hertz_coefficient
+        force, tangent = contact_force_in_series(
+            delta, system.law, system.contact_stiffness_n_per_m, system.hertz_coefficient, kink
         )
         residual = matrix @ y + b @ force - rhs
         jacobian = (matrix + b @ sp.diags(tangent) @ b.T).tocsc()
@@ -63,9 +65,14 @@ def static_equilibrium(system: TrackSystem) -> tuple[np.ndarray, np.ndarray]:
     r = system.roughness(x)
     f = external_load(system)
     kh = system.contact_stiffness_n_per_m
+    kink = system.kink_flexibility(x)
     # The linear law is exact in one solve; it is also Hertz's Newton start.
-    y = spla.spsolve((k + kh * (b @ b.T)).tocsc(), f + kh * (b @ r))
+    if kink.any():
+        effective = kh / (1.0 + kh * kink)
+        y = spla.spsolve((k + (b @ sp.diags(effective)) @ b.T).tocsc(), f + b @ (effective * r))
+    else:
+        y = spla.spsolve((k + kh * (b @ b.T)).tocsc(), f + kh * (b @ r))
     if system.law == "hertz":
-        y = solve_contact_newton(k, f, b, r, system, y, 1e-15)
-    force, _ = contact_force(b.T @ y - r, system.law, kh, system.hertz_coefficient)
+        y = solve_contact_newton(k, f, b, r, system, y, 1e-15, 0.0)
+    force, _ = contact_force_in_series(b.T @ y - r, system.law, kh, system.hertz_coefficient, kink)
     return y, force
