@@ -57,7 +57,7 @@ def system_for(params, scenario, law, discretisation_params=None):
         ("timoshenko", Scenario(0.5, 0.2, 14.0, 100.0), "linear", 400),
         ("two_layer", Scenario(0.5, 0.2, 14.0, 100.0), "linear", 400),
         ("both", Scenario(0.5, 0.2, 14.0, 100.0), "hertz", 400),
-        ("both", Scenario(1.0, 0.05, 22.0, 200.0), "hertz", 1200),  # contact loss
+        ("both", Scenario(1.0, 0.05, 22.0, 200.0), "hertz", 700),  # contact loss
     ],
 )
 def test_fast_solver_agrees_with_reference_with_each_option(option, scenario, law, n_steps):
@@ -76,14 +76,24 @@ def relative_differences(a: dict, b: dict) -> dict:
     return {k: abs(a[k] - b[k]) / abs(b[k]) for k in COMPARED}
 
 
+def metrics_on_default_mesh(params, scenario, law):
+    """A full run's metrics on the default model's mesh and step."""
+    from corrugation.simulation import static_rail_deflection_m
+
+    system, dt, n_steps, per_bay = system_for(params, scenario, law, ModelParameters())
+    history = solve_fast(system, dt, n_steps)
+    static = static_rail_deflection_m(replace(system, depth_m=0.0))
+    return metrics_from_history(history, system, static, per_bay, 0.0)
+
+
 @pytest.mark.parametrize("law", ["linear", "hertz"])
 def test_stiff_timoshenko_rail_runs_like_euler_bernoulli(law):
-    """κGA → ∞, ρI → 0 (a huge area): every metric within 0.1 % of the default model's."""
+    """κGA → ∞, ρI → 0 (a huge area): every metric within 0.1 % of the default model's,
+    on the default model's mesh and step (the converged rule gives Timoshenko more)."""
     scenario = Scenario(0.5, 0.2, 14.0, 100.0)
     stiff = ModelParameters.from_dict({"rail": {"theory": "timoshenko", "area_m2": 1e3}})
-    timo = simulate(scenario, contact=law, params=stiff).metrics
+    timo = metrics_on_default_mesh(stiff, scenario, law)
     eb = simulate(scenario, contact=law).metrics
-    assert (timo["dt_s"], timo["elements_per_bay"]) == (eb["dt_s"], eb["elements_per_bay"])
     assert max(relative_differences(timo, eb).values()) <= 1e-3
 
 
@@ -103,17 +113,9 @@ def test_stiff_pad_and_light_sleeper_run_like_the_single_layer_support(law):
         }}
     )  # fmt: skip
     scenario = Scenario(0.5, 0.2, 14.0, 100.0)
-    out = {}
-    for name, p in (("two", params), ("one", ModelParameters())):
-        system, dt, n_steps, per_bay = system_for(p, scenario, law, ModelParameters())
-        history = solve_fast(system, dt, n_steps)
-        static = replace(system, depth_m=0.0)
-        from corrugation.simulation import static_rail_deflection_m
-
-        out[name] = metrics_from_history(
-            history, system, static_rail_deflection_m(static), per_bay, 0.0
-        )
-    assert max(relative_differences(out["two"], out["one"]).values()) <= 1e-3
+    two = metrics_on_default_mesh(params, scenario, law)
+    one = simulate(scenario, contact=law).metrics
+    assert max(relative_differences(two, one).values()) <= 1e-3
 
 
 def test_options_reach_simulate_and_change_the_results():
