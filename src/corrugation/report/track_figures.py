@@ -96,7 +96,7 @@ def receptance_figure(config: dict, results: pd.DataFrame) -> list[tuple[str, Fi
     fig = Figure(figsize=(7.0, 5.6), layout="constrained")
     ax_mag, ax_phase = fig.subplots(2, 1, sharex=True)
     colours = itertools.cycle(f"C{i}" for i in range(10))
-    for model in _track_models(config, results):
+    for index, model in enumerate(_track_models(config, results)):
         params = _params(config, model)
         colour = next(colours)
         pinned = pinned_pinned_frequency_hz(params.rail)
@@ -111,9 +111,9 @@ def receptance_figure(config: dict, results: pd.DataFrame) -> list[tuple[str, Fi
             ax.axvline(pinned, color=colour, linestyle=":", linewidth=1.0)
             ax.axvline(p2, color=colour, linestyle="-.", linewidth=1.0)
         ax_mag.annotate(
-            f"pinned-pinned {pinned:.0f} Hz\nP2 {p2:.0f} Hz",
-            xy=(pinned, 0.98),
-            xycoords=("data", "axes fraction"),
+            f"{_label(params)}: pinned-pinned {pinned:.0f} Hz, P2 {p2:.0f} Hz",
+            xy=(0.99, 0.98 - 0.06 * index),
+            xycoords="axes fraction",
             fontsize=6,
             color=colour,
             ha="right",
