@@ -16,8 +16,8 @@ import numbers
 from dataclasses import asdict, dataclass, field, fields, replace
 
 from corrugation.model.contact import CONTACT_LAWS, ContactParameters
-from corrugation.model.rail import RailParameters
-from corrugation.model.supports import SupportParameters
+from corrugation.model.rail import RAIL_THEORIES, RailParameters
+from corrugation.model.supports import SUPPORT_MODELS, SupportParameters
 from corrugation.model.vehicle import VehicleParameters, car_body_mass_kg
 
 __all__ = [
@@ -60,6 +60,16 @@ PLAUSIBLE_RANGES = {
     "vehicle.half_wheelbase_m": (0.1, 50.0),
     "contact.hertz_coefficient_m_per_n23": (1e-10, 1e-5),
     "contact.linear_stiffness_n_per_m": (1e6, 1e12),  # or None: Hertz linearised
+    # the track options (docs/track-models.md); wide enough for the limit tests, which
+    # take a rail of huge area (shear rigid) and a pad 100x the ballast on a 1 g sleeper
+    "rail.shear_modulus_pa": (1e8, 1e13),
+    "rail.shear_coefficient": (0.01, 2.0),
+    "rail.area_m2": (1e-5, 1e4),
+    "supports.pad_stiffness_n_per_m": (1e4, 1e12),
+    "supports.pad_damping_n_s_per_m": (1.0, 1e9),
+    "supports.sleeper_mass_kg": (1e-4, 1e4),
+    "supports.ballast_stiffness_n_per_m": (1e4, 1e10),
+    "supports.ballast_damping_n_s_per_m": (1.0, 1e8),
 }
 # The study inputs' plausible ranges (the physical limits, > 0 etc., are in `validate`).
 SCENARIO_RANGES = {
@@ -101,6 +111,15 @@ def _short(value, limit: int = 40) -> str:
     return text if len(text) <= limit else f"{text[:limit]}... ({len(text)} characters)"
 
 
+def _check_choice(group: str, name: str, value) -> None:
+    """A string-valued field: one line naming it, its value and the allowed values."""
+    allowed = CHOICE_FIELDS[group, name]
+    if not isinstance(value, str) or value not in allowed:
+        raise ValueError(
+            f"params.{group}.{name} = {value!r} is unknown; allowed: {', '.join(allowed)}"
+        )
+
+
 def _check_range(name: str, value: float, bounds: tuple[float, float]) -> None:
     least, most = bounds
     if not least <= value <= most:
@@ -108,6 +127,24 @@ def _check_range(name: str, value: float, bounds: tuple[float, float]) -> None:
             f"{name} = {value:g} is outside its plausible range [{least:g}, {most:g}] "
             "(scenario.PLAUSIBLE_RANGES; a typo?)"
         )
+
+# String-valued model parameters and the values each allows.
+CHOICE_FIELDS = {("rail", "theory"): RAIL_THEORIES, ("supports", "model"): SUPPORT_MODELS}
+# Fields that only act under one choice: (group, choice field, value) -> fields. They are
+# left out of a run's identity otherwise, so adding an option keeps every other run's hash.
+OPTION_FIELDS = {
+    ("rail", "theory", "timoshenko"): ("shear_modulus_pa", "shear_coefficient", "area_m2"),
+    ("supports", "model", "single"): ("stiffness_n_per_m", "damping_n_s_per_m"),
+    ("supports", "model", "two_layer"): (
+        "pad_stiffness_n_per_m",
+        "pad_damping_n_s_per_m",
+        "sleeper_mass_kg",
+        "ballast_stiffness_n_per_m",
+        "ballast_damping_n_s_per_m",
+    ),
+}
+# The choices MODEL.md's model makes: their names are left out of its identity too.
+DEFAULT_CHOICES = {("rail", "theory"): "euler_bernoulli", ("supports", "model"): "single"}
 
 
 @dataclass(frozen=True)
@@ -121,10 +158,12 @@ class ModelParameters:
 
     @classmethod
     def from_dict(cls, overrides: dict | None) -> ModelParameters:
-        """Defaults with `overrides` applied, e.g. `{"supports": {"stiffness_n_per_m": 2e7}}`.
+        """Defaults with `overrides` applied, e.g. `{"supports": {"stiffness_n_per_m": 2e7}}`
+        or `{"rail": {"theory": "timoshenko"}}`.
 
-        Unknown groups or fields, non-numeric values and values outside
-        `PLAUSIBLE_RANGES` raise `ValueError`.
+        Unknown groups or fields, non-numeric values, values outside
+        `PLAUSIBLE_RANGES` and unknown values of string fields (`rail.theory`,
+        `supports.model`) raise `ValueError`.
         """
         params = cls()
         for group, values in (overrides or {}).items():
@@ -151,7 +190,8 @@ class ModelParameters:
                 value = getattr(current, item.name)
                 if value is None and key == "contact.linear_stiffness_n_per_m":
                     continue
-                if isinstance(value, str):  # a named choice: its own field checks it
+                if (group.name, item.name) in CHOICE_FIELDS:
+                    _check_choice(group.name, item.name, value)
                     continue
                 number = real_number(value, f"params.{key}")
                 if number <= 0:
@@ -177,9 +217,21 @@ class ModelParameters:
         """What a run's content hash covers of the parameters: `{group: {field: value}}`.
 
         Two parameter sets that give the same results must give the same dict, so that
-        the run cache recognises them (e.g. a study factor held at its default).
+        the run cache recognises them (e.g. a study factor held at its default). Fields
+        of an option that is off are left out (the Timoshenko rail's shear modulus on an
+        Euler-Bernoulli rail, the pad of a single-layer support), and so are the option
+        names when they hold MODEL.md's choice: the default model's identity is the one
+        it had before the options existed, and its cached runs stay valid.
         """
-        return asdict(self)
+        identity = asdict(self)
+        for (group, name, value), option_fields in OPTION_FIELDS.items():
+            if getattr(getattr(self, group), name) != value:
+                for key in option_fields:
+                    identity[group].pop(key)
+        for (group, name), value in DEFAULT_CHOICES.items():
+            if identity[group][name] == value:
+                identity[group].pop(name)
+        return identity
 
 
 @dataclass(frozen=True)

@@ -54,8 +54,8 @@ class SimulationResult:
 def static_rail_deflection_m(system: TrackSystem) -> float:
     """Largest `w(x_i)` over the wheels, smooth rail, static, at the start position."""
     system = replace(system, depth_m=0.0)
-    y, _ = static_equilibrium(system)
-    return float(system.rail_under_wheels(y[: system.n_rail_dof], 0.0).max())
+    y, force = static_equilibrium(system)
+    return float(system.rail_under_wheels(y[: system.n_rail_dof], 0.0, force).max())
 
 
 def simulate(
@@ -90,6 +90,7 @@ def simulate(
         scenario.wavelength_m,
         scenario.speed_m_per_s,
         params.rail,
+        params.supports,
     )
     system = build_system(params, scenario, choice.elements_per_bay, contact)
     dt, n_steps = choice.steps(system.duration_s)
@@ -139,6 +140,7 @@ def check_run_size(
         scenario.speed_m_per_s,
         params.rail,
         travel,
+        supports=params.supports,
     )
     memory_mb = size["memory_bytes"] / 2**20
     if size["n_steps"] > limits["max_steps"] or memory_mb > limits["max_memory_mb"]:

@@ -20,6 +20,7 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from corrugation.report.paper_figures import PAPER_FIGURE_KINDS, paper_figures
+from corrugation.report.track_figures import TRACK_FIGURE_KINDS, track_figures
 from corrugation.study.critical_speed import KMH_PER_MS, grid_other_factors
 from corrugation.study.factors import factor_label, is_factor
 from corrugation.study.io import atomic_path, read_parquet_checked
@@ -152,6 +153,7 @@ FIGURE_KINDS = {
         "or interacting. Dashed: σ = μ*.",
     ),
     **PAPER_FIGURE_KINDS,
+    **TRACK_FIGURE_KINDS,
 }
 
 FIGURE_ORDER = [
@@ -168,6 +170,7 @@ FIGURE_ORDER = [
     "sobol_convergence",
     "morris",
     *PAPER_FIGURE_KINDS,
+    *TRACK_FIGURE_KINDS,
 ]
 
 
@@ -246,8 +249,8 @@ def _ok(rows: pd.DataFrame) -> pd.DataFrame:
     return rows[rows["status"] == "ok"]
 
 
-def _format_value(value: float) -> str:
-    return f"{value:.5g}"
+def _format_value(value: float | str) -> str:
+    return value if isinstance(value, str) else f"{value:.5g}"  # str: a track-model factor
 
 
 def _base_text(base: dict, skip: set[str]) -> str:
@@ -718,6 +721,7 @@ def study_figures(
             *sobol_figures(tables.get("sobol"), tables.get("sobol_convergence")),
             *morris_figure(tables.get("morris")),
             *paper_figures(config, every_variant),
+            *track_figures(config, results),
         ]
 
 

@@ -9,6 +9,17 @@ with STEPS_PER_PERIOD steps per period, and a mesh whose element length is at mo
 1/ELEMENTS_PER_BENDING_WAVE of the free rail's bending wavelength at `f_max`
 (`λ_b = 2π (EI / (m̄ ω²))^(1/4)`), with at least MIN_ELEMENTS_PER_BAY per bay.
 
+The track options keep the rule's form: a Timoshenko rail's bending wave is shorter at
+the same frequency (shear and rotary inertia), so `λ_b` comes from the Timoshenko
+dispersion relation (`timoshenko_wavenumber`), which gives more elements where it
+matters, and a Timoshenko rail gets more elements per wavelength (its moving-load
+response converges more slowly; the shear kink under the wheel is carried by the
+contact, `model/rail.shear_kink_flexibility`); a two-layer support adds the sleepers'
+own frequency on pad and ballast, `√((k_p + k_b)/m_s) / 2π` (~150 Hz by default), to the
+frequencies `f_max` covers.
+tests/solver/test_track_convergence.py halves Δt and the element length for both
+options at the design's hardest corners.
+
 `v/a` is the sleeper-passing frequency; F_SYSTEM_HZ covers the system's own response
 (the wheel-on-track resonance near 80 Hz) for a smooth rail or long wavelengths. The
 constants were found by halving Δt and the element length at the 16 corners of the
@@ -24,12 +35,18 @@ import math
 from dataclasses import dataclass
 
 from corrugation.model.rail import RailParameters
+from corrugation.model.supports import SupportParameters
 
 __all__ = ["DEFAULT_BUDGET", "Discretisation", "choose_discretisation", "run_size"]
 
 STEPS_PER_PERIOD = 40
 ELEMENTS_PER_BENDING_WAVE = 8
 MIN_ELEMENTS_PER_BAY = 2
+# A Timoshenko rail needs a finer mesh: halving at the 200 km/h corners changed the
+# extremes by up to 2.3x their tolerance with the Euler-Bernoulli constants, 0.35-0.84x
+# with these (tests/solver/test_track_convergence.py).
+TIMOSHENKO_ELEMENTS_PER_BENDING_WAVE = 14
+TIMOSHENKO_MIN_ELEMENTS_PER_BAY = 3
 F_SYSTEM_HZ = 100.0
 PAPER_DT_S = 0.005
 FLOATS_PER_STEP = 26  # peak working memory per time step, see `run_size`
@@ -53,14 +70,46 @@ class Discretisation:
         return duration_s / n_steps, n_steps
 
 
+def sleeper_frequency_hz(supports: SupportParameters | None) -> float:
+    """A two-layer support's sleeper on pad and ballast, `√((k_p + k_b)/m_s) / 2π`; else 0."""
+    if supports is None or not supports.is_two_layer:
+        return 0.0
+    stiffness = supports.pad_stiffness_n_per_m + supports.ballast_stiffness_n_per_m
+    return math.sqrt(stiffness / supports.sleeper_mass_kg) / (2.0 * math.pi)
+
+
 def highest_frequency_hz(
-    depth_m: float, wavelength_m: float, speed_m_per_s: float, rail: RailParameters
+    depth_m: float,
+    wavelength_m: float,
+    speed_m_per_s: float,
+    rail: RailParameters,
+    supports: SupportParameters | None = None,
 ) -> float:
     excitation = speed_m_per_s / wavelength_m if depth_m > 0 else 0.0
-    return max(excitation, speed_m_per_s / rail.sleeper_spacing_m, F_SYSTEM_HZ)
+    return max(
+        excitation,
+        speed_m_per_s / rail.sleeper_spacing_m,
+        F_SYSTEM_HZ,
+        sleeper_frequency_hz(supports),
+    )
+
+
+def timoshenko_wavenumber(frequency_hz: float, rail: RailParameters) -> float:
+    """The propagating bending wavenumber `k` (rad/m) of a free Timoshenko beam:
+    `EI k⁴ - (ρA EI/κGA + ρI) ω² k² + ρA ω² (ρI ω²/κGA - 1) = 0`, the larger root in `k²`
+    (Graff, Wave Motion in Elastic Solids, 1975)."""
+    omega2 = (2.0 * math.pi * frequency_hz) ** 2
+    ei, rho_a = rail.bending_stiffness_n_m2, rail.mass_per_length_kg_per_m
+    rho_i, shear = rail.rotary_inertia_kg_m, rail.shear_stiffness_n
+    b = -(rho_a * ei / shear + rho_i) * omega2
+    c = rho_a * omega2 * (rho_i * omega2 / shear - 1.0)
+    return math.sqrt((-b + math.sqrt(b * b - 4.0 * ei * c)) / (2.0 * ei))
 
 
 def bending_wavelength_m(frequency_hz: float, rail: RailParameters) -> float:
+    """The free rail's bending wavelength at `frequency_hz` for its beam theory."""
+    if rail.is_timoshenko:
+        return 2.0 * math.pi / timoshenko_wavenumber(frequency_hz, rail)
     omega = 2.0 * math.pi * frequency_hz
     return (
         2.0
@@ -70,20 +119,28 @@ def bending_wavelength_m(frequency_hz: float, rail: RailParameters) -> float:
 
 
 def choose_discretisation(
-    name: str, depth_m: float, wavelength_m: float, speed_m_per_s: float, rail: RailParameters
+    name: str,
+    depth_m: float,
+    wavelength_m: float,
+    speed_m_per_s: float,
+    rail: RailParameters,
+    supports: SupportParameters | None = None,
 ) -> Discretisation:
     """The discretisation `name` ('paper' or 'converged') for one run."""
     if isinstance(name, Discretisation):  # an explicit step and mesh (the Δt sweep)
         return name
     if name == "paper":
         return Discretisation(PAPER_DT_S, 1)
-    f_max = highest_frequency_hz(depth_m, wavelength_m, speed_m_per_s, rail)
-    per_bay = (
-        rail.sleeper_spacing_m * ELEMENTS_PER_BENDING_WAVE / bending_wavelength_m(f_max, rail)
+    f_max = highest_frequency_hz(depth_m, wavelength_m, speed_m_per_s, rail, supports)
+    per_wave, least = (
+        (TIMOSHENKO_ELEMENTS_PER_BENDING_WAVE, TIMOSHENKO_MIN_ELEMENTS_PER_BAY)
+        if rail.is_timoshenko
+        else (ELEMENTS_PER_BENDING_WAVE, MIN_ELEMENTS_PER_BAY)
     )
+    per_bay = rail.sleeper_spacing_m * per_wave / bending_wavelength_m(f_max, rail)
     return Discretisation(
         dt_target_s=1.0 / (STEPS_PER_PERIOD * f_max),
-        elements_per_bay=max(MIN_ELEMENTS_PER_BAY, math.ceil(per_bay - 1e-9)),
+        elements_per_bay=max(least, math.ceil(per_bay - 1e-9)),
     )
 
 
@@ -94,22 +151,25 @@ def run_size(
     speed_m_per_s: float,
     rail: RailParameters,
     travel_m: float,
+    supports: SupportParameters | None = None,
 ) -> dict[str, int | float]:
     """Steps, DOF and the solver's working memory for one run, without running it.
 
-    The fast solver holds the dense inverse of the rail's effective matrix (n_dof² floats)
-    and 15 history channels per step; the metrics and the history frame add temporaries
-    of the same length, so the peak is ~24 floats per step. Measured peak resident memory
-    (`ru_maxrss` less that before the run) at 259,200 steps × 322 DOF: 48 MiB, and at
-    270,000 steps × 3,042 DOF: 107 MiB; this estimate (26 floats per step) gives 52 and
-    124 MiB, an upper bound (16 per step gave 32 MiB, 1.5× low, at the long run).
+    The fast solver holds the dense inverse of the rail's effective matrix (n_rail² floats;
+    sleeper DOFs are condensed out) and 15 history channels per step; the metrics and the
+    history frame add temporaries of the same length, so the peak is ~24 floats per step.
+    Measured peak resident memory (`ru_maxrss` less that before the run) at 259,200 steps ×
+    322 DOF: 48 MiB, and at 270,000 steps × 3,042 DOF: 107 MiB; this estimate (26 floats
+    per step) gives 52 and 124 MiB, an upper bound (16 per step gave 32 MiB, 1.5× low, at
+    the long run).
     """
-    choice = choose_discretisation(name, depth_m, wavelength_m, speed_m_per_s, rail)
+    choice = choose_discretisation(name, depth_m, wavelength_m, speed_m_per_s, rail, supports)
     _, n_steps = choice.steps(travel_m / speed_m_per_s)
-    n_dof = 2 * (rail.n_bays * choice.elements_per_bay + 1)
+    n_rail = 2 * (rail.n_bays * choice.elements_per_bay + 1)
+    n_sleepers = rail.n_bays + 1 if supports is not None and supports.is_two_layer else 0
     return {
         "n_steps": n_steps,
         "elements_per_bay": choice.elements_per_bay,
-        "n_dof": n_dof,
-        "memory_bytes": 8 * (n_dof**2 + FLOATS_PER_STEP * (n_steps + 1)),
+        "n_dof": n_rail + n_sleepers,
+        "memory_bytes": 8 * (n_rail**2 + FLOATS_PER_STEP * (n_steps + 1)),
     }
