@@ -26,13 +26,28 @@ DEFAULTS = {
 }
 
 
+# The track options (Timoshenko rail, two-layer support) have a page of their own.
+TRACK_DOC = (Path(__file__).resolve().parents[1] / "docs" / "track-models.md").read_text()
+
+
+def _cells(line: str) -> list[str]:
+    return [cell.strip() for cell in line.strip().strip("|").split("|")]
+
+
 def table_defaults() -> dict[str, str]:
-    """`field` -> its default column, from every table row of the page naming a field."""
+    """`field` -> its default column, from every table row of the two pages naming a
+    field: docs/model.md's `| quantity | symbol | field | default |` and
+    docs/track-models.md's `| group.field | default | ... |` (a choice: `| values | default |`)."""
     rows = {}
     for line in DOC.splitlines():
-        cells = [cell.strip() for cell in line.strip().strip("|").split("|")]
+        cells = _cells(line)
         if len(cells) == 4 and re.fullmatch(r"`\w+`", cells[2]):
             rows[cells[2].strip("`")] = cells[3]
+    for line in TRACK_DOC.splitlines():
+        cells = _cells(line)
+        if len(cells) == 3 and re.fullmatch(r"`\w+\.\w+`", cells[0]):
+            field = cells[0].strip("`").split(".")[1]
+            rows[field] = cells[2] if cells[1].startswith("`") else cells[1]
     return rows
 
 
@@ -47,6 +62,8 @@ def test_every_parameter_table_row_is_the_codes_default():
     for name, text in rows.items():
         if DEFAULTS[name] is None:  # K_H: linearised at the static wheel load
             assert text.startswith("unset"), name
+        elif isinstance(DEFAULTS[name], str):  # a choice: the default named in backticks
+            assert text == f"`{DEFAULTS[name]}`", name
         else:
             assert first_number(text) == pytest.approx(DEFAULTS[name], rel=1e-12), name
 

@@ -63,7 +63,7 @@ PLAUSIBLE_RANGES = {
     # the track options (docs/track-models.md); wide enough for the limit tests, which
     # take a rail of huge area (shear rigid) and a pad 100x the ballast on a 1 g sleeper
     "rail.shear_modulus_pa": (1e8, 1e13),
-    "rail.shear_coefficient": (0.01, 2.0),
+    "rail.shear_coefficient": (0.01, 10.0),
     "rail.area_m2": (1e-5, 1e4),
     "supports.pad_stiffness_n_per_m": (1e4, 1e12),
     "supports.pad_damping_n_s_per_m": (1.0, 1e9),

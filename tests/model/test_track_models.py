@@ -117,7 +117,7 @@ def test_identity_leaves_out_inactive_option_fields():
     two = ModelParameters.from_dict({"supports": {"model": "two_layer"}}).identity()
     assert "stiffness_n_per_m" not in two["supports"] and two["supports"]["sleeper_mass_kg"] == 150
     softer = ModelParameters.from_dict(
-        {"supports": {"model": "two_layer", "stiffness_n_per_m": 1.0}}
+        {"supports": {"model": "two_layer", "stiffness_n_per_m": 2.0e7}}
     )
     assert softer.identity() == two
 
