@@ -128,6 +128,7 @@ def _check_range(name: str, value: float, bounds: tuple[float, float]) -> None:
             "(scenario.PLAUSIBLE_RANGES; a typo?)"
         )
 
+
 # String-valued model parameters and the values each allows.
 CHOICE_FIELDS = {("rail", "theory"): RAIL_THEORIES, ("supports", "model"): SUPPORT_MODELS}
 # Fields that only act under one choice: (group, choice field, value) -> fields. They are
