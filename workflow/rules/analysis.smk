@@ -22,6 +22,7 @@ def analysis_tables():
     if "grid" in designs:
         tables["critical_speed"] = f"{ANALYSIS_DIR}/critical_speed.parquet"
         tables["critical_speed_fit"] = f"{ANALYSIS_DIR}/critical_speed_fit.parquet"
+    tables.update(calibration_tables())  # workflow/rules/calibration.smk
     return tables
 
 

@@ -5,7 +5,7 @@ description: >
   corrugation.study.config.check_config (names, ranges, simulator limits, budget).
 type: object
 additionalProperties: false
-required: [study, base, outputs, designs]
+required: [study, base, outputs]
 
 $defs:
   input_name:
@@ -85,9 +85,10 @@ properties:
     minItems: 1
     uniqueItems: true
   designs:
+    description: the designs to run (at least one, unless a calibration is given)
     type: object
     additionalProperties: false
-    minProperties: 1
+    default: {}
     properties:
       oat:
         type: object
@@ -125,6 +126,72 @@ properties:
           trajectories: {type: integer, minimum: 2}
           levels: {type: integer, minimum: 2, default: 4}
           seed: {$ref: "#/$defs/seed", default: 20261214}
+  calibration:
+    description: >
+      Calibration against reported responses (corrugation.study.calibration): every
+      target scenario at every Sobol' sample of a box over model parameters, then a
+      least_squares refinement of the best sample through the run cache.
+    type: object
+    additionalProperties: false
+    required: [parameters, targets]
+    properties:
+      parameters:
+        description: the box, model parameters written group.field -> range
+        type: object
+        minProperties: 1
+        propertyNames: {type: string, pattern: "^[a-z][a-z0-9_]*[.][a-z][a-z0-9_]*$"}
+        additionalProperties: {$ref: "#/$defs/range"}
+      targets:
+        description: the reported responses, each a scenario, an output and its value
+        type: array
+        minItems: 1
+        items:
+          type: object
+          additionalProperties: false
+          required: [name, depth_mm, wavelength_m, axle_load_t, speed_kmh, output, value]
+          properties:
+            name: {type: string, pattern: "^[A-Za-z0-9][A-Za-z0-9_.-]*$"}
+            depth_mm: {type: number}
+            wavelength_m: {type: number}
+            axle_load_t: {type: number}
+            speed_kmh: {type: number}
+            output: {type: string}
+            value: {type: number}
+            note: {type: string}
+      samples:
+        description: points of the scrambled Sobol' sequence over the box (a power of two)
+        type: integer
+        minimum: 1
+        default: 64
+      seed: {$ref: "#/$defs/seed", default: 20261214}
+      best:
+        description: how many of the best samples the report lists
+        type: integer
+        minimum: 1
+        default: 5
+      max_evaluations:
+        description: least_squares max_nfev (Jacobian steps not counted)
+        type: integer
+        minimum: 1
+        default: 50
+      tolerance_pct:
+        description: the misfit (relative RMS, %) below which the targets count as reproduced
+        type: number
+        exclusiveMinimum: 0
+        default: 5
+      plausible:
+        description: physically plausible ranges of calibrated parameters, each with its source
+        type: object
+        default: {}
+        propertyNames: {type: string, pattern: "^[a-z][a-z0-9_]*[.][a-z][a-z0-9_]*$"}
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          required: [min, max]
+          properties:
+            min: {type: number}
+            max: {type: number}
+            source: {type: string}
   histories:
     description: single runs whose time histories are kept
     type: array

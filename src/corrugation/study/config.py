@@ -59,7 +59,12 @@ class ConfigError(ValueError):
 
 def design_settings(config: dict) -> dict:
     """The part of the config that decides the design table (and so every shard)."""
-    return {key: config[key] for key in DESIGN_KEYS if key in config}
+    settings = {key: config[key] for key in DESIGN_KEYS if key in config}
+    if "calibration" in config:
+        from corrugation.study.calibration import design_part  # it builds on this module
+
+        settings["calibration"] = design_part(config["calibration"])
+    return settings
 
 
 def model_parameters(config: dict) -> ModelParameters:
@@ -78,6 +83,8 @@ def _named_inputs(config: dict) -> dict[str, dict]:
         named["designs.oat.levels"] = designs["oat"]["levels"]
     if "grid" in designs:
         named["designs.grid.factors"] = designs["grid"]["factors"]
+    if "calibration" in config:
+        named["calibration.parameters"] = config["calibration"]["parameters"]
     return named
 
 
@@ -139,6 +146,10 @@ def check_config(config: dict) -> None:
     _check_ranges(config)
     _check_designs(config)
     _check_histories(config)
+    if "calibration" in config:
+        from corrugation.study.calibration import check_calibration  # it builds on this module
+
+        check_calibration(config)
     if config["model"] == "vehicle_track":
         _check_limits(config, params)
         _check_budget(config, params)
@@ -198,7 +209,7 @@ def _check_factor(config: dict, where: str, name: str, fixed_params: dict) -> No
             "set in one place: remove one of them"
         )
     spec = _named_inputs(config)[where][name]
-    if where == "parameters":
+    if where.endswith("parameters"):
         if kind == STRING:
             raise ConfigError(
                 f"config parameters.{name}: a {kind} field has no range to sample; vary it "
@@ -217,6 +228,7 @@ def _check_factor(config: dict, where: str, name: str, fixed_params: dict) -> No
             raise ConfigError(f"config {where}.{name}{label} {error}") from None
     if (
         where != "base"
+        and (where != "calibration.parameters" or config["designs"])
         and name not in config["base"]
         and factor_value(name, model_parameters(config)) is None
     ):
@@ -245,6 +257,11 @@ def _check_ranges(config: dict) -> None:
 
 def _check_designs(config: dict) -> None:
     designs = config["designs"]
+    if not designs and "calibration" not in config:
+        raise ConfigError(
+            "config designs: none given; give at least one of oat, grid, sobol, morris, "
+            "or a calibration section"
+        )
     for name in ("sobol", "morris"):
         if name in designs and not config["parameters"]:
             raise ConfigError(

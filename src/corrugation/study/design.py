@@ -172,7 +172,22 @@ def _design_frames(config: dict) -> dict[str, pd.DataFrame]:
             parameters, base, names, d["trajectories"], d["levels"], d["seed"]
         ),
     }
-    return {name: builders[name](designs[name]) for name in DESIGNS if name in designs}
+    frames = {name: builders[name](designs[name]) for name in DESIGNS if name in designs}
+    if "calibration" in config:
+        frames["calibration"] = calibration_design(config["calibration"], base, names)
+    return frames
+
+
+def calibration_design(section: dict, base: dict, names: tuple) -> pd.DataFrame:
+    """Every target scenario at every sample of the box (`study.calibration`):
+    `design_index` the sample, `sweep` the target."""
+    from corrugation.study.calibration import calibration_rows  # it builds on this module
+
+    rows = calibration_rows(section)
+    frame = _frame(rows, base, names)
+    frame.insert(0, "sweep", rows["sweep"].astype(str))
+    frame.insert(0, "design_index", rows["design_index"].to_numpy(np.int64))
+    return frame
 
 
 def build_design(config: dict) -> pd.DataFrame:
@@ -183,9 +198,10 @@ def build_design(config: dict) -> pd.DataFrame:
     settings = run_settings(config)
     parts = []
     for design, frame in _design_frames(config).items():
-        if "sweep" not in frame:  # only OAT rows name the parameter they sweep
+        if "sweep" not in frame:  # OAT rows name the parameter, calibration rows the target
             frame.insert(0, "sweep", "")
-        frame.insert(0, "design_index", np.arange(len(frame), dtype=np.int64))
+        if "design_index" not in frame:  # calibration rows: the sample
+            frame.insert(0, "design_index", np.arange(len(frame), dtype=np.int64))
         frame.insert(0, "design", design)
         parts.append(frame)
     table = pd.concat(parts, ignore_index=True)

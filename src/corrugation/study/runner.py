@@ -39,6 +39,7 @@ from corrugation.study.io import (
 __all__ = [
     "FAULT_ENV",
     "DESIGN_COLUMNS",
+    "cached_run",
     "ShardFileError",
     "StorageError",
     "check_results_dir",
@@ -278,6 +279,12 @@ def _one_run(run_id, inputs, model, fixed, params, cache, faults) -> tuple[dict,
         return {"run_id": run_id, "status": "failed", "error": message, "cached": False}, "failed"
     cache.put(run_id, metrics)
     return {"run_id": run_id, **metrics, "status": "ok", "error": "", "cached": False}, "computed"
+
+
+def cached_run(run_id, inputs, model, fixed, params, cache) -> tuple[dict, str]:
+    """One run as a shard runs it, through `cache` (a `RunCache`): the shard-table
+    record and what happened (`computed`, `reused` or `failed`)."""
+    return _one_run(run_id, inputs, model, fixed, params, cache, [])
 
 
 def footer_version(path: str | os.PathLike) -> str | None:

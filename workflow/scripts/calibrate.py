@@ -1,0 +1,12 @@
+"""rule calibrate: the calibration's tables from results.parquet and the run cache."""
+
+from corrugation.study.calibration import write_calibration_tables
+from corrugation.study.joblog import logged_job
+
+with logged_job(snakemake.log[0], "calibrate"):  # noqa: F821 (snakemake is injected)
+    write_calibration_tables(
+        snakemake.params.study,  # noqa: F821
+        snakemake.input.results,  # noqa: F821
+        snakemake.params.cache,  # noqa: F821
+        dict(snakemake.output.items()),  # noqa: F821
+    )
