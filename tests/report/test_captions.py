@@ -48,6 +48,11 @@ def test_every_report_table_has_its_caption():
         "morris",
         "critical_speed",
         "critical_speed_fit",
+        "variance_share",
+        "calibration_summary",
+        "calibration_targets",
+        "calibration_parameters",
+        "calibration_best",
         "seeds",
         "versions",
     ]

@@ -19,8 +19,11 @@ import pandas as pd
 import yaml
 
 from corrugation import MODEL_VERSION
+from corrugation.report.calibration import calibration_tables
 from corrugation.report.figures import describe_figure, figure_sort_key
+from corrugation.study.factors import is_factor
 from corrugation.study.io import read_parquet_checked
+from corrugation.study.sensitivity import group_shares
 
 __all__ = [
     "VERSIONED_PACKAGES",
@@ -217,6 +220,9 @@ def _analysis_tables(tables: dict[str, pd.DataFrame]) -> list[TableEntry]:
             entries.append(
                 TableEntry("sobol_s2", "Second-order Sobol' indices", format_table(frame))
             )
+            share = _track_share(sobol)
+            if share is not None:
+                entries.append(share)
     if "morris" in tables:
         entries.append(
             TableEntry(
@@ -249,6 +255,47 @@ def _analysis_tables(tables: dict[str, pd.DataFrame]) -> list[TableEntry]:
     return entries
 
 
+def track_share_sentences(shares: pd.DataFrame, track: list[str]) -> list[str]:
+    """One sentence per output: how much of its variance the model parameters varied
+    as factors (the track and the vehicle) explain, against the scenario inputs."""
+    names = ", ".join(track)
+    return [
+        f"Of the variance of {row.output}, the track and vehicle parameters ({names}) "
+        f"explain {100 * row.group_alone:.0f} % on their own and up to "
+        f"{100 * row.group_with_interactions:.0f} % with their interactions with the "
+        f"scenario; the scenario inputs alone explain {100 * row.rest_alone:.0f} %."
+        for row in shares.itertuples()
+    ]
+
+
+def _track_share(sobol: pd.DataFrame) -> TableEntry | None:
+    """The track's share of the variance, when the Sobol' study varies model parameters
+    and scenario inputs and has second-order indices."""
+    parameters = list(dict.fromkeys(sobol["parameter"]))
+    track = [p for p in parameters if is_factor(p)]
+    if not track or len(track) == len(parameters) or not (sobol["index"] == "S2").any():
+        return None
+    shares = group_shares(sobol, track)
+    frame = shares.rename(
+        columns={
+            "group_alone": "track alone",
+            "rest_alone": "scenario alone",
+            "interaction": "track × scenario",
+            "group_with_interactions": "track incl. interactions",
+        }
+    )
+    note = (
+        "Closed Sobol' indices of the two groups (ΣS1 + ΣS2 within the group); "
+        "track × scenario is the rest of the variance (their joint effects). "
+    )
+    return TableEntry(
+        "variance_share",
+        "Variance share: track and vehicle against the scenario",
+        format_table(frame, 3),
+        note + " ".join(track_share_sentences(shares, track)),
+    )
+
+
 def _figure_entries(figure_dir: str | os.PathLike | None) -> list[FigureEntry]:
     if figure_dir is None:
         return []
@@ -257,6 +304,13 @@ def _figure_entries(figure_dir: str | os.PathLike | None) -> list[FigureEntry]:
         title, caption = describe_figure(path.stem)
         entries.append(FigureEntry(path.stem, title, caption, path))
     return entries
+
+
+def _calibration_entries(config: dict, tables: dict[str, pd.DataFrame]) -> list[TableEntry]:
+    return [
+        TableEntry(e["key"], e["title"], format_table(e["frame"]), e["note"])
+        for e in calibration_tables(config, tables)
+    ]
 
 
 def collect_content(
@@ -282,7 +336,7 @@ def collect_content(
         failed_runs=TableEntry("failed_runs", "Failed runs", format_table(failed)),
         n_failed=len(failed),
         figures=_figure_entries(figure_dir),
-        tables=_analysis_tables(tables),
+        tables=_analysis_tables(tables) + _calibration_entries(config, tables),
         seeds=TableEntry("seeds", "Seeds", format_table(study_seeds(config))),
         versions=TableEntry("versions", "Versions", format_table(package_versions())),
         config_yaml=config_yaml(config),

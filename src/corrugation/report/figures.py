@@ -19,6 +19,8 @@ import pandas as pd
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
+from corrugation.report.calibration import FIGURE_KINDS as CALIBRATION_FIGURE_KINDS
+from corrugation.report.calibration import calibration_figures
 from corrugation.study.critical_speed import KMH_PER_MS, grid_other_factors
 from corrugation.study.factors import factor_label, is_factor
 from corrugation.study.io import atomic_path, read_parquet_checked
@@ -149,6 +151,7 @@ FIGURE_KINDS = {
         "or interacting. Dashed: σ = μ*.",
     ),
 }
+FIGURE_KINDS.update(CALIBRATION_FIGURE_KINDS)
 
 FIGURE_ORDER = [
     "history_rail_under_wheel",
@@ -163,6 +166,7 @@ FIGURE_ORDER = [
     "sobol_s2",
     "sobol_convergence",
     "morris",
+    "calibration_misfit_map",
 ]
 
 
@@ -702,6 +706,7 @@ def study_figures(
             *contact_loss_figures(results, factors),
             *sobol_figures(tables.get("sobol"), tables.get("sobol_convergence")),
             *morris_figure(tables.get("morris")),
+            *calibration_figures(config, tables),
         ]
 
 

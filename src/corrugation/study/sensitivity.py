@@ -28,6 +28,7 @@ __all__ = [
     "complete_sobol_rows",
     "design_rows",
     "failed_runs_mask",
+    "group_shares",
     "log_failures",
     "morris_table",
     "sobol_block_size",
@@ -380,3 +381,33 @@ def write_morris_table(
     table = morris_table(results, parameters, outputs, num_levels=num_levels, seed=seed)
     write_parquet_atomic(table, morris_path, "morris")
     log.info("Morris statistics:\n%s", table.to_string(index=False))
+
+
+def group_shares(sobol: pd.DataFrame, group: list[str]) -> pd.DataFrame:
+    """The variance share of a group of parameters against the rest, per output, from
+    first- and second-order Sobol' indices (the closed index of a group, as in Saltelli
+    et al. 2008, Global Sensitivity Analysis: The Primer): `alone = ΣS1(group) +
+    ΣS2(both in group)`, likewise `rest` for the other parameters, and `interaction =
+    1 − alone − rest` (the two groups' joint effects, third order and higher included).
+    Rows: `output`, `group_alone`,
+    `rest_alone`, `interaction`, `group_with_interactions` (`1 − rest_alone`)."""
+    members = set(group)
+    rows = []
+    for output, frame in sobol.groupby("output", sort=False):
+        first = frame[frame["index"] == "S1"]
+        second = frame[frame["index"] == "S2"]
+        in_group = first["parameter"].isin(members)
+        pair_in = second["parameter"].isin(members) & second["parameter_2"].isin(members)
+        pair_out = ~second["parameter"].isin(members) & ~second["parameter_2"].isin(members)
+        alone = first.loc[in_group, "value"].sum() + second.loc[pair_in, "value"].sum()
+        rest = first.loc[~in_group, "value"].sum() + second.loc[pair_out, "value"].sum()
+        rows.append(
+            {
+                "output": output,
+                "group_alone": float(alone),
+                "rest_alone": float(rest),
+                "interaction": float(1.0 - alone - rest),
+                "group_with_interactions": float(1.0 - rest),
+            }
+        )
+    return pd.DataFrame(rows)
