@@ -139,7 +139,6 @@ properties:
         description: the box, model parameters written group.field -> range
         type: object
         minProperties: 1
-        propertyNames: {type: string, pattern: "^[a-z][a-z0-9_]*[.][a-z][a-z0-9_]*$"}
         additionalProperties: {$ref: "#/$defs/range"}
       targets:
         description: the reported responses, each a scenario, an output and its value

@@ -1,0 +1,265 @@
+"""Calibration against reported responses: config checks, the design rows, the misfit,
+the cache keys of the refinement, and the variance share of a group of Sobol' factors."""
+
+from __future__ import annotations
+
+import copy
+
+import numpy as np
+import pandas as pd
+import pytest
+from test_config import DELETE, validated, with_change
+
+from corrugation.study.calibration import (
+    calibration_findings,
+    influence,
+    misfit,
+    relative_residuals,
+    sample_box,
+)
+from corrugation.study.config import ConfigError, design_settings
+from corrugation.study.design import build_design, run_id, run_settings
+from corrugation.study.sensitivity import group_shares
+
+K_S = "supports.stiffness_n_per_m"
+C_S = "supports.damping_n_s_per_m"
+K_H = "contact.linear_stiffness_n_per_m"
+
+
+def calibration() -> dict:
+    """A calibration-only study: two targets, a box over two support parameters."""
+    scenario = {"depth_mm": 0.5, "wavelength_m": 0.2, "axle_load_t": 14.0}
+    return {
+        "study": "cal",
+        "fixed": {"discretisation": "paper", "contact": "linear"},
+        "base": {"depth_mm": 0.5, "wavelength_m": 0.2, "axle_load_t": 14.875, "speed_kmh": 100.0},
+        "outputs": ["rail_disp_max_mm"],
+        "calibration": {
+            "parameters": {
+                K_S: {"min": 5.0e6, "max": 2.0e7, "distribution": "loguniform"},
+                C_S: {"min": 1.0e4, "max": 4.0e4},
+            },
+            "targets": [
+                {
+                    "name": "slow",
+                    **scenario,
+                    "speed_kmh": 50.0,
+                    "output": "rail_disp_max_mm",
+                    "value": 3.1,
+                },
+                {
+                    "name": "fast",
+                    **scenario,
+                    "speed_kmh": 150.0,
+                    "output": "rail_disp_max_mm",
+                    "value": 4.7,
+                },
+            ],  # fmt: skip
+            "samples": 8,
+            "seed": 2,
+            "plausible": {K_S: {"min": 6.0e6, "max": 6.0e7, "source": "track modulus"}},
+        },
+    }
+
+
+BAD_CALIBRATIONS = [
+    (("samplez",), 8, "config calibration: unknown key 'samplez'"),
+    (("targets", 0, "valu"), 1.0, "config calibration.targets.0: unknown key 'valu'"),
+    (("targets", 0, "value"), DELETE, "'value' is a required property"),
+    (("targets",), [], "config calibration.targets = []"),
+    (("parameters", "speed_kmh"), {"min": 50.0, "max": 100.0},
+     "config calibration.parameters.speed_kmh: a calibration varies model parameters written "
+     "group.field"),
+    (("parameters", "supports.stifness_n_per_m"), {"min": 1.0, "max": 2.0},
+     "config calibration.parameters.supports.stifness_n_per_m: 'supports.stifness_n_per_m': "
+     "group supports has no field 'stifness_n_per_m'; its fields: stiffness_n_per_m"),
+    (("parameters", "rails.stiffness_n_per_m"), {"min": 1.0, "max": 2.0},
+     "config calibration.parameters.rails.stiffness_n_per_m: 'rails.stiffness_n_per_m' names "
+     "no model parameter group"),
+    (("parameters", K_S, "min"), -1.0, f"config calibration.parameters.{K_S}.min = -1.0 must "
+     "be > 0"),
+    (("parameters", K_S, "min"), 3.0e7, f"config calibration.parameters.{K_S} = "
+     "[30000000.0, 20000000.0] is empty or reversed"),
+    (("samples",), 12, "config calibration.samples = 12 must be a power of two"),
+    (("best",), 9, "config calibration.best = 9 must be <= calibration.samples = 8"),
+    (("targets", 0, "output"), "rail_disp", "config calibration.targets[0] (slow).output = "
+     "'rail_disp' is not a metric"),
+    (("targets", 0, "value"), 0.0, "config calibration.targets[0] (slow).value = 0.0 must be "
+     "a finite non-zero number"),
+    (("targets", 1, "name"), "slow", "config calibration.targets[0] (slow): name 'slow' is "
+     "used twice"),
+    (("targets", 0, "speed_kmh"), 600.0, "config calibration.targets[0] (slow): speed_kmh = "
+     "600.0"),
+    (("plausible", K_H), {"min": 1.0e9, "max": 2.0e9},
+     f"config calibration.plausible.{K_H}: not a calibrated parameter"),
+    (("plausible", K_S, "max"), 1.0e6, f"config calibration.plausible.{K_S} = "
+     "[6000000.0, 1000000.0] is empty or reversed"),
+    (("tolerance_pct",), 0, "config calibration.tolerance_pct = 0"),
+]  # fmt: skip
+
+
+def changed(config: dict, keys: tuple, value) -> dict:
+    """`config` with `calibration[keys...]` set to `value` (deleted for DELETE); the keys
+    are a tuple because factor names hold dots."""
+    config = copy.deepcopy(config)
+    node = config["calibration"]
+    for key in keys[:-1]:
+        node = node[key]
+    if value is DELETE:
+        del node[keys[-1]]
+    else:
+        node[keys[-1]] = value
+    return config
+
+
+@pytest.mark.parametrize(("keys", "value", "message"), BAD_CALIBRATIONS)
+def test_a_bad_calibration_is_refused_naming_the_key(keys, value, message):
+    config = changed(calibration(), keys, value)
+    with pytest.raises(ConfigError) as caught:
+        validated(config)
+    text = str(caught.value)
+    assert message in text
+    assert "\n" not in text
+
+
+def test_a_calibrated_parameter_also_in_fixed_params_is_refused():
+    config = with_change(calibration(), "fixed.params", {"supports": {"stiffness_n_per_m": 1.2e7}})
+    with pytest.raises(ConfigError, match=f"config calibration.parameters.{K_S}: also set in "):
+        validated(config)
+
+
+def test_a_calibration_needs_the_vehicle_model():
+    config = with_change(calibration(), "model", "ishigami")
+    config["base"] = {"x1": 0.0, "x2": 0.0, "x3": 0.0}
+    config["outputs"] = ["y"]
+    with pytest.raises(ConfigError, match=f"config calibration.parameters.{K_S}: no such "):
+        validated(config)
+
+
+def test_more_parameters_than_targets_is_refused():
+    config = calibration()
+    config["calibration"]["parameters"][K_H] = {"min": 5.0e8, "max": 2.0e9}
+    with pytest.raises(ConfigError, match=r"config calibration.targets: 2 target\(s\) cannot "):
+        validated(config)
+
+
+def test_a_study_with_neither_designs_nor_calibration_is_refused():
+    config = with_change(calibration(), "calibration", DELETE)
+    with pytest.raises(ConfigError, match="config designs: none given"):
+        validated(config)
+
+
+def test_a_box_corner_over_budget_is_refused_before_any_work():
+    config = with_change(calibration(), "fixed.discretisation", "converged")
+    config["budget"] = {"max_steps": 2000}
+    with pytest.raises(ConfigError, match=r"config calibration.targets\[0\] \(slow\) at the box"):
+        validated(config)
+
+
+def test_rows_are_every_target_at_every_sample_and_keyed_like_the_refinement():
+    """design_index is the sample, sweep the target; a sample row's run_id is the key
+    the refinement computes for the same point, so its evaluations hit the cache."""
+    config = validated(calibration())
+    table = build_design(design_settings(config))
+    rows = table[table["design"] == "calibration"]
+    assert len(rows) == 8 * 2
+    assert list(rows["design_index"]) == [i for i in range(8) for _ in range(2)]
+    assert list(rows["sweep"]) == ["slow", "fast"] * 8
+    assert rows[K_S].between(5.0e6, 2.0e7).all() and rows[C_S].between(1.0e4, 4.0e4).all()
+    assert rows.groupby("design_index")[K_S].nunique().eq(1).all()
+    assert rows[K_S].nunique() == 8
+    settings = run_settings(config)
+    inputs = ["depth_mm", "wavelength_m", "axle_load_t", "speed_kmh", K_S, C_S]
+    for row in rows.to_dict("records"):
+        point = {name: float(row[name]) for name in inputs}
+        assert run_id(point, settings) == row["run_id"]
+
+
+def test_the_sample_is_a_scrambled_sobol_sequence_over_the_box():
+    """Log-uniform in log space, uniform in the value: every one of n equal bins of the
+    unit coordinate holds exactly one of n points (a (0, m, 1)-net in each axis)."""
+    section = validated(with_change(calibration(), "calibration.samples", 16))["calibration"]
+    points = sample_box(section)
+    unit_ks = np.log(points[K_S] / 5.0e6) / np.log(4.0)
+    unit_cs = (points[C_S] - 1.0e4) / 3.0e4
+    for unit in (unit_ks, unit_cs):
+        assert sorted(np.floor(unit * 16).astype(int)) == list(range(16))
+
+
+def test_the_misfit_is_the_relative_rms_over_the_targets():
+    reported = np.array([2.0, -4.0, 10.0])
+    values = np.array([[2.2, -4.0, 9.0], [2.0, -4.0, 10.0]])
+    res = relative_residuals(values, reported)
+    np.testing.assert_allclose(res, [[0.1, 0.0, -0.1], [0.0, 0.0, 0.0]], atol=1e-15)
+    np.testing.assert_allclose(misfit(res), [np.sqrt(0.02 / 3), 0.0], atol=1e-15)
+
+
+def test_influence_finds_the_parameter_the_misfit_depends_on():
+    box = {"a": {"min": 1.0, "max": 2.0}, "b": {"min": 1.0, "max": 2.0}}
+    rng = np.random.default_rng(1)
+    frame = pd.DataFrame({"a": rng.uniform(1, 2, 256), "b": rng.uniform(1, 2, 256)})
+    frame["misfit"] = np.exp(3 * frame["a"])
+    shares = influence(frame, box, bins=8)
+    assert shares["a"] > 0.95
+    assert shares["b"] < 0.05
+
+
+def test_group_shares_of_the_ishigami_function():
+    """Ishigami (a = 7, b = 0.1): S1 = 0.3139, 0.4424, 0; S13 = 0.2437; no other S2. The
+    group {x1, x3} alone holds S1 + S3 + S13, x2 the rest, and nothing is joint."""
+    s1 = {"x1": 0.3139, "x2": 0.4424, "x3": 0.0}
+    s2 = {("x1", "x2"): 0.0, ("x1", "x3"): 0.2437, ("x2", "x3"): 0.0}
+    rows = [{"output": "y", "index": "S1", "parameter": p, "parameter_2": "", "value": v}
+            for p, v in s1.items()]  # fmt: skip
+    rows += [{"output": "y", "index": "S2", "parameter": p, "parameter_2": q, "value": v}
+             for (p, q), v in s2.items()]  # fmt: skip
+    rows += [{"output": "y", "index": "ST", "parameter": "x1", "parameter_2": "", "value": 0.56}]
+    shares = group_shares(pd.DataFrame(rows), ["x1", "x3"]).iloc[0]
+    assert shares["group_alone"] == pytest.approx(0.3139 + 0.2437)
+    assert shares["rest_alone"] == pytest.approx(0.4424)
+    assert shares["interaction"] == pytest.approx(0.0, abs=1e-12)
+    assert shares["group_with_interactions"] == pytest.approx(1 - 0.4424)
+
+
+def _tables(optimum: float, plausible_optimum: float, misfits: tuple[float, float]) -> dict:
+    params = pd.DataFrame(
+        {
+            "parameter": [K_S],
+            "unit": ["N/m"],
+            "box_min": [1e6],
+            "box_max": [1e8],
+            "plausible_min": [6e6],
+            "plausible_max": [6e7],
+            "best_sample": [optimum],
+            "optimum": [optimum],
+            "plausible_optimum": [plausible_optimum],
+            "influence": [0.9],
+            "source": ["a book"],
+        }
+    )
+    summary = pd.DataFrame(
+        {"search": ["box", "plausible"], "start_misfit": [0.3, 0.3], "misfit": list(misfits),
+         "evaluations": [10, 12]}
+    )  # fmt: skip
+    targets = pd.DataFrame(
+        {"target": ["t"], "output": ["rail_disp_max_mm"], "reported": [2.0],
+         "plausible_optimum": [2.1], "plausible_optimum_residual_pct": [5.0]}
+    )  # fmt: skip
+    samples = pd.DataFrame({"misfit": [0.3, 0.4]})
+    return {
+        "calibration_parameters": params,
+        "calibration_summary": summary,
+        "calibration_targets": targets,
+        "calibration_samples": samples,
+    }
+
+
+def test_the_verdict_follows_the_plausible_search_and_the_tolerance():
+    section = {"targets": [{}], "tolerance_pct": 5.0}
+    good = calibration_findings(_tables(1.2e7, 1.2e7, (0.01, 0.01)), section)
+    assert any("track reproduces the targets within 5 %" in s for s in good)
+    assert any("track modulus k_s/a of 20 MN/m²" in s for s in good)
+    far = calibration_findings(_tables(2e6, 6e6, (0.01, 0.2)), section)
+    assert any("outside the plausible range in supports.stiffness_n_per_m" in s for s in far)
+    assert any("does not reproduce the targets within 5 % (relative RMS misfit 20.0 %)" in s
+               for s in far)  # fmt: skip
