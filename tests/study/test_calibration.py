@@ -4,10 +4,13 @@ the cache keys of the refinement, and the variance share of a group of Sobol' fa
 from __future__ import annotations
 
 import copy
+import re
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
+import yaml
 from test_config import DELETE, validated, with_change
 
 from corrugation.study.calibration import (
@@ -263,3 +266,24 @@ def test_the_verdict_follows_the_plausible_search_and_the_tolerance():
     assert any("outside the plausible range in supports.stiffness_n_per_m" in s for s in far)
     assert any("does not reproduce the targets within 5 % (relative RMS misfit 20.0 %)" in s
                for s in far)  # fmt: skip
+
+
+def _readme_yaml(section: str) -> list[dict]:
+    """The YAML code blocks of one README section."""
+    text = (Path(__file__).resolve().parents[2] / "README.md").read_text()
+    body = text.split(f"\n## {section}\n", 1)[1].split("\n## ", 1)[0]
+    return [yaml.safe_load(block) for block in re.findall(r"```yaml\n(.*?)```", body, re.S)]
+
+
+def test_the_readme_calibration_example_is_a_valid_study():
+    (example,) = _readme_yaml("Calibrating")
+    config = validated(example)
+    assert len(build_design(design_settings(config))) == 64 * 2
+
+
+def test_the_readme_factor_example_gives_numbers():
+    """YAML reads 5.5e6 as a string: the README's numbers must be written to parse."""
+    (example,) = _readme_yaml("Varying the track and the vehicle")
+    values = [v for spec in example["parameters"].values() for v in (spec["min"], spec["max"])]
+    values += example["designs"]["grid"]["factors"]["vehicle.primary_stiffness_n_per_m"]
+    assert all(isinstance(v, float) for v in values)
