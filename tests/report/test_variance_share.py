@@ -1,0 +1,53 @@
+"""The report's variance share of the model-parameter factors against the scenario."""
+
+from __future__ import annotations
+
+import pandas as pd
+
+from corrugation.report.content import collect_content
+
+K_S = "supports.stiffness_n_per_m"
+
+
+def ishigami_sobol(names: list[str]) -> pd.DataFrame:
+    """Ishigami's exact indices (a = 7, b = 0.1): S1 = 0.3139, 0.4424, 0; S13 = 0.2437."""
+    s1 = dict(zip(names, (0.3139, 0.4424, 0.0), strict=True))
+    s2 = {(names[0], names[1]): 0.0, (names[0], names[2]): 0.2437, (names[1], names[2]): 0.0}
+    rows = [
+        {"output": "y", "index": "S1", "parameter": p, "parameter_2": "", "value": v}
+        for p, v in s1.items()
+    ]
+    rows += [
+        {"output": "y", "index": "ST", "parameter": p, "parameter_2": "", "value": v}
+        for p, v in zip(names, (0.5576, 0.4424, 0.2437), strict=True)
+    ]
+    rows += [
+        {"output": "y", "index": "S2", "parameter": p, "parameter_2": q, "value": v}
+        for (p, q), v in s2.items()
+    ]
+    return pd.DataFrame(rows).assign(conf_95=0.01, n=64)
+
+
+def _content(sobol: pd.DataFrame):
+    results = pd.DataFrame(
+        {"run_id": ["a"], "design": ["sobol"], "status": ["ok"], "cached": [False],
+         "wall_s": [0.1]}
+    )  # fmt: skip
+    return collect_content({"study": "s", "outputs": ["y"]}, results, {"sobol": sobol}, None)
+
+
+def test_the_track_share_is_the_closed_index_of_the_factors():
+    """With x2 renamed to a model parameter, the 'track' holds S2 = 0.4424 alone; the
+    scenario {x1, x3} holds S1 + S3 + S13 = 0.5576; nothing is joint."""
+    content = _content(ishigami_sobol(["x1", K_S, "x3"]))
+    (entry,) = [t for t in content.tables if t.key == "variance_share"]
+    row = entry.frame.iloc[0]
+    assert row["track alone"] == "0.442"
+    assert row["scenario alone"] == "0.558"
+    assert "explain 44 % on their own and up to 44 % with their interactions" in entry.note
+    assert "the scenario inputs alone explain 56 %" in entry.note
+
+
+def test_no_track_share_without_model_parameter_factors():
+    content = _content(ishigami_sobol(["x1", "x2", "x3"]))
+    assert "variance_share" not in [t.key for t in content.tables]
