@@ -3,6 +3,13 @@
 ANALYSIS_RESULTS = f"results/{config['study']}/results.parquet"
 ANALYSIS_DIR = f"results/{config['study']}/analysis"
 ANALYSIS_LOGS = f"results/{config['study']}/logs"
+CALIBRATION_KINDS = (
+    "calibration_samples",
+    "calibration_evaluations",
+    "calibration_parameters",
+    "calibration_targets",
+    "calibration_summary",
+)
 
 
 def analysis_design(name):
@@ -22,7 +29,8 @@ def analysis_tables():
     if "grid" in designs:
         tables["critical_speed"] = f"{ANALYSIS_DIR}/critical_speed.parquet"
         tables["critical_speed_fit"] = f"{ANALYSIS_DIR}/critical_speed_fit.parquet"
-    tables.update(calibration_tables())  # workflow/rules/calibration.smk
+    if "calibration" in config:  # rule calibrate, workflow/rules/calibration.smk
+        tables |= {kind: f"{ANALYSIS_DIR}/{kind}.parquet" for kind in CALIBRATION_KINDS}
     return tables
 
 
