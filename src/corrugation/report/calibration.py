@@ -46,7 +46,7 @@ def calibration_figures(config: dict, tables: dict[str, pd.DataFrame]) -> list:
     if len(ranked) < 2:
         return []
     x, y = ranked[:2]
-    fig = Figure(figsize=(5.6, 4.3))
+    fig = Figure(figsize=(5.6, 4.8))
     ax = fig.add_subplot()
     ok = samples[np.isfinite(samples["misfit"]) & (samples["misfit"] > 0)]
     pct = 100 * ok["misfit"]
@@ -63,10 +63,10 @@ def calibration_figures(config: dict, tables: dict[str, pd.DataFrame]) -> list:
         ax.plot(path[x], path[y], color="0.4", lw=0.7, label="least_squares evaluations")
     by_name = params.set_index("parameter")
     ax.scatter(by_name.loc[x, "optimum"], by_name.loc[y, "optimum"], marker="*", s=160,
-               color="tab:red", zorder=5, label="optimum (box)")  # fmt: skip
+               color="tab:red", zorder=5, clip_on=False, label="optimum (box)")  # fmt: skip
     if np.isfinite(by_name.loc[[x, y], "plausible_optimum"].astype(float)).all():
         ax.scatter(by_name.loc[x, "plausible_optimum"], by_name.loc[y, "plausible_optimum"],
-                   marker="D", s=50, color="tab:orange", zorder=5,
+                   marker="D", s=50, color="tab:orange", zorder=5, clip_on=False,
                    label="optimum (plausible)")  # fmt: skip
     _plausible_box(ax, by_name, x, y)
     box = section["parameters"]
@@ -78,7 +78,7 @@ def calibration_figures(config: dict, tables: dict[str, pd.DataFrame]) -> list:
     ax.set_xlabel(_axis(x))
     ax.set_ylabel(_axis(y))
     ax.set_title(f"misfit of {len(ok)} samples over {len(section['targets'])} targets")
-    ax.legend(loc="best")
+    fig.legend(loc="outside lower center", ncols=3)
     return [("calibration_misfit_map", fig)]
 
 
