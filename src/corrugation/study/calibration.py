@@ -27,6 +27,7 @@ from scipy.optimize import least_squares
 from scipy.stats import qmc
 
 from corrugation.scenario import ModelParameters, Scenario
+from corrugation.study.cache import RunCache
 from corrugation.study.config import (
     MODEL_INPUTS,
     MODEL_METRICS,
@@ -35,6 +36,7 @@ from corrugation.study.config import (
     over_budget,
     travel_m,
 )
+from corrugation.study.design import run_id, run_settings
 from corrugation.study.factors import factor_label, is_factor, row_parameters, split_row
 from corrugation.study.io import read_parquet_checked, write_parquet_atomic
 from corrugation.study.runner import cached_run
@@ -292,9 +294,6 @@ class CachedTargets:
     """The targets at one parameter point, each an ordinary run through the run cache."""
 
     def __init__(self, study: dict, cache_dir):
-        from corrugation.study.cache import RunCache
-        from corrugation.study.design import run_settings
-
         self.section = study["calibration"]
         self.fixed = study["fixed"]
         self.settings = run_settings(study)
@@ -304,8 +303,6 @@ class CachedTargets:
 
     def values(self, point: dict) -> np.ndarray:
         """Each target's output at `point` ({factor: value}); NaN for a failed run."""
-        from corrugation.study.design import run_id
-
         _, overrides = split_row(point)
         params = row_parameters(self.fixed.get("params"), overrides)
         values = []
