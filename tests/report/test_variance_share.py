@@ -36,16 +36,16 @@ def _content(sobol: pd.DataFrame):
     return collect_content({"study": "s", "outputs": ["y"]}, results, {"sobol": sobol}, None)
 
 
-def test_the_track_share_is_the_closed_index_of_the_factors():
-    """With x2 renamed to a model parameter, the 'track' holds S2 = 0.4424 alone; the
-    scenario {x1, x3} holds S1 + S3 + S13 = 0.5576; nothing is joint."""
+def test_the_track_share_sums_the_factors_indices():
+    """With x2 renamed to a model parameter, the 'track' holds S1 = ST = 0.4424 (x2 has
+    no interaction); the scenario {x1, x3}: ΣS1 = 0.3139, ΣST = 0.5576 + 0.2437."""
     content = _content(ishigami_sobol(["x1", K_S, "x3"]))
     (entry,) = [t for t in content.tables if t.key == "variance_share"]
     row = entry.frame.iloc[0]
-    assert row["track alone"] == "0.442"
-    assert row["scenario alone"] == "0.558"
-    assert "explain 44 % on their own and up to 44 % with their interactions" in entry.note
-    assert "the scenario inputs alone explain 56 %" in entry.note
+    assert (row["track ΣS1"], row["track ΣST"]) == ("0.442", "0.442")
+    assert (row["scenario ΣS1"], row["scenario ΣST"]) == ("0.314", "0.801")
+    assert "explain 44 % on their own (ΣS1) and take part in at most 44 % (ΣST)" in entry.note
+    assert "the scenario inputs 31 % and 80 %." in entry.note
 
 
 def test_no_track_share_without_model_parameter_factors():

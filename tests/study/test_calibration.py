@@ -208,20 +208,20 @@ def test_influence_finds_the_parameter_the_misfit_depends_on():
 
 
 def test_group_shares_of_the_ishigami_function():
-    """Ishigami (a = 7, b = 0.1): S1 = 0.3139, 0.4424, 0; S13 = 0.2437; no other S2. The
-    group {x1, x3} alone holds S1 + S3 + S13, x2 the rest, and nothing is joint."""
-    s1 = {"x1": 0.3139, "x2": 0.4424, "x3": 0.0}
-    s2 = {("x1", "x2"): 0.0, ("x1", "x3"): 0.2437, ("x2", "x3"): 0.0}
-    rows = [{"output": "y", "index": "S1", "parameter": p, "parameter_2": "", "value": v}
-            for p, v in s1.items()]  # fmt: skip
-    rows += [{"output": "y", "index": "S2", "parameter": p, "parameter_2": q, "value": v}
-             for (p, q), v in s2.items()]  # fmt: skip
-    rows += [{"output": "y", "index": "ST", "parameter": "x1", "parameter_2": "", "value": 0.56}]
+    """Ishigami (a = 7, b = 0.1): S1 = 0.3139, 0.4424, 0; ST = 0.5576, 0.4424, 0.2437
+    (the joint x1-x3 effect 0.2437 is in both ST1 and ST3, so ΣST counts it twice)."""
+    names = ("x1", "x2", "x3")
+    s1 = dict(zip(names, (0.3139, 0.4424, 0.0), strict=True))
+    st = dict(zip(names, (0.5576, 0.4424, 0.2437), strict=True))
+    rows = [{"output": "y", "index": index, "parameter": p, "parameter_2": "", "value": v}
+            for index, values in (("S1", s1), ("ST", st)) for p, v in values.items()]  # fmt: skip
+    rows += [{"output": "y", "index": "S2", "parameter": "x1", "parameter_2": "x3",
+              "value": 0.2437}]  # fmt: skip
     shares = group_shares(pd.DataFrame(rows), ["x1", "x3"]).iloc[0]
-    assert shares["group_alone"] == pytest.approx(0.3139 + 0.2437)
-    assert shares["rest_alone"] == pytest.approx(0.4424)
-    assert shares["interaction"] == pytest.approx(0.0, abs=1e-12)
-    assert shares["group_with_interactions"] == pytest.approx(1 - 0.4424)
+    assert shares["group_s1"] == pytest.approx(0.3139)
+    assert shares["group_st"] == pytest.approx(0.5576 + 0.2437)
+    assert shares["rest_s1"] == pytest.approx(0.4424)
+    assert shares["rest_st"] == pytest.approx(0.4424)
 
 
 def _tables(optimum: float, plausible_optimum: float, misfits: tuple[float, float]) -> dict:

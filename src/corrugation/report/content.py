@@ -220,9 +220,9 @@ def _analysis_tables(tables: dict[str, pd.DataFrame]) -> list[TableEntry]:
             entries.append(
                 TableEntry("sobol_s2", "Second-order Sobol' indices", format_table(frame))
             )
-            share = _track_share(sobol)
-            if share is not None:
-                entries.append(share)
+        share = _track_share(sobol)
+        if share is not None:
+            entries.append(share)
     if "morris" in tables:
         entries.append(
             TableEntry(
@@ -259,34 +259,39 @@ def track_share_sentences(shares: pd.DataFrame, track: list[str]) -> list[str]:
     """One sentence per output: how much of its variance the model parameters varied
     as factors (the track and the vehicle) explain, against the scenario inputs."""
     names = ", ".join(track)
+
+    def pct(x: float) -> str:
+        return f"{100 * min(max(x, 0.0), 1.0):.0f} %"
+
     return [
         f"Of the variance of {row.output}, the track and vehicle parameters ({names}) "
-        f"explain {100 * row.group_alone:.0f} % on their own and up to "
-        f"{100 * row.group_with_interactions:.0f} % with their interactions with the "
-        f"scenario; the scenario inputs alone explain {100 * row.rest_alone:.0f} %."
+        f"explain {pct(row.group_s1)} on their own (ΣS1) and take part in at most "
+        f"{pct(row.group_st)} (ΣST); the scenario inputs {pct(row.rest_s1)} and "
+        f"{pct(row.rest_st)}."
         for row in shares.itertuples()
     ]
 
 
 def _track_share(sobol: pd.DataFrame) -> TableEntry | None:
-    """The track's share of the variance, when the Sobol' study varies model parameters
-    and scenario inputs and has second-order indices."""
+    """The track's share of the variance, when the Sobol' study varies both model
+    parameters and scenario inputs."""
     parameters = list(dict.fromkeys(sobol["parameter"]))
     track = [p for p in parameters if is_factor(p)]
-    if not track or len(track) == len(parameters) or not (sobol["index"] == "S2").any():
+    if not track or len(track) == len(parameters):
         return None
     shares = group_shares(sobol, track)
     frame = shares.rename(
         columns={
-            "group_alone": "track alone",
-            "rest_alone": "scenario alone",
-            "interaction": "track × scenario",
-            "group_with_interactions": "track incl. interactions",
+            "group_s1": "track ΣS1",
+            "group_st": "track ΣST",
+            "rest_s1": "scenario ΣS1",
+            "rest_st": "scenario ΣST",
         }
     )
     note = (
-        "Closed Sobol' indices of the two groups (ΣS1 + ΣS2 within the group); "
-        "track × scenario is the rest of the variance (their joint effects). "
+        "ΣS1 of a group: the variance its parameters explain each on its own (a lower bound "
+        "on the group's share); ΣST: every effect they take part in, interactions with the "
+        "other group included (an upper bound; a joint effect is counted once per member). "
     )
     return TableEntry(
         "variance_share",

@@ -384,30 +384,22 @@ def write_morris_table(
 
 
 def group_shares(sobol: pd.DataFrame, group: list[str]) -> pd.DataFrame:
-    """The variance share of a group of parameters against the rest, per output, from
-    first- and second-order Sobol' indices (the closed index of a group, as in Saltelli
-    et al. 2008, Global Sensitivity Analysis: The Primer): `alone = ΣS1(group) +
-    ΣS2(both in group)`, likewise `rest` for the other parameters, and `interaction =
-    1 − alone − rest` (the two groups' joint effects, third order and higher included).
-    Rows: `output`, `group_alone`,
-    `rest_alone`, `interaction`, `group_with_interactions` (`1 − rest_alone`)."""
+    """How much of each output's variance a group of parameters explains, against the
+    rest, from the per-parameter indices: `group_s1 = ΣS1` over the group (what the
+    parameters explain on their own, each alone: a lower bound on the group's closed
+    index) and `group_st = ΣST` (every effect a member takes part in: an upper bound on
+    the group's total index, a joint effect of two members counted twice); `rest_s1`,
+    `rest_st` likewise for the other parameters. Robust where summing second-order
+    indices is not: each S2 carries its own sampling error, and a closed index from
+    ΣS1 + ΣS2 adds them all up."""
     members = set(group)
     rows = []
     for output, frame in sobol.groupby("output", sort=False):
-        first = frame[frame["index"] == "S1"]
-        second = frame[frame["index"] == "S2"]
-        in_group = first["parameter"].isin(members)
-        pair_in = second["parameter"].isin(members) & second["parameter_2"].isin(members)
-        pair_out = ~second["parameter"].isin(members) & ~second["parameter_2"].isin(members)
-        alone = first.loc[in_group, "value"].sum() + second.loc[pair_in, "value"].sum()
-        rest = first.loc[~in_group, "value"].sum() + second.loc[pair_out, "value"].sum()
-        rows.append(
-            {
-                "output": output,
-                "group_alone": float(alone),
-                "rest_alone": float(rest),
-                "interaction": float(1.0 - alone - rest),
-                "group_with_interactions": float(1.0 - rest),
-            }
-        )
-    return pd.DataFrame(rows)
+        totals = {}
+        for index in ("S1", "ST"):
+            values = frame[frame["index"] == index]
+            inside = values["parameter"].isin(members)
+            totals[f"group_{index.lower()}"] = float(values.loc[inside, "value"].sum())
+            totals[f"rest_{index.lower()}"] = float(values.loc[~inside, "value"].sum())
+        rows.append({"output": output, **totals})
+    return pd.DataFrame(rows, columns=["output", "group_s1", "group_st", "rest_s1", "rest_st"])
