@@ -1,13 +1,8 @@
 # Calibration against reported responses (docs/pipeline.md): the sample runs are ordinary
 # design rows (design "calibration"); one job ranks them and refines the best through the
 # run cache. Nothing runs for a study without a `calibration:` section. Its tables
-# (CALIBRATION_KINDS, in ANALYSIS_DIR) are listed by analysis_tables() in analysis.smk.
-def calibration_study(wildcards):
-    """What the refinement needs to run the targets as the design runs them (the same
-    run_id, so the same cache entries): the model, the fixed settings, the calibration."""
-    return {key: config[key] for key in ("model", "fixed", "calibration")}
-
-
+# (CALIBRATION_KINDS, in ANALYSIS_DIR) are listed by analysis_tables() in inputs.smk,
+# with calibration_study(), the refinement's params.
 rule calibrate:
     """Misfit of every sample, least_squares from the best (runs through the cache)."""
     input:

@@ -8,6 +8,8 @@ rule simulate:
         f"{RESULTS}/logs/simulate/shard-{{shard}}.log",
     benchmark:
         f"{RESULTS}/benchmarks/simulate/shard-{{shard}}.tsv"
+    conda:
+        "../envs/study.yaml"
     resources:
         mem_mb=SIMULATE_MEM_MB,
         runtime=SIMULATE_RUNTIME_MIN,
@@ -15,7 +17,9 @@ rule simulate:
         shard=shard_number,
         model=config["model"],
         fixed=config["fixed"],
+        variants=variant_fixed(config),
         cache=CACHE,
+        made_from=made_from(config, "shard"),
     script:
         "../scripts/simulate.py"
 
@@ -30,8 +34,13 @@ rule gather:
     log:
         f"{RESULTS}/logs/gather.log",
     localrule: True
+    conda:
+        "../envs/study.yaml"
     params:
         model=config["model"],
+        fixed=config["fixed"],
+        variants=variant_fixed(config),
+        made_from=made_from(config, "results"),
     script:
         "../scripts/gather.py"
 
@@ -42,8 +51,11 @@ rule history:
         f"{RESULTS}/histories/{{name}}.parquet",
     log:
         f"{RESULTS}/logs/history/{{name}}.log",
+    conda:
+        "../envs/study.yaml"
     params:
         entry=history_entry,
         fixed=config["fixed"],
+        made_from=history_made_from,
     script:
         "../scripts/history.py"

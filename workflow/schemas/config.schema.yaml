@@ -33,15 +33,38 @@ $defs:
     items: {type: [number, string]}
     minItems: 1
   seed:
+    description: "SALib takes 0 for no seed, so 0 is refused: the bootstraps must repeat"
     type: integer
-    minimum: 0
+    minimum: 1
     maximum: 4294967295
+  discretisation:
+    description: >
+      converged | paper, or an explicit step and mesh {dt_s, elements_per_bay}
+      (docs/pipeline.md, "Variants")
+    anyOf:
+      - enum: [converged, paper]
+      - type: object
+        additionalProperties: false
+        required: [dt_s, elements_per_bay]
+        properties:
+          dt_s: {type: number, exclusiveMinimum: 0, maximum: 0.05}
+          elements_per_bay: {type: integer, minimum: 1, maximum: 64}
+  params:
+    description: "MODEL.md overrides, {group: {field: value}}"
+    type: object
+    additionalProperties: false
+    properties:
+      rail: {type: object}
+      supports: {type: object}
+      vehicle: {type: object}
+      contact: {type: object}
 
 properties:
   study:
     description: "results go to results/<study>/"
     type: string
     pattern: "^[A-Za-z0-9][A-Za-z0-9_.-]*$"
+    maxLength: 200
   model:
     enum: [vehicle_track, ishigami]
     default: vehicle_track
@@ -52,21 +75,15 @@ properties:
     default: {}
     properties:
       discretisation:
-        enum: [converged, paper]
+        $ref: "#/$defs/discretisation"
         default: converged
       contact:
+        description: "the API's and CLI's default too (scenario.DEFAULT_CONTACT)"
         enum: [linear, hertz]
-        default: hertz
+        default: linear
       params:
-        description: "MODEL.md overrides, {group: {field: value}}"
-        type: object
+        $ref: "#/$defs/params"
         default: {}
-        additionalProperties: false
-        properties:
-          rail: {type: object}
-          supports: {type: object}
-          vehicle: {type: object}
-          contact: {type: object}
   parameters:
     description: the ranges Sobol' and Morris sample, name -> range
     type: object
@@ -191,6 +208,34 @@ properties:
             min: {type: number}
             max: {type: number}
             source: {type: string}
+  variants:
+    description: >
+      several settings in one study: name -> overrides of fixed (key by key, params
+      merged), base (merged) and designs (replaced); docs/pipeline.md, "Variants"
+    type: object
+    minProperties: 1
+    propertyNames: {type: string, pattern: "^[A-Za-z0-9][A-Za-z0-9_.-]*$"}
+    additionalProperties:
+      type: [object, "null"]
+      additionalProperties: false
+      properties:
+        fixed:
+          type: object
+          additionalProperties: false
+          properties:
+            discretisation: {$ref: "#/$defs/discretisation"}
+            contact: {enum: [linear, hertz]}
+            params: {$ref: "#/$defs/params"}
+        base:
+          type: object
+          propertyNames: {$ref: "#/$defs/factor_name"}
+          additionalProperties: {type: [number, string]}
+        designs: {$ref: "#/properties/designs"}
+  paper_check:
+    description: >
+      the report sets the study beside the paper's claims (corrugation.study.paper);
+      needs the variants paper_discretisation, converged_linear and converged_hertz
+    type: boolean
   histories:
     description: single runs whose time histories are kept
     type: array
@@ -200,7 +245,7 @@ properties:
       additionalProperties: false
       required: [name, depth_mm, wavelength_m, axle_load_t, speed_kmh]
       properties:
-        name: {type: string, pattern: "^[A-Za-z0-9][A-Za-z0-9_.-]*$"}
+        name: {type: string, pattern: "^[A-Za-z0-9][A-Za-z0-9_.-]*$", maxLength: 200}
         depth_mm: {type: number}
         wavelength_m: {type: number}
         axle_load_t: {type: number}
@@ -220,5 +265,11 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      max_steps: {type: integer, minimum: 1, default: 200000}
-      max_memory_mb: {type: number, exclusiveMinimum: 0, default: 2000}
+      max_steps: {type: integer, minimum: 1, maximum: 1000000000000, default: 200000}
+      max_memory_mb: {type: number, exclusiveMinimum: 0, maximum: 100000000, default: 2000}
+      max_runs:
+        description: the most rows a design may have (checked from the config alone)
+        type: integer
+        minimum: 1
+        maximum: 1000000000
+        default: 1000000

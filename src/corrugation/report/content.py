@@ -10,6 +10,7 @@ import datetime as dt
 import json
 import os
 import platform
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
@@ -21,8 +22,11 @@ import yaml
 from corrugation import MODEL_VERSION
 from corrugation.report.calibration import calibration_tables
 from corrugation.report.figures import describe_figure, figure_sort_key
+from corrugation.report.findings import Finding, findings, grouped, reading_rules
+from corrugation.study.calibration import calibration_findings
 from corrugation.study.factors import is_factor
 from corrugation.study.io import read_parquet_checked
+from corrugation.study.paper import VERDICT_RULE, paper_sentences, paper_tables
 from corrugation.study.sensitivity import group_shares
 
 __all__ = [
@@ -85,6 +89,15 @@ class ReportContent:
     seeds: TableEntry | None = None
     versions: TableEntry | None = None
     config_yaml: str = ""
+    findings: list[Finding] = field(default_factory=list)
+
+    def findings_by_topic(self) -> list[tuple[str, list[Finding]]]:
+        """The findings under their headings, in the order the topics first appear."""
+        return grouped(self.findings)
+
+    def findings_rules(self) -> str:
+        """The rules the findings apply, stated once below them."""
+        return reading_rules(self.findings)
 
 
 def format_table(frame: pd.DataFrame, digits: int = 4) -> pd.DataFrame:
@@ -272,12 +285,18 @@ def track_share_sentences(shares: pd.DataFrame, track: list[str]) -> list[str]:
     ]
 
 
+def _track_factors(sobol: pd.DataFrame) -> list[str]:
+    """The model-parameter factors of a Sobol' study that also varies scenario inputs."""
+    parameters = list(dict.fromkeys(sobol["parameter"]))
+    track = [p for p in parameters if is_factor(p)]
+    return track if len(track) < len(parameters) else []
+
+
 def _track_share(sobol: pd.DataFrame) -> TableEntry | None:
     """The track's share of the variance, when the Sobol' study varies both model
     parameters and scenario inputs."""
-    parameters = list(dict.fromkeys(sobol["parameter"]))
-    track = [p for p in parameters if is_factor(p)]
-    if not track or len(track) == len(parameters):
+    track = _track_factors(sobol)
+    if not track:
         return None
     shares = group_shares(sobol, track)
     frame = shares.rename(
@@ -301,6 +320,53 @@ def _track_share(sobol: pd.DataFrame) -> TableEntry | None:
     )
 
 
+def paper_check(config: dict, results: pd.DataFrame) -> tuple[list[TableEntry], list[str]]:
+    """A `paper_check` study's tables (its findings, the comparison with the paper and
+    the two sweeps) and its generated sentences; nothing for any other study."""
+    if not config.get("paper_check"):
+        return [], []
+    tables = paper_tables(results, config)
+    sentences = paper_sentences(
+        tables["paper_comparison"], tables["paper_dt_sweep"], tables["paper_supports"], results
+    )
+    titles = {
+        "paper_comparison": ("The paper, checked", VERDICT_RULE),
+        "paper_dt_sweep": (
+            "Fig. 5 against the time step",
+            "The paper's mesh (one element per bay) from its 5 ms down; converged_linear "
+            "is the converged step and mesh.",
+        ),
+        "paper_supports": (
+            "Fig. 5 against the support parameters",
+            "Converged, linear contact; the other support parameter at MODEL.md's value.",
+        ),
+    }
+    findings = pd.DataFrame({"finding": sentences})
+    tables["paper_comparison"] = _comparison_cells(tables["paper_comparison"])
+    entries = [TableEntry("paper_findings", "What the paper check found", findings)]
+    for key, (title, note) in titles.items():
+        entries.append(TableEntry(key, title, format_table(tables[key]), note))
+    return entries, sentences
+
+
+def _comparison_cells(table: pd.DataFrame) -> pd.DataFrame:
+    """The comparison as strings: values to 4 significant figures, the scenario exactly,
+    empty where a row combines several runs (the issue's CSV contract)."""
+
+    def cell(value, digits: str) -> str:
+        if isinstance(value, float | np.floating):
+            return "" if not np.isfinite(value) else f"{value:{digits}}"
+        return str(value)
+
+    out = table.copy()
+    for column in out.columns:
+        digits = (
+            "g" if column in ("depth_mm", "wavelength_m", "axle_load_t", "speed_kmh") else ".4g"
+        )
+        out[column] = [cell(v, digits) for v in out[column]]
+    return out
+
+
 def _figure_entries(figure_dir: str | os.PathLike | None) -> list[FigureEntry]:
     if figure_dir is None:
         return []
@@ -309,6 +375,23 @@ def _figure_entries(figure_dir: str | os.PathLike | None) -> list[FigureEntry]:
         title, caption = describe_figure(path.stem)
         entries.append(FigureEntry(path.stem, title, caption, path))
     return entries
+
+
+def _study_findings(config: dict, tables: dict[str, pd.DataFrame]) -> list[Finding]:
+    """The calibration's verdict and the track's variance share, as findings."""
+    lines = []
+    if "calibration_summary" in tables and "calibration" in config:
+        verdict = calibration_findings(tables, config["calibration"])
+        lines += [Finding("calibration", line) for line in verdict]
+    if "sobol" in tables:
+        sobol = tables["sobol"]
+        track = _track_factors(sobol)
+        if track:
+            shares = group_shares(sobol, track)
+            lines += [
+                Finding("variance share", line) for line in track_share_sentences(shares, track)
+            ]
+    return lines
 
 
 def _calibration_entries(config: dict, tables: dict[str, pd.DataFrame]) -> list[TableEntry]:
@@ -323,9 +406,13 @@ def collect_content(
     results: pd.DataFrame,
     tables: dict[str, pd.DataFrame],
     figure_dir: str | os.PathLike | None,
+    extra_findings: Iterable[Finding | str] = (),
 ) -> ReportContent:
-    """Everything the report shows, from the tables in memory and the figures on disk."""
+    """Everything the report shows, from the tables in memory and the figures on disk;
+    `extra_findings` follow the generated ones (`corrugation.report.findings`)."""
     failed = failed_runs_table(results, config)
+    paper_entries, paper_lines = paper_check(config, results)
+    paper_findings = [Finding("paper", line) for line in paper_lines]
     now = dt.datetime.now(dt.UTC).strftime("%Y-%m-%d %H:%M UTC")
     return ReportContent(
         study=str(config.get("study", "")),
@@ -341,10 +428,15 @@ def collect_content(
         failed_runs=TableEntry("failed_runs", "Failed runs", format_table(failed)),
         n_failed=len(failed),
         figures=_figure_entries(figure_dir),
-        tables=_analysis_tables(tables) + _calibration_entries(config, tables),
+        tables=[*paper_entries, *_analysis_tables(tables), *_calibration_entries(config, tables)],
         seeds=TableEntry("seeds", "Seeds", format_table(study_seeds(config))),
         versions=TableEntry("versions", "Versions", format_table(package_versions())),
         config_yaml=config_yaml(config),
+        findings=[
+            *paper_findings,
+            *_study_findings(config, tables),
+            *findings(config, results, tables, extra_findings),
+        ],
     )
 
 
@@ -353,8 +445,9 @@ def read_content(
     results_path: str | os.PathLike,
     table_paths: dict[str, str | os.PathLike],
     figure_dir: str | os.PathLike | None,
+    extra_findings: Iterable[Finding | str] = (),
 ) -> ReportContent:
     """`collect_content` from the files the pipeline wrote."""
     results = read_parquet_checked(results_path, "results")
     tables = {kind: read_parquet_checked(path, kind) for kind, path in table_paths.items()}
-    return collect_content(config, results, tables, figure_dir)
+    return collect_content(config, results, tables, figure_dir, extra_findings)

@@ -21,9 +21,11 @@ from matplotlib.figure import Figure
 
 from corrugation.report.calibration import FIGURE_KINDS as CALIBRATION_FIGURE_KINDS
 from corrugation.report.calibration import calibration_figures
+from corrugation.report.paper_figures import PAPER_FIGURE_KINDS, paper_figures
 from corrugation.study.critical_speed import KMH_PER_MS, grid_other_factors
 from corrugation.study.factors import factor_label, is_factor
 from corrugation.study.io import atomic_path, read_parquet_checked
+from corrugation.study.variants import primary_variant
 
 __all__ = [
     "FIGURE_FORMATS",
@@ -33,6 +35,7 @@ __all__ = [
     "figure_sort_key",
     "make_figures",
     "quantity_label",
+    "quantity_words",
     "study_figures",
     "write_figure",
 ]
@@ -150,6 +153,7 @@ FIGURE_KINDS = {
         "steps), with the 95 % interval of μ*. Far right: influential; high σ: non-linear "
         "or interacting. Dashed: σ = μ*.",
     ),
+    **PAPER_FIGURE_KINDS,
 }
 FIGURE_KINDS.update(CALIBRATION_FIGURE_KINDS)
 
@@ -167,6 +171,7 @@ FIGURE_ORDER = [
     "sobol_convergence",
     "morris",
     "calibration_misfit_map",
+    *PAPER_FIGURE_KINDS,
 ]
 
 
@@ -182,6 +187,12 @@ def quantity_label(name: str) -> str:
     """Axis label with unit: `"train speed v (km/h)"`; unknown names stand as they are."""
     label, _, unit = _quantity(name)
     return f"{label} ({unit})"
+
+
+def quantity_words(name: str) -> tuple[str, str]:
+    """(label, unit) for sentences: `("train speed v", "km/h")`; "–" if dimensionless."""
+    label, _, unit = _quantity(name)
+    return label, unit
 
 
 def _quantity_unit(name: str) -> str:
@@ -692,7 +703,11 @@ def study_figures(
     tables: dict[str, pd.DataFrame],
     histories: dict[str, pd.DataFrame],
 ) -> list[tuple[str, Figure]]:
-    """Every figure the study's data supports; `tables` is keyed by kind (`sobol`, ...)."""
+    """Every figure the study's data supports; `tables` is keyed by kind (`sobol`, ...).
+    A study with variants draws its first variant here, and all of them in the paper
+    figures (`report.paper_figures`) when it is a `paper_check` study."""
+    every_variant = results
+    results, tables = primary_variant(config, results, tables)
     outputs = list(config["outputs"])
     factors = list(config.get("designs", {}).get("grid", {}).get("factors", {}))
     critical, fit = tables.get("critical_speed"), tables.get("critical_speed_fit")
@@ -707,6 +722,7 @@ def study_figures(
             *sobol_figures(tables.get("sobol"), tables.get("sobol_convergence")),
             *morris_figure(tables.get("morris")),
             *calibration_figures(config, tables),
+            *paper_figures(config, every_variant),
         ]
 
 

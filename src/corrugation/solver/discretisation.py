@@ -1,6 +1,6 @@
 """Choosing the time step and the mesh: the `paper` and `converged` discretisations.
 
-The `converged` rule (MODEL.md, time integration) resolves the highest frequency the
+The `converged` rule (docs/model.md, "Time integration") resolves the highest frequency the
 run is driven at,
 
     f_max = max(v/λ if d > 0, v/a, F_SYSTEM_HZ)
@@ -12,10 +12,10 @@ with STEPS_PER_PERIOD steps per period, and a mesh whose element length is at mo
 `v/a` is the sleeper-passing frequency; F_SYSTEM_HZ covers the system's own response
 (the wheel-on-track resonance near 80 Hz) for a smooth rail or long wavelengths. The
 constants were found by halving Δt and the element length at the 16 corners of the
-default design space (tests/solver/test_convergence.py proves it): with these values
-the worst change of any extreme was 0.6 of its tolerance, at 50 km/h, λ = 0.05 m,
-1 mm, 10 t (`contact_force_min_kN`). Two elements per bay instead of one matter
-because a wheel crossing element boundaries excites the rail at `v/l`.
+default design space (tests/solver/test_convergence.py proves it; the worst cases
+are quoted in one place, docs/model.md, "Choices the specification leaves to the
+code"). Two elements per bay instead of one matter because a wheel crossing element
+boundaries excites the rail at `v/l`.
 """
 
 from __future__ import annotations
@@ -25,13 +25,18 @@ from dataclasses import dataclass
 
 from corrugation.model.rail import RailParameters
 
-__all__ = ["Discretisation", "choose_discretisation"]
+__all__ = ["DEFAULT_BUDGET", "Discretisation", "choose_discretisation", "run_size"]
 
 STEPS_PER_PERIOD = 40
 ELEMENTS_PER_BENDING_WAVE = 8
 MIN_ELEMENTS_PER_BAY = 2
 F_SYSTEM_HZ = 100.0
 PAPER_DT_S = 0.005
+FLOATS_PER_STEP = 26  # peak working memory per time step, see `run_size`
+# The most one run may cost unless the caller says otherwise: `simulate(budget=...)`,
+# `corrugation simulate --max-steps/--max-memory-mb`, and a study's `budget` (its
+# schema, workflow/schemas/config.schema.yaml, has the same defaults).
+DEFAULT_BUDGET = {"max_steps": 200_000, "max_memory_mb": 2000.0}
 
 
 @dataclass(frozen=True)
@@ -68,6 +73,8 @@ def choose_discretisation(
     name: str, depth_m: float, wavelength_m: float, speed_m_per_s: float, rail: RailParameters
 ) -> Discretisation:
     """The discretisation `name` ('paper' or 'converged') for one run."""
+    if isinstance(name, Discretisation):  # an explicit step and mesh (the Δt sweep)
+        return name
     if name == "paper":
         return Discretisation(PAPER_DT_S, 1)
     f_max = highest_frequency_hz(depth_m, wavelength_m, speed_m_per_s, rail)
@@ -91,7 +98,11 @@ def run_size(
     """Steps, DOF and the solver's working memory for one run, without running it.
 
     The fast solver holds the dense inverse of the rail's effective matrix (n_dof² floats)
-    and ~16 history channels per step.
+    and 15 history channels per step; the metrics and the history frame add temporaries
+    of the same length, so the peak is ~24 floats per step. Measured peak resident memory
+    (`ru_maxrss` less that before the run) at 259,200 steps × 322 DOF: 48 MiB, and at
+    270,000 steps × 3,042 DOF: 107 MiB; this estimate (26 floats per step) gives 52 and
+    124 MiB, an upper bound (16 per step gave 32 MiB, 1.5× low, at the long run).
     """
     choice = choose_discretisation(name, depth_m, wavelength_m, speed_m_per_s, rail)
     _, n_steps = choice.steps(travel_m / speed_m_per_s)
@@ -100,5 +111,5 @@ def run_size(
         "n_steps": n_steps,
         "elements_per_bay": choice.elements_per_bay,
         "n_dof": n_dof,
-        "memory_bytes": 8 * (n_dof**2 + 16 * (n_steps + 1)),
+        "memory_bytes": 8 * (n_dof**2 + FLOATS_PER_STEP * (n_steps + 1)),
     }

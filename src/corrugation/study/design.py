@@ -19,15 +19,17 @@ from SALib.sample import sobol as sobol_sample
 
 from corrugation import MODEL_VERSION
 from corrugation.scenario import ModelParameters
-from corrugation.study.config import design_base, model_parameters, study_inputs
+from corrugation.study.config import MODEL_INPUTS, design_base, model_parameters, study_inputs
 from corrugation.study.factors import (
     STRING,
     factor_kind,
+    factor_value,
     is_factor,
     merged_overrides,
     split_row,
 )
 from corrugation.study.space import from_unit, unit_problem
+from corrugation.study.variants import VARIANT, variant_configs
 
 __all__ = [
     "DESIGNS",
@@ -38,6 +40,7 @@ __all__ = [
     "run_id",
     "run_settings",
     "sobol_design",
+    "verify_run_ids",
 ]
 
 DESIGNS = ("oat", "grid", "sobol", "morris")
@@ -45,11 +48,12 @@ RUN_ID_CHARS = 16
 
 
 def _canonical(value):
-    """Floats as `repr(float(x))`, so 0.5, 0.50 and 1/2 hash alike; dict keys sorted."""
+    """Floats as `repr(float(x) + 0.0)`, so 0.5, 0.50, 1/2 and numpy's 0.5 hash alike
+    (and -0.0 as 0.0); dict keys sorted."""
     if isinstance(value, bool) or value is None or isinstance(value, str):
         return value
     if isinstance(value, int | float | np.floating | np.integer):
-        return repr(float(value))
+        return repr(float(value) + 0.0)
     if isinstance(value, dict):
         return {str(k): _canonical(v) for k, v in sorted(value.items())}
     if isinstance(value, list | tuple):
@@ -104,7 +108,7 @@ def _run_ids(rows: list[dict], settings: dict) -> list[str]:
         if key not in texts:
             texts[key] = _settings_text(settings, overrides)
         # What json.dumps would write: a float's repr never needs escaping.
-        pairs = ", ".join(f'"{k}": "{float(v)!r}"' for k, v in sorted(inputs.items()))
+        pairs = ", ".join(f'"{k}": "{float(v) + 0.0!r}"' for k, v in sorted(inputs.items()))
         inputs_text = f"{{{pairs}}}"
         text = f'{{"inputs": {inputs_text}, "settings": {texts[key]}}}'
         ids.append(hashlib.sha256(text.encode()).hexdigest()[:RUN_ID_CHARS])
@@ -193,7 +197,25 @@ def calibration_design(section: dict, base: dict, names: tuple) -> pd.DataFrame:
 def build_design(config: dict) -> pd.DataFrame:
     """Every run of the study in design order: `run_id`, `design`, `design_index`,
     `sweep`, then the inputs, model-parameter factors last (no `shard` yet: see
-    `shards.sharded_design`)."""
+    `shards.sharded_design`). With `variants`, each variant's rows in turn, after a
+    `variant` column (`study.variants`)."""
+    configs = variant_configs(config)
+    if not configs:
+        return _one_design(config)
+    parts = {name: _one_design(one) for name, one in configs.items()}
+    factors = list(dict.fromkeys(c for part in parts.values() for c in part if is_factor(c)))
+    for name, part in parts.items():
+        params = model_parameters(configs[name])
+        for factor in factors:
+            if factor not in part:  # held at this variant's value: its hash is unchanged
+                part[factor] = factor_value(factor, params)
+        part.insert(1, VARIANT, name)
+    table = pd.concat(list(parts.values()), ignore_index=True)
+    first = [c for c in table.columns if not is_factor(c)]
+    return table[first + factors].astype({VARIANT: str})
+
+
+def _one_design(config: dict) -> pd.DataFrame:
     names = study_inputs(config)
     settings = run_settings(config)
     parts = []
@@ -209,3 +231,39 @@ def build_design(config: dict) -> pd.DataFrame:
     ids = _run_ids(rows, settings)
     table.insert(0, "run_id", ids)
     return table.astype({"run_id": str, "design": str, "sweep": str})
+
+
+def verify_run_ids(
+    table: pd.DataFrame,
+    config: dict,
+    where: str | object = "design",
+    variants: dict[str, dict] | None = None,
+) -> None:
+    """Raise `ValueError` naming the first row whose `run_id` is not the hash of its
+    inputs and `run_settings(config)` (a hand-edited design would otherwise give one
+    run's numbers to another). `config` needs only `model` and `fixed`; the rows of a
+    design with a `variant` column are hashed with their variant's `fixed` from
+    `variants` ({name: fixed}, `study.variants.variant_fixed`)."""
+    names = [*MODEL_INPUTS[config["model"]], *(c for c in table.columns if is_factor(c))]
+    expected = np.empty(len(table), dtype=object)
+    if VARIANT in table and variants:
+        labels = table[VARIANT].to_numpy(dtype=object)
+        for name in dict.fromkeys(labels):
+            at = np.flatnonzero(labels == name)
+            one = {"model": config["model"], "fixed": variants.get(name, config["fixed"])}
+            rows = table.iloc[at][names].to_dict("records")
+            expected[at] = _run_ids(rows, run_settings(one))
+    else:
+        expected[:] = _run_ids(table[names].to_dict("records"), run_settings(config))
+    found = table["run_id"].to_numpy(dtype=object)
+    bad = np.flatnonzero(expected != found)
+    if bad.size:
+        i = int(bad[0])
+        row = table.iloc[i]
+        inputs = ", ".join(f"{n} = {row[n]!r}" for n in names)
+        raise ValueError(
+            f"{where}: row {i} ({row['design']} #{row['design_index']}, {inputs}) has "
+            f"run_id {found[i]} but its inputs hash to {expected[i]} ({bad.size} rows "
+            "disagree); the design was edited or made by other settings: delete it and "
+            "run the workflow again"
+        )
