@@ -17,5 +17,6 @@ rule calibrate:
     params:
         study=calibration_study,
         cache=CACHE,
+        made_from=made_from(config, "calibration_samples"),
     script:
         "../scripts/calibrate.py"

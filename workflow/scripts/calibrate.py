@@ -9,4 +9,5 @@ with logged_job(snakemake.log[0], "calibrate"):  # noqa: F821 (snakemake is inje
         snakemake.input.results,  # noqa: F821
         snakemake.params.cache,  # noqa: F821
         dict(snakemake.output.items()),  # noqa: F821
+        made_from=snakemake.params.made_from,  # noqa: F821
     )

@@ -465,13 +465,14 @@ def write_calibration_tables(
     results_path,
     cache_dir,
     outputs: dict,
+    made_from: str | None = None,
 ) -> dict:
     """rule calibrate: read `results.parquet`, write every table of `TABLES` to
-    `outputs[kind]`."""
+    `outputs[kind]` (tagged `made_from`, the config hash of `config.made_from`)."""
     results = read_parquet_checked(results_path, "results")
     tables = calibrate(study, results, cache_dir)
     for kind, frame in tables.items():
-        write_parquet_atomic(frame, outputs[kind], kind)
+        write_parquet_atomic(frame, outputs[kind], kind, made_from)
     return tables
 
 

@@ -121,6 +121,10 @@ def made_from(config: dict, kind: str, name: str | None = None) -> str:
             "outputs": config["outputs"],
             "allow_incomplete_sobol": config.get("allow_incomplete_sobol", False),
         }
+    elif kind.startswith("calibration_") and "calibration" in config:
+        # rule calibrate: the sample runs, and every setting of the refinement
+        parts = {"design": design_settings(config), "calibration": config["calibration"],
+                 "fixed": config["fixed"]}  # fmt: skip
     else:
         raise ValueError(f"no table kind {kind!r}")
     parts |= {"kind": "history" if kind == "history" else "study", "model_version":
