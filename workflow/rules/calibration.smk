@@ -11,6 +11,8 @@ rule calibrate:
         **{kind: f"{ANALYSIS_DIR}/{kind}.parquet" for kind in CALIBRATION_KINDS},
     log:
         f"{ANALYSIS_LOGS}/calibrate.log",
+    conda:
+        "../envs/study.yaml"
     resources:
         mem_mb=SIMULATE_MEM_MB,
         runtime=SIMULATE_RUNTIME_MIN,

@@ -83,5 +83,6 @@ def report_inputs(wildcards):
 
 def calibration_study(wildcards):
     """What the refinement needs to run the targets as the design runs them (the same
-    run_id, so the same cache entries): the model, the fixed settings, the calibration."""
+    run_id, so the same cache entries): the model, the fixed settings, the calibration.
+    """
     return {key: config[key] for key in ("model", "fixed", "calibration")}

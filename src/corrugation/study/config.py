@@ -121,9 +121,9 @@ def made_from(config: dict, kind: str, name: str | None = None) -> str:
             "outputs": config["outputs"],
             "allow_incomplete_sobol": config.get("allow_incomplete_sobol", False),
         }
-    elif kind.startswith("calibration_") and "calibration" in config:
+    elif kind.startswith("calibration_"):
         # rule calibrate: the sample runs, and every setting of the refinement
-        parts = {"design": design_settings(config), "calibration": config["calibration"],
+        parts = {"design": design_settings(config), "calibration": config.get("calibration"),
                  "fixed": config["fixed"]}  # fmt: skip
     else:
         raise ValueError(f"no table kind {kind!r}")
