@@ -8,6 +8,13 @@ from corrugation.study.variants import study_designs, study_grid_factors
 ANALYSIS_RESULTS = f"results/{config['study']}/results.parquet"
 ANALYSIS_DIR = f"results/{config['study']}/analysis"
 ANALYSIS_LOGS = f"results/{config['study']}/logs"
+CALIBRATION_KINDS = (
+    "calibration_samples",
+    "calibration_evaluations",
+    "calibration_parameters",
+    "calibration_targets",
+    "calibration_summary",
+)
 
 
 def analysis_design(name):
@@ -27,6 +34,8 @@ def analysis_tables():
     if "grid" in designs:
         tables["critical_speed"] = f"{ANALYSIS_DIR}/critical_speed.parquet"
         tables["critical_speed_fit"] = f"{ANALYSIS_DIR}/critical_speed_fit.parquet"
+    if "calibration" in config:  # rule calibrate, workflow/rules/calibration.smk
+        tables |= {kind: f"{ANALYSIS_DIR}/{kind}.parquet" for kind in CALIBRATION_KINDS}
     return tables
 
 
@@ -71,3 +80,10 @@ def report_inputs(wildcards):
     """results.parquet, every analysis table of the study and the figures."""
     tables = {f"table_{kind}": path for kind, path in analysis_tables().items()}
     return {"results": ANALYSIS_RESULTS, "figures": f"{REPORT_STUDY}/figures", **tables}
+
+
+def calibration_study(wildcards):
+    """What the refinement needs to run the targets as the design runs them (the same
+    run_id, so the same cache entries): the model, the fixed settings, the calibration.
+    """
+    return {key: config[key] for key in ("model", "fixed", "calibration")}

@@ -20,10 +20,14 @@ import pandas as pd
 import yaml
 
 from corrugation import MODEL_VERSION
+from corrugation.report.calibration import calibration_tables
 from corrugation.report.figures import describe_figure, figure_sort_key
 from corrugation.report.findings import Finding, findings, grouped, reading_rules
+from corrugation.study.calibration import calibration_findings
+from corrugation.study.factors import is_factor
 from corrugation.study.io import read_parquet_checked
 from corrugation.study.paper import VERDICT_RULE, paper_sentences, paper_tables
+from corrugation.study.sensitivity import group_shares
 
 __all__ = [
     "VERSIONED_PACKAGES",
@@ -229,6 +233,9 @@ def _analysis_tables(tables: dict[str, pd.DataFrame]) -> list[TableEntry]:
             entries.append(
                 TableEntry("sobol_s2", "Second-order Sobol' indices", format_table(frame))
             )
+        share = _track_share(sobol)
+        if share is not None:
+            entries.append(share)
     if "morris" in tables:
         entries.append(
             TableEntry(
@@ -259,6 +266,58 @@ def _analysis_tables(tables: dict[str, pd.DataFrame]) -> list[TableEntry]:
             )
         )
     return entries
+
+
+def track_share_sentences(shares: pd.DataFrame, track: list[str]) -> list[str]:
+    """One sentence per output: how much of its variance the model parameters varied
+    as factors (the track and the vehicle) explain, against the scenario inputs."""
+    names = ", ".join(track)
+
+    def pct(x: float) -> str:
+        return f"{100 * min(max(x, 0.0), 1.0):.0f} %"
+
+    return [
+        f"Of the variance of {row.output}, the track and vehicle parameters ({names}) "
+        f"explain {pct(row.group_s1)} on their own (ΣS1) and take part in at most "
+        f"{pct(row.group_st)} (ΣST); the scenario inputs {pct(row.rest_s1)} and "
+        f"{pct(row.rest_st)}."
+        for row in shares.itertuples()
+    ]
+
+
+def _track_factors(sobol: pd.DataFrame) -> list[str]:
+    """The model-parameter factors of a Sobol' study that also varies scenario inputs."""
+    parameters = list(dict.fromkeys(sobol["parameter"]))
+    track = [p for p in parameters if is_factor(p)]
+    return track if len(track) < len(parameters) else []
+
+
+def _track_share(sobol: pd.DataFrame) -> TableEntry | None:
+    """The track's share of the variance, when the Sobol' study varies both model
+    parameters and scenario inputs."""
+    track = _track_factors(sobol)
+    if not track:
+        return None
+    shares = group_shares(sobol, track)
+    frame = shares.rename(
+        columns={
+            "group_s1": "track ΣS1",
+            "group_st": "track ΣST",
+            "rest_s1": "scenario ΣS1",
+            "rest_st": "scenario ΣST",
+        }
+    )
+    note = (
+        "ΣS1 of a group: the variance its parameters explain each on its own (a lower bound "
+        "on the group's share); ΣST: every effect they take part in, interactions with the "
+        "other group included (an upper bound; a joint effect is counted once per member). "
+    )
+    return TableEntry(
+        "variance_share",
+        "Variance share: track and vehicle against the scenario",
+        format_table(frame, 3),
+        note + " ".join(track_share_sentences(shares, track)),
+    )
 
 
 def paper_check(config: dict, results: pd.DataFrame) -> tuple[list[TableEntry], list[str]]:
@@ -318,6 +377,30 @@ def _figure_entries(figure_dir: str | os.PathLike | None) -> list[FigureEntry]:
     return entries
 
 
+def _study_findings(config: dict, tables: dict[str, pd.DataFrame]) -> list[Finding]:
+    """The calibration's verdict and the track's variance share, as findings."""
+    lines = []
+    if "calibration_summary" in tables and "calibration" in config:
+        verdict = calibration_findings(tables, config["calibration"])
+        lines += [Finding("calibration", line) for line in verdict]
+    if "sobol" in tables:
+        sobol = tables["sobol"]
+        track = _track_factors(sobol)
+        if track:
+            shares = group_shares(sobol, track)
+            lines += [
+                Finding("variance share", line) for line in track_share_sentences(shares, track)
+            ]
+    return lines
+
+
+def _calibration_entries(config: dict, tables: dict[str, pd.DataFrame]) -> list[TableEntry]:
+    return [
+        TableEntry(e["key"], e["title"], format_table(e["frame"]), e["note"])
+        for e in calibration_tables(config, tables)
+    ]
+
+
 def collect_content(
     config: dict,
     results: pd.DataFrame,
@@ -345,11 +428,15 @@ def collect_content(
         failed_runs=TableEntry("failed_runs", "Failed runs", format_table(failed)),
         n_failed=len(failed),
         figures=_figure_entries(figure_dir),
-        tables=[*paper_entries, *_analysis_tables(tables)],
+        tables=[*paper_entries, *_analysis_tables(tables), *_calibration_entries(config, tables)],
         seeds=TableEntry("seeds", "Seeds", format_table(study_seeds(config))),
         versions=TableEntry("versions", "Versions", format_table(package_versions())),
         config_yaml=config_yaml(config),
-        findings=[*paper_findings, *findings(config, results, tables, extra_findings)],
+        findings=[
+            *paper_findings,
+            *_study_findings(config, tables),
+            *findings(config, results, tables, extra_findings),
+        ],
     )
 
 

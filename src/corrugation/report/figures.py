@@ -19,6 +19,8 @@ import pandas as pd
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
+from corrugation.report.calibration import FIGURE_KINDS as CALIBRATION_FIGURE_KINDS
+from corrugation.report.calibration import calibration_figures
 from corrugation.report.paper_figures import PAPER_FIGURE_KINDS, paper_figures
 from corrugation.report.track_figures import TRACK_FIGURE_KINDS, track_figures
 from corrugation.study.critical_speed import KMH_PER_MS, grid_other_factors
@@ -155,6 +157,7 @@ FIGURE_KINDS = {
     **PAPER_FIGURE_KINDS,
     **TRACK_FIGURE_KINDS,
 }
+FIGURE_KINDS.update(CALIBRATION_FIGURE_KINDS)
 
 FIGURE_ORDER = [
     "history_rail_under_wheel",
@@ -169,6 +172,7 @@ FIGURE_ORDER = [
     "sobol_s2",
     "sobol_convergence",
     "morris",
+    "calibration_misfit_map",
     *PAPER_FIGURE_KINDS,
     *TRACK_FIGURE_KINDS,
 ]
@@ -720,6 +724,7 @@ def study_figures(
             *contact_loss_figures(results, factors),
             *sobol_figures(tables.get("sobol"), tables.get("sobol_convergence")),
             *morris_figure(tables.get("morris")),
+            *calibration_figures(config, tables),
             *paper_figures(config, every_variant),
             *track_figures(config, results),
         ]

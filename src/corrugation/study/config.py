@@ -74,7 +74,12 @@ class ConfigError(ValueError):
 
 def design_settings(config: dict) -> dict:
     """The part of the config that decides the design table (and so every shard)."""
-    return {key: config[key] for key in DESIGN_KEYS if key in config}
+    settings = {key: config[key] for key in DESIGN_KEYS if key in config}
+    if "calibration" in config:
+        from corrugation.study.calibration import design_part  # it builds on this module
+
+        settings["calibration"] = design_part(config["calibration"])
+    return settings
 
 
 # Which config parts decide each kind of table (besides the model and schema versions).
@@ -116,6 +121,10 @@ def made_from(config: dict, kind: str, name: str | None = None) -> str:
             "outputs": config["outputs"],
             "allow_incomplete_sobol": config.get("allow_incomplete_sobol", False),
         }
+    elif kind.startswith("calibration_"):
+        # rule calibrate: the sample runs, and every setting of the refinement
+        parts = {"design": design_settings(config), "calibration": config.get("calibration"),
+                 "fixed": config["fixed"]}  # fmt: skip
     else:
         raise ValueError(f"no table kind {kind!r}")
     parts |= {"kind": "history" if kind == "history" else "study", "model_version":
@@ -139,6 +148,8 @@ def _named_inputs(config: dict) -> dict[str, dict]:
         named["designs.oat.levels"] = designs["oat"]["levels"]
     if "grid" in designs:
         named["designs.grid.factors"] = designs["grid"]["factors"]
+    if "calibration" in config:
+        named["calibration.parameters"] = config["calibration"]["parameters"]
     return named
 
 
@@ -226,6 +237,10 @@ def check_config(config: dict) -> None:
     _check_ranges(config)
     _check_designs(config)
     _check_histories(config)
+    if "calibration" in config:
+        from corrugation.study.calibration import check_calibration  # it builds on this module
+
+        check_calibration(config)
     if config["model"] == "vehicle_track":
         _check_limits(config, params)
         _check_budget(config, params)
@@ -408,7 +423,7 @@ def _check_factor(config: dict, where: str, name: str, fixed_params: dict) -> No
             "set in one place: remove one of them"
         )
     spec = _named_inputs(config)[where][name]
-    if where == "parameters":
+    if where.endswith("parameters"):
         if kind == STRING:
             raise ConfigError(
                 f"config parameters.{name}: a {kind} field has no range to sample; vary it "
@@ -427,6 +442,7 @@ def _check_factor(config: dict, where: str, name: str, fixed_params: dict) -> No
             raise ConfigError(f"config {where}.{name}{label} {error}") from None
     if (
         where != "base"
+        and (where != "calibration.parameters" or config["designs"])
         and name not in config["base"]
         and factor_value(name, model_parameters(config)) is None
     ):
@@ -455,6 +471,11 @@ def _check_ranges(config: dict) -> None:
 
 def _check_designs(config: dict) -> None:
     designs = config["designs"]
+    if not designs and "calibration" not in config:
+        raise ConfigError(
+            "config designs: none given; give at least one of oat, grid, sobol, morris, "
+            "or a calibration section"
+        )
     for name in ("sobol", "morris"):
         if name in designs and not config["parameters"]:
             raise ConfigError(

@@ -28,6 +28,7 @@ __all__ = [
     "complete_sobol_rows",
     "design_rows",
     "failed_runs_mask",
+    "group_shares",
     "log_failures",
     "morris_table",
     "sobol_block_size",
@@ -383,3 +384,25 @@ def write_morris_table(
     table = morris_table(results, parameters, outputs, num_levels=num_levels, seed=seed)
     write_parquet_atomic(table, morris_path, "morris", made_from)
     log.info("Morris statistics:\n%s", table.to_string(index=False))
+
+
+def group_shares(sobol: pd.DataFrame, group: list[str]) -> pd.DataFrame:
+    """How much of each output's variance a group of parameters explains, against the
+    rest, from the per-parameter indices: `group_s1 = ΣS1` over the group (what the
+    parameters explain on their own, each alone: a lower bound on the group's closed
+    index) and `group_st = ΣST` (every effect a member takes part in: an upper bound on
+    the group's total index, a joint effect of two members counted twice); `rest_s1`,
+    `rest_st` likewise for the other parameters. Robust where summing second-order
+    indices is not: each S2 carries its own sampling error, and a closed index from
+    ΣS1 + ΣS2 adds them all up."""
+    members = set(group)
+    rows = []
+    for output, frame in sobol.groupby("output", sort=False):
+        totals = {}
+        for index in ("S1", "ST"):
+            values = frame[frame["index"] == index]
+            inside = values["parameter"].isin(members)
+            totals[f"group_{index.lower()}"] = float(values.loc[inside, "value"].sum())
+            totals[f"rest_{index.lower()}"] = float(values.loc[~inside, "value"].sum())
+        rows.append({"output": output, **totals})
+    return pd.DataFrame(rows, columns=["output", "group_s1", "group_st", "rest_s1", "rest_st"])

@@ -1,0 +1,24 @@
+# Calibration against reported responses (docs/pipeline.md): the sample runs are ordinary
+# design rows (design "calibration"); one job ranks them and refines the best through the
+# run cache. Nothing runs for a study without a `calibration:` section. Its tables
+# (CALIBRATION_KINDS, in ANALYSIS_DIR) are listed by analysis_tables() in inputs.smk,
+# with calibration_study(), the refinement's params.
+rule calibrate:
+    """Misfit of every sample, least_squares from the best (runs through the cache)."""
+    input:
+        results=ANALYSIS_RESULTS,
+    output:
+        **{kind: f"{ANALYSIS_DIR}/{kind}.parquet" for kind in CALIBRATION_KINDS},
+    log:
+        f"{ANALYSIS_LOGS}/calibrate.log",
+    conda:
+        "../envs/study.yaml"
+    resources:
+        mem_mb=SIMULATE_MEM_MB,
+        runtime=SIMULATE_RUNTIME_MIN,
+    params:
+        study=calibration_study,
+        cache=CACHE,
+        made_from=made_from(config, "calibration_samples"),
+    script:
+        "../scripts/calibrate.py"
