@@ -23,7 +23,7 @@ from snakemake.utils import validate
 from corrugation.study.config import check_config
 from corrugation.study.design import build_design
 from corrugation.study.factors import row_parameters, split_row
-from corrugation.study.runner import design_inputs, evaluate
+from corrugation.study.models import design_inputs, evaluate
 
 SCHEMA = str(Path(__file__).resolve().parents[1] / "workflow" / "schemas" / "config.schema.yaml")
 

@@ -88,7 +88,7 @@ def run_study(config: dict, cores: int, target: str) -> dict:
 def sample_runs(config: dict, n: int) -> dict:
     """Time `n` runs of the study's design, evenly spaced, in this process."""
     from corrugation.study.config import MODEL_INPUTS, model_parameters
-    from corrugation.study.runner import evaluate
+    from corrugation.study.models import evaluate
     from corrugation.study.shards import sharded_design
 
     design = sharded_design(config).drop_duplicates("run_id")

@@ -180,12 +180,12 @@ def test_a_damaged_history_leaves_the_results_alone(study):
 
 def test_a_write_that_fails_raises_storage_error(study, monkeypatch):
     config, root = study
-    import corrugation.study.runner as runner
+    import corrugation.study.shard_run as shard_run
 
     def full_disk(*args, **kwargs):
         raise OSError(28, "No space left on device")
 
-    monkeypatch.setattr(runner, "write_parquet_atomic", full_disk)
+    monkeypatch.setattr(shard_run, "write_parquet_atomic", full_disk)
     message = "shard 0: cannot write .*No space left on device.* the 10 runs it finished are in"
     with pytest.raises(StorageError, match=message):
         run_all(config, root, n_shards=1)

@@ -18,7 +18,7 @@ from corrugation.study.config import (
     made_from,
 )
 from corrugation.study.io import SchemaVersionError
-from corrugation.study.runner import check_results_dir
+from corrugation.study.results_dir import check_results_dir
 from corrugation.study.shards import shard_count, shard_paths
 from corrugation.study.variants import variant_fixed
 

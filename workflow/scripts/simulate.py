@@ -3,7 +3,7 @@
 import sys
 
 from corrugation.study.joblog import LineWriter, logged_job
-from corrugation.study.runner import StorageError, run_shard
+from corrugation.study.shard_run import StorageError, run_shard
 
 with logged_job(snakemake.log[0], "simulate") as logger:  # noqa: F821 (snakemake is injected)
     try:

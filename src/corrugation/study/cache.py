@@ -72,7 +72,7 @@ def metrics_problem(metrics, schema: dict[str, str] | None) -> str | None:
 class RunCache:
     """The runs finished so far, shared by every study under `root`.
 
-    `schema` ({metric name: dtype}, e.g. `runner.metric_dtypes(model)`) is what every
+    `schema` ({metric name: dtype}, e.g. `models.metric_dtypes(model)`) is what every
     entry must hold; without it, any finite numbers and bools are accepted.
     """
 

@@ -10,7 +10,7 @@ The misfit of a parameter point is the relative RMS over the `T` targets,
 `m = sqrt(mean_t ((y_t - y*_t) / |y*_t|)^2)`. `calibrate` ranks the samples by it and
 refines the best with `scipy.optimize.least_squares` in the box's unit coordinates
 (logarithmic for a log-uniform parameter), running each evaluation's targets through
-the same run cache (`runner.cached_run`), so a rerun computes nothing. Where the section
+the same run cache (`shard_run.cached_run`), so a rerun computes nothing. Where the section
 gives `plausible` ranges, the search is repeated inside them, so that the report can say
 whether a physically plausible track reproduces the targets, and at what misfit.
 """
@@ -39,7 +39,7 @@ from corrugation.study.config import (
 from corrugation.study.design import run_id, run_settings
 from corrugation.study.factors import factor_label, is_factor, row_parameters, split_row
 from corrugation.study.io import read_parquet_checked, write_parquet_atomic
-from corrugation.study.runner import cached_run
+from corrugation.study.shard_run import cached_run
 from corrugation.study.space import DISTRIBUTIONS, from_unit, to_unit
 
 __all__ = [

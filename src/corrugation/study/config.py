@@ -106,7 +106,7 @@ def made_from(config: dict, kind: str, name: str | None = None) -> str:
     design, shards and results (`name` unused); the model, fixed settings and the entry
     `name` for a history; the design settings, outputs and `allow_incomplete_sobol` for
     the analysis tables. Every table carries it (`io.write_parquet_atomic`), and a table
-    whose hash is not the current config's is rebuilt (`runner.check_results_dir`)."""
+    whose hash is not the current config's is rebuilt (`results_dir.check_results_dir`)."""
     from corrugation.simulation import MODEL_VERSION
     from corrugation.study.io import SCHEMA_VERSION
 

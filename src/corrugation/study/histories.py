@@ -1,0 +1,27 @@
+"""The time histories of one run of a study's model (`histories/<name>.parquet`)."""
+
+from __future__ import annotations
+
+import os
+
+from corrugation import ModelParameters, Scenario, simulate
+from corrugation.study.config import MODEL_INPUTS
+from corrugation.study.io import write_parquet_atomic
+from corrugation.study.variants import as_discretisation
+
+__all__ = ["write_history"]
+
+
+def write_history(
+    entry: dict, fixed: dict, output: str | os.PathLike, made_from: str | None = None
+) -> None:
+    """`histories/<name>.parquet`: the time histories of one run of the study's model."""
+    inputs = {name: float(entry[name]) for name in MODEL_INPUTS["vehicle_track"]}
+    result = simulate(
+        Scenario(**inputs),
+        discretisation=as_discretisation(fixed["discretisation"]),
+        contact=fixed["contact"],
+        params=ModelParameters.from_dict(fixed.get("params")),
+        history=True,
+    )
+    write_parquet_atomic(result.history, output, "history", made_from)

@@ -1,0 +1,53 @@
+"""The models a study can run: one run's metrics from its inputs.
+
+`vehicle_track` is the simulation (`corrugation.simulate`); `ishigami` is the
+closed-form test function of sensitivity analysis, used to check the study machinery.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import pandas as pd
+
+from corrugation import ModelParameters, Scenario, simulate
+from corrugation.study.config import MODEL_INPUTS, MODEL_METRICS
+from corrugation.study.factors import is_factor
+from corrugation.study.variants import as_discretisation
+
+__all__ = ["ISHIGAMI_A", "ISHIGAMI_B", "design_inputs", "evaluate", "ishigami", "metric_dtypes"]
+
+ISHIGAMI_A = 7.0
+ISHIGAMI_B = 0.1
+
+
+def ishigami(x1: float, x2: float, x3: float, a: float = ISHIGAMI_A, b: float = ISHIGAMI_B):
+    """Ishigami & Homma (1990): `y = sin x1 + a sin² x2 + b x3⁴ sin x1`."""
+    return math.sin(x1) + a * math.sin(x2) ** 2 + b * x3**4 * math.sin(x1)
+
+
+def metric_dtypes(model: str) -> dict[str, str]:
+    """Column types of a model's metrics; nullable where a failed run leaves a gap."""
+    special = {"contact_loss": "boolean", "elements_per_bay": "Int64", "n_steps": "Int64"}
+    return {name: special.get(name, "float64") for name in MODEL_METRICS[model]}
+
+
+def evaluate(model: str, inputs: dict, fixed: dict, params: ModelParameters) -> dict:
+    """The metrics of one run (plain Python numbers), or an exception."""
+    start = time.perf_counter()
+    if model == "ishigami":
+        y = ishigami(inputs["x1"], inputs["x2"], inputs["x3"])
+        return {"y": float(y), "wall_s": time.perf_counter() - start}
+    result = simulate(
+        Scenario(**inputs),
+        discretisation=as_discretisation(fixed["discretisation"]),
+        contact=fixed["contact"],
+        params=params,
+    )
+    return dict(result.metrics)
+
+
+def design_inputs(design: pd.DataFrame, model: str) -> list[str]:
+    """The input columns of a design: the model's, then its model-parameter factors."""
+    return [*MODEL_INPUTS[model], *(c for c in design.columns if is_factor(c))]

@@ -1,0 +1,150 @@
+"""Running one shard of a design: its distinct runs, through the run cache.
+
+A run that raises is recorded (`status = "failed"`, its `error`) and the shard goes on.
+Faults named by `CORRUGATION_FAULT_INJECT` (`corrugation.study.faults`) are applied
+before each run.
+"""
+
+from __future__ import annotations
+
+import os
+from typing import TextIO
+
+import pandas as pd
+
+from corrugation import ModelParameters
+from corrugation.study.cache import RunCache, metrics_problem
+from corrugation.study.config import MODEL_INPUTS, MODEL_METRICS
+from corrugation.study.design import verify_run_ids
+from corrugation.study.factors import is_factor, row_parameters, split_row
+from corrugation.study.faults import FAULT_ENV, apply_faults, parse_faults
+from corrugation.study.io import read_parquet_checked, write_parquet_atomic
+from corrugation.study.models import design_inputs, evaluate, metric_dtypes
+from corrugation.study.variants import VARIANT
+
+__all__ = ["DESIGN_COLUMNS", "STATUS_COLUMNS", "StorageError", "cached_run", "run_shard"]
+
+DESIGN_COLUMNS = ("run_id", "design", "design_index", "sweep")
+STATUS_COLUMNS = ("status", "error", "cached")
+
+
+class StorageError(OSError):
+    """A stage could not write its files (a full disk, a quota); nothing finished is lost."""
+
+
+def _log(log: TextIO | None, line: str) -> None:
+    if log is not None:
+        print(line, file=log, flush=True)
+
+
+def _describe(inputs: dict) -> str:
+    return " ".join(
+        f"{k}={v}" if isinstance(v, str) else f"{k}={v:.6g}" for k, v in inputs.items()
+    )
+
+
+def _shard_rows(design: pd.DataFrame, shard: int, model: str) -> pd.DataFrame:
+    variant = [VARIANT] if VARIANT in design else []
+    columns = ["run_id", *variant, *design_inputs(design, model)]
+    rows = design.loc[design["shard"] == shard, columns]
+    return rows.drop_duplicates("run_id")
+
+
+def _shard_frame(records: list[dict], model: str) -> pd.DataFrame:
+    columns = ["run_id", *MODEL_METRICS[model], *STATUS_COLUMNS]
+    frame = pd.DataFrame.from_records(records, columns=columns)
+    types = {"run_id": "str", **metric_dtypes(model)}
+    types |= {"status": "str", "error": "str", "cached": "bool"}
+    return frame.astype(types)
+
+
+def run_shard(
+    design_path: str | os.PathLike,
+    shard: int,
+    model: str,
+    fixed: dict,
+    cache_dir: str | os.PathLike,
+    output: str | os.PathLike,
+    log: TextIO | None = None,
+    variants: dict[str, dict] | None = None,
+    made_from: str | None = None,
+) -> dict:
+    """Run the distinct runs of one shard, reusing and filling the run cache.
+
+    `variants` ({name: fixed settings}, `study.variants.variant_fixed`) replaces `fixed`
+    for the rows of a design with a `variant` column.
+
+    Writes `runs/shard-NNNNN.parquet` (kind "shard"): `run_id`, the metrics, `status`,
+    `error`, `cached`. Returns counts: runs, computed, reused, failed. A file that cannot
+    be written (a full disk) raises `StorageError`; the runs finished before it are in
+    the cache, and a rerun reuses them.
+    """
+    design = read_parquet_checked(design_path, "design", [*DESIGN_COLUMNS, "shard"])
+    verify_run_ids(design, {"model": model, "fixed": fixed}, design_path, variants)
+    rows = _shard_rows(design, shard, model)
+    if rows.empty:
+        raise ValueError(f"shard {shard} has no runs in {design_path}")
+    faults = parse_faults(os.environ.get(FAULT_ENV, ""), MODEL_INPUTS[model])
+    counts = {"runs": len(rows), "computed": 0, "reused": 0, "failed": 0}
+    try:
+        cache = RunCache(cache_dir, metric_dtypes(model))
+        settings = (fixed, variants or {})
+        records = _run_rows(rows, model, settings, cache, faults, counts, log)
+        write_parquet_atomic(_shard_frame(records, model), output, "shard", made_from)
+    except OSError as error:
+        raise StorageError(
+            f"shard {shard}: cannot write ({error}); the {counts['computed']} runs it "
+            f"finished are in the cache {cache_dir} and a rerun reuses them"
+        ) from error
+    _log(log, f"shard {shard}: {counts['runs']} runs, {counts['computed']} computed, "
+              f"{counts['reused']} reused from the cache, {counts['failed']} failed")  # fmt: skip
+    return counts
+
+
+def _run_rows(rows, model, settings, cache, faults, counts, log) -> list[dict]:
+    study_fixed, variants = settings
+    names = list(rows.columns[1:])
+    records = []
+    params_of: dict[tuple, ModelParameters] = {}
+    for i, (run_id, *values) in enumerate(rows.itertuples(index=False, name=None), start=1):
+        pairs = zip(names, values, strict=True)
+        row = {n: v if isinstance(v, str) else float(v) for n, v in pairs}
+        variant = row.pop(VARIANT, None)
+        fixed = study_fixed if variant is None else variants[variant]
+        inputs, overrides = split_row(row)
+        key = (variant, *sorted((n, v) for n, v in row.items() if is_factor(n)))
+        if key not in params_of:
+            params_of[key] = row_parameters(fixed.get("params"), overrides)
+        params = params_of[key]
+        record, outcome = _one_run(run_id, inputs, model, fixed, params, cache, faults, log)
+        counts[outcome] += 1
+        records.append(record)
+        status = record["error"] if outcome == "failed" else f"{record['wall_s']:.3f} s"
+        where = "" if variant is None else f"{variant} "
+        _log(log, f"[{i}/{len(rows)}] {run_id} {where}{_describe(row)} {outcome}: {status}")
+    return records
+
+
+def _one_run(run_id, inputs, model, fixed, params, cache, faults, log=None) -> tuple[dict, str]:
+    cached, bad = cache.lookup(run_id)
+    if cached is not None:
+        return {"run_id": run_id, **cached, "status": "ok", "error": "", "cached": True}, "reused"
+    if bad is not None:
+        _log(log, f"cache entry {cache.path(run_id)} is bad ({bad}): recomputing it")
+    try:
+        apply_faults(faults, inputs)
+        metrics = evaluate(model, inputs, fixed, params)
+        problem = metrics_problem(metrics, cache.schema)
+        if problem is not None:
+            raise ValueError(f"metric {problem}")
+    except Exception as error:  # any failure of one run is data, not the end of the shard
+        message = f"{type(error).__name__}: {error}".replace("\n", " ")
+        return {"run_id": run_id, "status": "failed", "error": message, "cached": False}, "failed"
+    cache.put(run_id, metrics)
+    return {"run_id": run_id, **metrics, "status": "ok", "error": "", "cached": False}, "computed"
+
+
+def cached_run(run_id, inputs, model, fixed, params, cache) -> tuple[dict, str]:
+    """One run as a shard runs it, through `cache` (a `RunCache`): the shard-table
+    record and what happened (`computed`, `reused` or `failed`)."""
+    return _one_run(run_id, inputs, model, fixed, params, cache, [])
