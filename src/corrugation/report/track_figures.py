@@ -2,7 +2,7 @@
 track model changes the outputs over wavelength and speed (config/track_models.yaml).
 
 `track_figures(config, results)` returns `(name, Figure)` pairs like the other figure
-families; `figures.py` adds them to every study's figures and captions.
+families; `report.figures` adds them to every study's figures and captions.
 """
 
 from __future__ import annotations

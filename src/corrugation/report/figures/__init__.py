@@ -1,0 +1,220 @@
+"""The study's figures: one function per kind, each drawn only when its data exists.
+
+Every function takes DataFrames (the pipeline's tables) and returns `(name, Figure)`
+pairs; `write_figure` saves one as PNG (for the reports), SVG and PDF (for papers), each
+file atomically. Figures are built on `matplotlib.figure.Figure` directly, so no pyplot
+state and no GUI backend are involved.
+
+The package holds one module per figure family (`histories`, `oat`, `grid` with critical
+speed and contact loss, `sensitivity` with Sobol' and Morris), the shared look in
+`style`, and here the figure kinds, their report order and `make_figures`.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import matplotlib as mpl
+import pandas as pd
+from matplotlib.figure import Figure
+
+from corrugation.report.calibration import FIGURE_KINDS as CALIBRATION_FIGURE_KINDS
+from corrugation.report.calibration import calibration_figures
+from corrugation.report.figures.grid import (
+    contact_loss_figures,
+    critical_speed_figure,
+    grid_figures,
+)
+from corrugation.report.figures.histories import history_figures
+from corrugation.report.figures.oat import oat_figures
+from corrugation.report.figures.sensitivity import morris_figure, sobol_figures
+from corrugation.report.figures.style import (
+    FIGURE_FORMATS,
+    PNG_DPI,
+    QUANTITIES,
+    STYLE,
+    _short_name,
+    quantity_label,
+    quantity_words,
+    write_figure,
+)
+from corrugation.report.paper_figures import PAPER_FIGURE_KINDS, paper_figures
+from corrugation.report.track_figures import TRACK_FIGURE_KINDS, track_figures
+from corrugation.study.critical_speed import grid_other_factors
+from corrugation.study.io import read_parquet_checked
+from corrugation.study.variants import primary_variant
+
+__all__ = [
+    "FIGURE_FORMATS",
+    "FIGURE_KINDS",
+    "PNG_DPI",
+    "QUANTITIES",
+    "STYLE",
+    "describe_figure",
+    "figure_sort_key",
+    "make_figures",
+    "quantity_label",
+    "quantity_words",
+    "study_figures",
+    "write_figure",
+]
+
+# name prefix -> (title, caption). The longest matching prefix describes a figure.
+FIGURE_KINDS = {
+    "history_rail_under_wheel": (
+        "Rail deflection under the front wheel",
+        "Rail deflection under wheel 1 (positive downward) against the car body's position, "
+        "smooth rail beside corrugated rail, one panel per corrugation wavelength "
+        "(the paper's Fig. 2). The first 3 m of travel are settling and left out of metrics.",
+    ),
+    "history_rail_mid": (
+        "Mid-rail deflection",
+        "Deflection of the rail node at mid-length (a sleeper node) as the vehicle passes, "
+        "smooth beside corrugated rail, one panel per wavelength (the paper's Fig. 3).",
+    ),
+    "history_contact_force": (
+        "Contact force under the front wheel",
+        "Wheel-rail contact force of wheel 1 against the car body's position; below zero "
+        "(linear contact) or at zero (Hertz contact) the wheel has lost contact.",
+    ),
+    "oat_": (
+        "One-at-a-time sweep",
+        "Each output against one parameter, the others held at the study's base point "
+        "(the paper's Fig. 4 for axle load, Fig. 5 for speed). Failed runs are left out.",
+    ),
+    "critical_speed": (
+        "Critical speed against wavelength",
+        "Speed of the largest response on the speed grid for each wavelength, refined by a "
+        "parabola through the grid maximum and its neighbours (filled markers); open markers "
+        "sit on the grid's edge and are left out of the fit. The line is the least-squares "
+        "constant-frequency fit v_cr = f_res·λ (the paper's Fig. 6).",
+    ),
+    "grid_": (
+        "Response over speed and wavelength",
+        "The output over the full-factorial speed x wavelength grid (other parameters at "
+        "base, one panel per level of any further grid factor); white markers are the "
+        "critical speeds, the dashed line the constant-frequency fit. Blank cells failed.",
+    ),
+    "contact_loss_by_design": (
+        "Share of runs with contact loss, by design",
+        "Share of successful runs in which any contact force fell below zero (linear "
+        "contact) or any wheel left the rail (Hertz contact); counts above the bars.",
+    ),
+    "contact_loss_grid": (
+        "Share of runs with contact loss over speed and wavelength",
+        "Share of the grid's successful runs with contact loss in each speed x wavelength "
+        "cell (averaged over any further grid factor).",
+    ),
+    "sobol_indices": (
+        "Sobol' indices",
+        "First-order (S1) and total (ST) Sobol' indices of each output with 95 % bootstrap "
+        "confidence intervals. ST - S1 is the share of variance from interactions.",
+    ),
+    "sobol_s2": (
+        "Second-order Sobol' indices",
+        "Second-order Sobol' indices S2 of each parameter pair, with their 95 % bootstrap "
+        "half-widths.",
+    ),
+    "sobol_convergence": (
+        "Convergence of the Sobol' indices",
+        "S1 (dashed) and ST (solid) from the first N base samples of the same Sobol' "
+        "sequence, with 95 % bootstrap bands: settled indices no longer move with N.",
+    ),
+    "morris": (
+        "Morris screening",
+        "Mean absolute elementary effect μ* against its standard deviation σ (unit-cube "
+        "steps), with the 95 % interval of μ*. Far right: influential; high σ: non-linear "
+        "or interacting. Dashed: σ = μ*.",
+    ),
+    **PAPER_FIGURE_KINDS,
+    **TRACK_FIGURE_KINDS,
+}
+FIGURE_KINDS.update(CALIBRATION_FIGURE_KINDS)
+
+FIGURE_ORDER = [
+    "history_rail_under_wheel",
+    "history_rail_mid",
+    "history_contact_force",
+    "oat_",
+    "critical_speed",
+    "grid_",
+    "contact_loss_by_design",
+    "contact_loss_grid",
+    "sobol_indices",
+    "sobol_s2",
+    "sobol_convergence",
+    "morris",
+    "calibration_misfit_map",
+    *PAPER_FIGURE_KINDS,
+    *TRACK_FIGURE_KINDS,
+]
+
+
+def _figure_kind(name: str) -> str:
+    matches = [prefix for prefix in FIGURE_KINDS if name.startswith(prefix)]
+    if not matches:
+        raise ValueError(f"figure {name!r} has no entry in FIGURE_KINDS")
+    return max(matches, key=len)
+
+
+def describe_figure(name: str) -> tuple[str, str]:
+    """The title and caption of the figure called `name` (e.g. `oat_speed_kmh`)."""
+    kind = _figure_kind(name)
+    title, caption = FIGURE_KINDS[kind]
+    if kind in ("oat_", "grid_"):
+        title = f"{title}: {_short_name(name[len(kind) :])}"
+    return title, caption
+
+
+def figure_sort_key(name: str) -> tuple[int, str]:
+    """Report order: the order of `FIGURE_ORDER`, then by name."""
+    return FIGURE_ORDER.index(_figure_kind(name)), name
+
+
+def study_figures(
+    config: dict,
+    results: pd.DataFrame,
+    tables: dict[str, pd.DataFrame],
+    histories: dict[str, pd.DataFrame],
+) -> list[tuple[str, Figure]]:
+    """Every figure the study's data supports; `tables` is keyed by kind (`sobol`, ...).
+    A study with variants draws its first variant here, and all of them in the paper
+    figures (`report.paper_figures`) when it is a `paper_check` study."""
+    every_variant = results
+    results, tables = primary_variant(config, results, tables)
+    outputs = list(config["outputs"])
+    factors = list(config.get("designs", {}).get("grid", {}).get("factors", {}))
+    critical, fit = tables.get("critical_speed"), tables.get("critical_speed_fit")
+    other = grid_other_factors(factors) if factors else []
+    with mpl.rc_context(STYLE):
+        return [
+            *history_figures(list(config.get("histories") or []), histories),
+            *oat_figures(results, outputs, dict(config.get("base") or {})),
+            *critical_speed_figure(critical, fit, other),
+            *grid_figures(results, outputs, factors, critical, fit),
+            *contact_loss_figures(results, factors),
+            *sobol_figures(tables.get("sobol"), tables.get("sobol_convergence")),
+            *morris_figure(tables.get("morris")),
+            *calibration_figures(config, tables),
+            *paper_figures(config, every_variant),
+            *track_figures(config, results),
+        ]
+
+
+def make_figures(
+    config: dict,
+    results_path: str | os.PathLike,
+    table_paths: dict[str, str | os.PathLike],
+    history_paths: dict[str, str | os.PathLike],
+    out_dir: str | os.PathLike,
+) -> list[Path]:
+    """Read the tables, draw every figure they support into `out_dir`; return the files."""
+    results = read_parquet_checked(results_path, "results")
+    tables = {kind: read_parquet_checked(path, kind) for kind, path in table_paths.items()}
+    histories = {name: read_parquet_checked(p, "history") for name, p in history_paths.items()}
+    Path(out_dir).mkdir(parents=True, exist_ok=True)
+    written = []
+    for name, fig in study_figures(config, results, tables, histories):
+        written += write_figure(fig, out_dir, name)
+    return written

@@ -1,0 +1,151 @@
+"""The look every figure shares: the style, the quantities' labels and units, the
+panel layout, and `write_figure` (PNG, SVG and PDF, each file atomically)."""
+
+from __future__ import annotations
+
+import math
+import os
+from pathlib import Path
+
+import matplotlib as mpl
+import pandas as pd
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
+
+from corrugation.study.factors import factor_label, is_factor
+from corrugation.study.io import atomic_path
+
+__all__ = [
+    "FIGURE_FORMATS",
+    "PNG_DPI",
+    "QUANTITIES",
+    "STYLE",
+    "quantity_label",
+    "quantity_words",
+    "write_figure",
+]
+
+FIGURE_FORMATS = ("png", "svg", "pdf")
+PNG_DPI = 150
+
+# One look for every figure: small serif-free type, light grid, no top/right spines.
+STYLE = {
+    "font.size": 8.5,
+    "axes.titlesize": 9,
+    "axes.labelsize": 8.5,
+    "legend.fontsize": 7.5,
+    "legend.frameon": False,
+    "xtick.labelsize": 8,
+    "ytick.labelsize": 8,
+    "axes.grid": True,
+    "grid.alpha": 0.3,
+    "grid.linewidth": 0.6,
+    "axes.spines.top": False,
+    "axes.spines.right": False,
+    "lines.linewidth": 1.3,
+    "lines.markersize": 4,
+    "axes.prop_cycle": mpl.cycler(color=mpl.colormaps["tab10"].colors),
+    "figure.constrained_layout.use": True,
+    "svg.hashsalt": "corrugation",
+}
+
+# name -> (axis label, short name for titles and ticks, unit); "–" marks a dimensionless
+# quantity.
+QUANTITIES = {
+    "depth_mm": ("corrugation depth d", "depth d", "mm"),
+    "wavelength_m": ("corrugation wavelength λ", "wavelength λ", "m"),
+    "axle_load_t": ("axle load Q", "axle load Q", "t"),
+    "speed_kmh": ("train speed v", "speed v", "km/h"),
+    "rail_disp_max_mm": ("max rail deflection under a wheel", "rail deflection", "mm"),
+    "rail_disp_mid_max_mm": ("max mid-rail deflection", "mid-rail deflection", "mm"),
+    "static_rail_disp_mm": ("static rail deflection", "static deflection", "mm"),
+    "contact_force_max_kN": ("max contact force", "max contact force", "kN"),
+    "contact_force_min_kN": ("min contact force", "min contact force", "kN"),
+    "dynamic_factor": ("dynamic factor P_max/P_0", "dynamic factor", "–"),
+    "wheel_disp_max_mm": ("max wheel displacement", "wheel displacement", "mm"),
+    "carbody_acc_max_ms2": ("max car-body acceleration", "car-body acceleration", "m/s²"),
+    "contact_loss": ("contact loss", "contact loss", "share of runs"),
+    "y": ("Ishigami function y", "y", "–"),
+    "x1": ("x1", "x1", "–"),
+    "x2": ("x2", "x2", "–"),
+    "x3": ("x3", "x3", "–"),
+}
+
+
+def _quantity(name: str) -> tuple[str, str, str]:
+    """(label, short name, unit); a model-parameter factor's from its field name."""
+    if name in QUANTITIES or not is_factor(name):
+        return QUANTITIES.get(name, (name, name, "–"))
+    label, unit = factor_label(name)
+    return label, label, unit
+
+
+def quantity_label(name: str) -> str:
+    """Axis label with unit: `"train speed v (km/h)"`; unknown names stand as they are."""
+    label, _, unit = _quantity(name)
+    return f"{label} ({unit})"
+
+
+def quantity_words(name: str) -> tuple[str, str]:
+    """(label, unit) for sentences: `("train speed v", "km/h")`; "–" if dimensionless."""
+    label, _, unit = _quantity(name)
+    return label, unit
+
+
+def _quantity_unit(name: str) -> str:
+    return _quantity(name)[2]
+
+
+def _short_name(name: str) -> str:
+    return _quantity(name)[1]
+
+
+def _grid_shape(n_panels: int, max_cols: int = 3) -> tuple[int, int]:
+    cols = min(n_panels, max_cols)
+    return math.ceil(n_panels / cols), cols
+
+
+def _panels(n_panels: int, panel_width_in: float = 3.3, panel_height_in: float = 2.7):
+    """A figure of `n_panels` axes in rows of at most three; unused axes removed."""
+    rows, cols = _grid_shape(n_panels)
+    fig = Figure(figsize=(max(panel_width_in * cols, 4.5), panel_height_in * rows + 0.5))
+    axes = fig.subplots(rows, cols, squeeze=False).ravel()
+    for ax in axes[n_panels:]:
+        ax.remove()
+    return fig, list(axes[:n_panels])
+
+
+def _figure_legend(fig: Figure, ax: Axes, max_cols: int = 4) -> None:
+    """One legend for all panels, below them, from the entries of `ax`."""
+    handles, labels = ax.get_legend_handles_labels()
+    if handles:
+        fig.legend(handles, labels, loc="outside lower center", ncols=min(len(labels), max_cols))
+
+
+def _ok(rows: pd.DataFrame) -> pd.DataFrame:
+    return rows[rows["status"] == "ok"]
+
+
+def _format_value(value: float | str) -> str:
+    return value if isinstance(value, str) else f"{value:.5g}"  # str: a track-model factor
+
+
+def _base_text(base: dict, skip: set[str]) -> str:
+    parts = [
+        f"{_short_name(name)} = {_format_value(value)} {_quantity_unit(name)}"
+        for name, value in base.items()
+        if name not in skip
+    ]
+    return ", ".join(parts)
+
+
+def write_figure(fig: Figure, out_dir: str | os.PathLike, name: str) -> list[Path]:
+    """Save `fig` as `<name>.png`, `.svg` and `.pdf` in `out_dir`, each atomically."""
+    paths = []
+    for fmt in FIGURE_FORMATS:
+        path = Path(out_dir) / f"{name}.{fmt}"
+        metadata = {"png": {}, "svg": {"Date": None}, "pdf": {"CreationDate": None}}[fmt]
+        with mpl.rc_context(STYLE), atomic_path(path) as tmp:
+            fig.savefig(tmp, format=fmt, dpi=PNG_DPI, metadata=metadata)
+        paths.append(path)
+    return paths
