@@ -12,6 +12,7 @@ from corrugation import __version__
 from corrugation.model.contact import CONTACT_LAWS
 from corrugation.model.rail import RAIL_THEORIES
 from corrugation.model.supports import SUPPORT_MODELS
+from corrugation.names import unit_table
 from corrugation.scenario import (
     DEFAULT_CONTACT,
     DISCRETISATIONS,
@@ -20,24 +21,11 @@ from corrugation.scenario import (
     Scenario,
 )
 from corrugation.solver.discretisation import DEFAULT_BUDGET
+from corrugation.solver.metrics import METRIC_NAMES
 
 __all__ = ["main"]
 
-UNITS = {
-    "rail_disp_max_mm": "mm",
-    "rail_disp_mid_max_mm": "mm",
-    "static_rail_disp_mm": "mm",
-    "contact_force_max_kN": "kN",
-    "contact_force_min_kN": "kN",
-    "dynamic_factor": "-",
-    "contact_loss": "",
-    "wheel_disp_max_mm": "mm",
-    "carbody_acc_max_ms2": "m/s²",
-    "dt_s": "s",
-    "elements_per_bay": "",
-    "n_steps": "",
-    "wall_s": "s",
-}
+UNITS = unit_table(METRIC_NAMES)
 
 
 def _parser() -> argparse.ArgumentParser:

@@ -19,6 +19,7 @@ from corrugation.model.contact import CONTACT_LAWS, ContactParameters
 from corrugation.model.rail import RAIL_THEORIES, RailParameters
 from corrugation.model.supports import SUPPORT_MODELS, SupportParameters
 from corrugation.model.vehicle import VehicleParameters, car_body_mass_kg
+from corrugation.names import KMH_PER_MS
 
 __all__ = [
     "DEFAULT_CONTACT",
@@ -253,7 +254,7 @@ class Scenario:
 
     @property
     def speed_m_per_s(self) -> float:
-        return self.speed_kmh / 3.6
+        return self.speed_kmh / KMH_PER_MS
 
     def validate(self, vehicle: VehicleParameters | None = None) -> None:
         """Raise `ValueError` naming the field, its value and what is allowed."""

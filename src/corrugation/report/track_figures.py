@@ -13,6 +13,7 @@ import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
+from corrugation.names import KMH_PER_MS
 from corrugation.scenario import ModelParameters
 from corrugation.solver.receptance import (
     POSITIONS,
@@ -79,7 +80,7 @@ def _excitation_band_hz(results: pd.DataFrame) -> tuple[float, float] | None:
     rows = results[results["depth_mm"] > 0] if "depth_mm" in results else results
     if rows.empty:
         return None
-    f = rows["speed_kmh"].astype(float) / 3.6 / rows["wavelength_m"].astype(float)
+    f = rows["speed_kmh"].astype(float) / KMH_PER_MS / rows["wavelength_m"].astype(float)
     return float(f.min()), float(f.max())
 
 

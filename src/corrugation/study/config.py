@@ -16,6 +16,7 @@ import math
 import re
 
 from corrugation.model.system import build_system
+from corrugation.names import KMH_PER_MS, MODEL_INPUTS
 from corrugation.scenario import MAX_SPEED_KMH, ModelParameters, Scenario
 from corrugation.solver.discretisation import run_size
 from corrugation.solver.metrics import METRIC_NAMES
@@ -49,10 +50,6 @@ __all__ = [
     "study_inputs",
 ]
 
-MODEL_INPUTS = {
-    "vehicle_track": ("depth_mm", "wavelength_m", "axle_load_t", "speed_kmh"),
-    "ishigami": ("x1", "x2", "x3"),
-}
 # What one run returns: every metric of the simulator, or the Ishigami function's `y`.
 MODEL_METRICS = {"vehicle_track": METRIC_NAMES, "ishigami": ("y", "wall_s")}
 # Timing is not a result: it changes from run to run.
@@ -611,7 +608,7 @@ def run_cost(values: dict, discretisation: str, params: ModelParameters, travel:
         discretisation,
         values["depth_mm"] / 1000.0,
         values["wavelength_m"],
-        values["speed_kmh"] / 3.6,
+        values["speed_kmh"] / KMH_PER_MS,
         params.rail,
         travel,
         supports=params.supports,

@@ -13,6 +13,7 @@ import os
 import numpy as np
 import pandas as pd
 
+from corrugation.names import KMH_PER_MS
 from corrugation.study.io import read_parquet_checked, write_parquet_atomic
 from corrugation.study.sensitivity import failed_runs_mask
 
@@ -28,7 +29,6 @@ __all__ = [
 
 log = logging.getLogger(__name__)
 
-KMH_PER_MS = 3.6
 SPEED = "speed_kmh"
 WAVELENGTH = "wavelength_m"
 

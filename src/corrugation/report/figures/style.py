@@ -12,6 +12,7 @@ import pandas as pd
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
+from corrugation.names import figure_quantities
 from corrugation.study.factors import factor_label, is_factor
 from corrugation.study.io import atomic_path
 
@@ -50,26 +51,8 @@ STYLE = {
 }
 
 # name -> (axis label, short name for titles and ticks, unit); "–" marks a dimensionless
-# quantity.
-QUANTITIES = {
-    "depth_mm": ("corrugation depth d", "depth d", "mm"),
-    "wavelength_m": ("corrugation wavelength λ", "wavelength λ", "m"),
-    "axle_load_t": ("axle load Q", "axle load Q", "t"),
-    "speed_kmh": ("train speed v", "speed v", "km/h"),
-    "rail_disp_max_mm": ("max rail deflection under a wheel", "rail deflection", "mm"),
-    "rail_disp_mid_max_mm": ("max mid-rail deflection", "mid-rail deflection", "mm"),
-    "static_rail_disp_mm": ("static rail deflection", "static deflection", "mm"),
-    "contact_force_max_kN": ("max contact force", "max contact force", "kN"),
-    "contact_force_min_kN": ("min contact force", "min contact force", "kN"),
-    "dynamic_factor": ("dynamic factor P_max/P_0", "dynamic factor", "–"),
-    "wheel_disp_max_mm": ("max wheel displacement", "wheel displacement", "mm"),
-    "carbody_acc_max_ms2": ("max car-body acceleration", "car-body acceleration", "m/s²"),
-    "contact_loss": ("contact loss", "contact loss", "share of runs"),
-    "y": ("Ishigami function y", "y", "–"),
-    "x1": ("x1", "x1", "–"),
-    "x2": ("x2", "x2", "–"),
-    "x3": ("x3", "x3", "–"),
-}
+# quantity. From the one registry of names (`corrugation.names`).
+QUANTITIES = figure_quantities()
 
 
 def _quantity(name: str) -> tuple[str, str, str]:
