@@ -22,6 +22,7 @@ from corrugation.scenario import (
 )
 from corrugation.solver.discretisation import DEFAULT_BUDGET
 from corrugation.solver.metrics import METRIC_NAMES
+from corrugation.study.factors import is_factor, row_parameters, split_row
 
 __all__ = ["main"]
 
@@ -164,13 +165,13 @@ def model_parameters(args: argparse.Namespace) -> ModelParameters:
         overrides.setdefault("rail", {})["theory"] = args.rail_theory
     if args.supports_model:
         overrides.setdefault("supports", {})["model"] = args.supports_model
+    named = {}
     for item in args.param:
         name, sep, value = item.partition("=")
-        group, dot, field = name.partition(".")
-        if not sep or not dot or not field:
+        if not sep or not is_factor(name):
             raise ValueError(f"--param {item!r} must be written GROUP.FIELD=VALUE")
-        overrides.setdefault(group, {})[field] = _number_or_text(value)
-    return ModelParameters.from_dict(overrides)
+        named[name] = _number_or_text(value)
+    return row_parameters(overrides, split_row(named)[1])
 
 
 def _receptance_table(args: argparse.Namespace, params: ModelParameters):

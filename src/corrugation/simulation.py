@@ -8,7 +8,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 import pandas as pd
 
-from corrugation.model.system import TrackSystem, build_system
+from corrugation.model.system import TrackSystem, build_system, run_path_m
 from corrugation.scenario import (
     DEFAULT_CONTACT,
     RESULT_BOUNDS,
@@ -132,7 +132,7 @@ def check_run_size(
         value = limits[key]
         if isinstance(value, bool) or not isinstance(value, int | float) or not value > 0:
             raise ValueError(f"budget.{key} = {value!r} must be a number > 0")
-    travel = build_system(params, scenario, 2, "linear").travel_m
+    _, travel = run_path_m(params)
     size = run_size(
         discretisation,
         scenario.depth_m,

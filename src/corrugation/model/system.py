@@ -35,6 +35,7 @@ __all__ = [
     "START_MARGIN_M",
     "TrackSystem",
     "build_system",
+    "run_path_m",
     "track_matrices",
 ]
 
@@ -168,13 +169,12 @@ def track_matrices(
     return m_r.tocsr(), s.damping.tocsr(), (k_r + s.stiffness).tocsr()
 
 
-def build_system(params, scenario, elements_per_bay: int, law: str) -> TrackSystem:
-    """Assemble the system for `scenario` (a `Scenario`) with model `params`."""
-    mesh = RailMesh(params.rail, elements_per_bay)
-    m_t, c_t, k_t = track_matrices(mesh, params.supports)
-    m_v, c_v, k_v, gravity = vehicle_matrices(params.vehicle, scenario.axle_load_t)
+def run_path_m(params) -> tuple[float, float]:
+    """(car-body start position, travel) of every run (docs/model.md, "Loads, start and
+    end of a run"): the rear wheel starts `START_MARGIN_M` from the rail's left end and the
+    front wheel stops `END_MARGIN_M` from its right end. `ValueError` if the rail leaves
+    no travel beyond the settling distance. Needs no matrices: run-size checks call it."""
     offsets = wheel_offsets_m(params.vehicle)
-    p0 = static_wheel_load_n(scenario.axle_load_t)
     start = START_MARGIN_M - offsets[-1]
     travel = (params.rail.length_m - END_MARGIN_M - offsets[0]) - start
     if travel <= SETTLING_DISTANCE_M:
@@ -182,6 +182,17 @@ def build_system(params, scenario, elements_per_bay: int, law: str) -> TrackSyst
             f"rail length_m = {params.rail.length_m} leaves {travel:.2f} m of travel; "
             f"the vehicle needs more than {SETTLING_DISTANCE_M} m after the margins"
         )
+    return float(start), float(travel)
+
+
+def build_system(params, scenario, elements_per_bay: int, law: str) -> TrackSystem:
+    """Assemble the system for `scenario` (a `Scenario`) with model `params`."""
+    mesh = RailMesh(params.rail, elements_per_bay)
+    m_t, c_t, k_t = track_matrices(mesh, params.supports)
+    m_v, c_v, k_v, gravity = vehicle_matrices(params.vehicle, scenario.axle_load_t)
+    offsets = wheel_offsets_m(params.vehicle)
+    p0 = static_wheel_load_n(scenario.axle_load_t)
+    start, travel = run_path_m(params)
     return TrackSystem(
         mesh=mesh,
         track_mass=m_t,

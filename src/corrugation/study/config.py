@@ -15,7 +15,7 @@ import json
 import math
 import re
 
-from corrugation.model.system import build_system
+from corrugation.model.system import run_path_m
 from corrugation.names import KMH_PER_MS, MODEL_INPUTS
 from corrugation.scenario import MAX_SPEED_KMH, ModelParameters, Scenario
 from corrugation.solver.discretisation import run_size
@@ -597,7 +597,7 @@ def _check_budget(config: dict, params: ModelParameters) -> None:
 def travel_m(params: ModelParameters) -> float:
     """How far the vehicle travels in every run (the rail length less the margins)."""
     try:
-        return build_system(params, Scenario(), 2, "linear").travel_m
+        return run_path_m(params)[1]
     except ValueError as error:
         raise ConfigError(f"config fixed.params: {error}") from error
 
