@@ -6,14 +6,24 @@ VENV := .venv
 BIN := $(VENV)/bin
 CORES ?= all
 STAMP := $(VENV)/.installed
+# Every package of .venv, pinned with its hashes (made by `make lock` from pyproject.toml's
+# ranges); the package itself goes in editable, without build isolation, its build backend
+# being in the lock too.
+LOCK := requirements.lock
 
-.PHONY: run test slurm-test lint format bench clean-results
+.PHONY: run test slurm-test lint format bench clean-results lock
 
-$(STAMP): pyproject.toml
+$(STAMP): $(LOCK) pyproject.toml
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[dev]'
+	$(BIN)/python -m pip install --quiet --require-hashes -r $(LOCK)
+	$(BIN)/python -m pip install --quiet --no-deps --no-build-isolation -e .
 	touch $(STAMP)
+
+# Refresh the lock: the newest releases within pyproject.toml's ranges, one resolution for
+# every Python and platform the project supports, every file's hash. Commit the result.
+lock: $(STAMP)
+	$(BIN)/uv pip compile pyproject.toml --extra dev --generate-hashes --universal \
+		--python-version 3.11 --fork-strategy fewest --quiet -o $(LOCK)
 
 run: $(STAMP)
 	$(BIN)/snakemake --cores $(CORES)
