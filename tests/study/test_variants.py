@@ -24,9 +24,11 @@ from corrugation.study.variants import study_grid_factors, variant_fixed
 
 REPO = Path(__file__).resolve().parents[2]
 SCHEMA = REPO / "workflow" / "schemas" / "config.schema.yaml"
-# sha256 of the default study's run_ids, one per line in design order, as main computed
-# them before variants existed: adding the mechanism must not move a single hash.
-DEFAULT_RUN_IDS_SHA256 = "5183ee186ef904579b78775fe965c98b3e4d5061a9be90426e97153c292c130b"
+# sha256 of the default study's run_ids, one per line in design order: adding variants
+# must not move a single hash. Pinned on the quantised design (space.SIGNIFICANT_DIGITS),
+# which does not hang on the last bit of numpy's exp/log (tests/study/test_run_identity.py),
+# so it holds on any CPU.
+DEFAULT_RUN_IDS_SHA256 = "cf69ccc6f1a7ea37ae7924e9a3303837037752a3d1ee02723774fb17c9d03236"
 
 
 def load(name: str) -> dict:
