@@ -30,6 +30,7 @@ include: "workflow/rules/report.smk"
 if workflow.is_main_process:
     try:
         checked_results(RESULTS, pipeline_tables())
+        checked_cache(CACHE)
     except ConfigError as error:
         raise ConfigError(str(error)) from None
 

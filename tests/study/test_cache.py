@@ -6,7 +6,7 @@ import json
 
 import pytest
 
-from corrugation.study.cache import RunCache
+from corrugation.study.cache import CACHE_FORMAT, CacheFormatError, RunCache, check_format
 
 METRICS = {"y": 0.1 + 0.2, "wall_s": 1e-6, "contact_loss": False, "n_steps": 12}
 
@@ -54,3 +54,34 @@ def test_non_finite_metrics_are_not_cached(tmp_path):
     with pytest.raises(ValueError, match=r"metric y = nan is not finite \(run r1\)"):
         RunCache(tmp_path).put("r1", {"y": float("nan")})
     assert not list(tmp_path.rglob("*"))
+
+
+def test_an_older_cache_is_announced_once_and_upgraded(tmp_path):
+    """A cache from before formats (format 1) holds run ids of unrounded samples: the
+    user is told what is reused and what is computed again, once."""
+    cache = RunCache(tmp_path)
+    for i in range(3):
+        cache.put(f"{i:016x}", METRICS)
+    notice = check_format(tmp_path)
+    assert "holds 3 runs of cache format 1" in notice and "computed again" in notice
+    assert (tmp_path / "FORMAT").read_text() == f"{CACHE_FORMAT}\n"
+    assert check_format(tmp_path) is None  # once
+    assert cache.get("0000000000000000") == METRICS  # nothing is deleted
+
+
+def test_a_new_cache_is_marked_without_a_notice(tmp_path):
+    assert check_format(tmp_path / "cache") is None
+    assert (tmp_path / "cache" / "FORMAT").read_text().strip() == str(CACHE_FORMAT)
+
+
+def test_a_dry_run_writes_no_format_file(tmp_path):
+    RunCache(tmp_path).put("abcdef0123456789", METRICS)
+    assert "cache format 1" in check_format(tmp_path, write=False)
+    assert not (tmp_path / "FORMAT").exists()
+
+
+@pytest.mark.parametrize("text", [f"{CACHE_FORMAT + 1}\n", "two\n"])
+def test_a_newer_or_foreign_format_is_refused(tmp_path, text):
+    (tmp_path / "FORMAT").write_text(text)
+    with pytest.raises(CacheFormatError, match="FORMAT|newer"):
+        check_format(tmp_path)

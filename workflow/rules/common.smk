@@ -17,6 +17,7 @@ from corrugation.study.config import (
     format_schema_error,
     made_from,
 )
+from corrugation.study.cache import CacheFormatError, check_format
 from corrugation.study.io import SchemaVersionError
 from corrugation.study.results_dir import check_results_dir
 from corrugation.study.shards import shard_count, shard_paths
@@ -76,6 +77,17 @@ def checked_results(results_dir, expected):
             "runs from the cache",
             file=sys.stderr,
         )
+
+
+def checked_cache(root):
+    """One notice for a cache of an older format (its FORMAT file updated, not in a dry
+    run); a refusal for a newer one."""
+    try:
+        notice = check_format(root, write=not is_dry_run(sys.argv[1:]))
+    except CacheFormatError as error:
+        raise ConfigError(str(error)) from None
+    if notice:
+        print(f"corrugation: {notice}", file=sys.stderr)
 
 
 def checked_config_files(paths):

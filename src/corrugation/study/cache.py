@@ -12,6 +12,12 @@ mistyped or non-finite is a miss (`RunCache.lookup` says why), and is overwritte
 recomputed run. Entries written before checksums existed (same schema version) are
 still read when their metrics pass the schema check, and gain a checksum then.
 
+The cache's format (`CACHE_FORMAT`, in `<root>/FORMAT`) says how its run ids were made.
+Format 2 hashes sampled inputs rounded to ten significant digits (`study.space`), so
+the ids of Sobol', Morris and calibration rows changed from format 1; OAT, grid and
+fixed-input rows kept theirs. `check_format` says so once when a study opens an older
+cache (its sampled runs are computed again, once), and refuses a newer one.
+
 JSON, not Parquet: writing takes ~1 ms (mostly the fsync) against ~4 ms, reading
 ~0.02 ms against ~2 ms, and Python's float repr round-trips exactly, so a cached run
 gives bit-identical results. Only successful runs are cached: a failure may be
@@ -28,7 +34,66 @@ from pathlib import Path
 
 from corrugation.study.io import SCHEMA_VERSION, atomic_path
 
-__all__ = ["RunCache", "checksum", "metrics_problem"]
+__all__ = [
+    "CACHE_FORMAT",
+    "CacheFormatError",
+    "RunCache",
+    "check_format",
+    "checksum",
+    "metrics_problem",
+]
+
+CACHE_FORMAT = 2
+FORMAT_FILE = "FORMAT"
+
+
+class CacheFormatError(ValueError):
+    """The cache was written by a newer corrugation, or its FORMAT file is not ours."""
+
+
+def _found_format(root: Path) -> int | None:
+    """The cache's format; None for a cache without a FORMAT file."""
+    try:
+        text = (root / FORMAT_FILE).read_text().strip()
+    except FileNotFoundError:
+        return None
+    if not text.isdigit():
+        raise CacheFormatError(
+            f"{root / FORMAT_FILE} holds {text[:40]!r}, not a cache format number; "
+            f"delete it or point the study at another cache"
+        )
+    return int(text)
+
+
+def check_format(root: str | os.PathLike, write: bool = True) -> str | None:
+    """What a user should know about the cache at `root` before a study uses it, or None.
+
+    A cache of an older format (or one from before formats, which is format 1) gets one
+    notice and, with `write`, the current FORMAT file; so does nothing else. A newer
+    format raises `CacheFormatError`: its run ids may mean other runs.
+    """
+    root = Path(root)
+    found = _found_format(root)
+    if found == CACHE_FORMAT:
+        return None
+    if found is not None and found > CACHE_FORMAT:
+        raise CacheFormatError(
+            f"{root} is cache format {found}, written by a newer corrugation; this one "
+            f"reads format {CACHE_FORMAT}: upgrade, or point the study at another cache"
+        )
+    entries = sum(1 for _ in root.glob("??/*.json")) if root.is_dir() else 0
+    if write:
+        with atomic_path(root / FORMAT_FILE) as tmp:
+            tmp.write_text(f"{CACHE_FORMAT}\n")
+    if not entries:
+        return None
+    return (
+        f"{root} holds {entries} runs of cache format {found or 1}: since format "
+        f"{CACHE_FORMAT} sampled inputs are rounded to ten significant digits, so the "
+        "Sobol', Morris and calibration runs have new run ids and are computed again "
+        "(once); OAT, grid and fixed-input runs are reused. The old entries stay unused: "
+        f"delete {root} to reclaim their space"
+    )
 
 
 def checksum(run_id: str, metrics: dict) -> str:
