@@ -4,8 +4,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numba as nb
 import numpy as np
+
+from corrugation.jit import njit
 
 __all__ = [
     "CONTACT_LAWS",
@@ -88,7 +89,7 @@ def contact_force_in_series(
     return force, tangent / (1.0 + g * tangent)
 
 
-@nb.njit(cache=True)
+@njit
 def contact_force_into(delta, law, kh, g, force, tangent):
     """`contact_force` for compiled callers: forces and tangents into `force`, `tangent`;
     `law` is `LAW_CODES[name]`."""

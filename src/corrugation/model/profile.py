@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
-import numba as nb
 import numpy as np
+
+from corrugation.jit import njit
 
 __all__ = ["corrugation_dip", "dip_at"]
 
@@ -14,7 +15,7 @@ def corrugation_dip(x_m, depth_m: float, wavelength_m: float):
     return 0.5 * depth_m * (1.0 - np.cos(2.0 * np.pi * np.asarray(x_m) / wavelength_m))
 
 
-@nb.njit(cache=True)
+@njit
 def dip_at(x_m, depth_m, wavelength_m):
     """`r(x)` at one point, for the fast solver's kernel (same formula)."""
     return 0.5 * depth_m * (1.0 - np.cos(2.0 * np.pi * x_m / wavelength_m))

@@ -14,9 +14,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numba as nb
 import numpy as np
 import scipy.sparse as sp
+
+from corrugation.jit import njit
 
 __all__ = [
     "RAIL_DOF_PER_NODE",
@@ -135,7 +136,7 @@ class RailMesh:
         return locate_element(x_m, self.element_length_m, self.n_elements)
 
 
-@nb.njit(cache=True)
+@njit
 def locate_element(x_m, element_length_m, n_elements):
     """Element holding `x_m` (clamped to the rail) and the local coordinate from its left node."""
     e = min(max(int(x_m // element_length_m), 0), n_elements - 1)
@@ -168,7 +169,7 @@ def element_stiffness(bending_stiffness: float, length: float) -> np.ndarray:
     )
 
 
-@nb.njit(cache=True)
+@njit
 def shape_functions_into(e, length, phi, out):
     """Deflection shape functions `N(e)` at local coordinate `e` into `out` (4,).
 
@@ -305,7 +306,7 @@ def rail_matrices(mesh: RailMesh) -> tuple[sp.csr_matrix, sp.csr_matrix]:
     return m.tocsr(), k.tocsr()
 
 
-@nb.njit(cache=True)
+@njit
 def _iie_stiffness(ei, kga, length, out):
     """Friedman & Kosmatka's IIE stiffness of one element (their closed form) into `out`."""
     phi = 12.0 * ei / (kga * length * length)
@@ -321,7 +322,7 @@ def _iie_stiffness(ei, kga, length, out):
             out[j, i] = out[i, j]
 
 
-@nb.njit(cache=True)
+@njit
 def shear_kink_flexibility(e, length, ei, kga):
     """What a Timoshenko rail deflects under a point load at `e` beyond the IIE's cubic
     interpolation of its nodal values, per newton (m/N); 0 when `kga = 0` (an

@@ -24,11 +24,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numba as nb
 import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
 
+from corrugation.jit import njit
 from corrugation.model.contact import LAW_CODES, contact_force_into
 from corrugation.model.profile import dip_at
 from corrugation.model.rail import (
@@ -70,7 +70,7 @@ def ldl_band(band: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return unit, 1.0 / chol[0] ** 2
 
 
-@nb.njit(cache=True)
+@njit
 def _band_solve(unit, inv_d, b, out):
     """Solve `L D Lᵀ x = b` (half-bandwidth 3, n >= 4) into `out`.
 
@@ -98,7 +98,7 @@ def _band_solve(unit, inv_d, b, out):
         x3, x2, x1 = x2, x1, s
 
 
-@nb.njit(cache=True)
+@njit
 def band_inverse(unit, inv_d):
     """Dense `A⁻¹` column by column from the band factors (A is symmetric)."""
     n = inv_d.size
@@ -113,7 +113,7 @@ def band_inverse(unit, inv_d):
     return inverse
 
 
-@nb.njit(cache=True)
+@njit
 def _band_matvec(band, x, out):
     """`out = A x` for symmetric `A` in lower band storage (half-bandwidth 3)."""
     n = x.size
@@ -135,7 +135,7 @@ def _band_matvec(band, x, out):
         out[i] = s
 
 
-@nb.njit(cache=True)
+@njit
 def _solve_small(m, x):
     """Solve `m y = x` in place (`x` becomes `y`, `m` is destroyed): Gaussian
     elimination with partial pivoting, for the 4x4 contact systems."""
@@ -161,7 +161,7 @@ def _solve_small(m, x):
         x[r] = s / m[r, r]
 
 
-@nb.njit(cache=True)
+@njit
 def wheel_kinematics(t, path, first, shapes, rough, kink):
     """Each wheel's element (its first rail DOF), shape functions, roughness and the
     rail's shear-kink flexibility under it (0 for Euler-Bernoulli) at `t`."""
@@ -176,7 +176,7 @@ def wheel_kinematics(t, path, first, shapes, rough, kink):
         kink[i] = shear_kink_flexibility(local, element_length, ei, kga)
 
 
-@nb.njit(cache=True)
+@njit
 def predictor(coeffs, rail, sup, veh, state, work):
     """Newmark's effective loads `M (a0 y + a2 ẏ + a3 ÿ) + C (a1 y + a4 ẏ + a5 ÿ) + f`
     of the rail (`work.rhs_r`), the supports (`rhs_s`) and the vehicle (`rhs_v`)."""
@@ -212,7 +212,7 @@ def predictor(coeffs, rail, sup, veh, state, work):
         rhs_v[j] = total
 
 
-@nb.njit(cache=True)
+@njit
 def condense(rail, sup, veh, work, first, shapes, rough, kink, delta0, flex):
     """The contact-free solution `u = A⁻¹ rhs` (supports condensed onto the rail's
     diagonal, one band solve) and its condensation onto the contact compressions:
@@ -248,7 +248,7 @@ def condense(rail, sup, veh, work, first, shapes, rough, kink, delta0, flex):
         flex[i, i] += kink[i]
 
 
-@nb.njit(cache=True)
+@njit
 def solve_contact(contact, flex, delta0, delta, delta_prev, force, tangent, jac, step):
     """The contact forces `P` from `δ + F P(δ) = δ0`: one 4x4 solve for the linear law
     (`(F + I/K_H) P = δ0`), Newton's method for Hertz. False when Newton fails."""
@@ -286,7 +286,7 @@ def solve_contact(contact, flex, delta0, delta, delta_prev, force, tangent, jac,
     return False
 
 
-@nb.njit(cache=True)
+@njit
 def _newmark_update(coeffs, y_new, y, yd, ydd):
     """`ÿ = a0 (y_new - y) - a2 ẏ - a3 ÿ`, `ẏ += a6 ÿ_old + a7 ÿ`, `y = y_new`."""
     a0, a2, a3, a6, a7 = coeffs[0], coeffs[2], coeffs[3], coeffs[6], coeffs[7]
@@ -297,7 +297,7 @@ def _newmark_update(coeffs, y_new, y, yd, ydd):
         y[j] = y_new[j]
 
 
-@nb.njit(cache=True)
+@njit
 def correct(coeffs, rail, sup, veh, state, work, first, shapes, force):
     """The new state: `q = u_r + S⁻¹ Nᵀ P` over the window where the rows of `S⁻¹` are
     not negligible, the supports from `A_ss s = rhs_s - A_sr q`, the vehicle
@@ -330,7 +330,7 @@ def correct(coeffs, rail, sup, veh, state, work, first, shapes, force):
     _newmark_update(coeffs, z_new, z, zd, zdd)
 
 
-@nb.njit(cache=True)
+@njit
 def record(n, state, z_static, first, shapes, kink, force, mid, out):
     """Store step `n`'s outputs; False when any is non-finite."""
     q, z, zdd = state[0], state[6], state[8]
@@ -351,7 +351,7 @@ def record(n, state, z_static, first, shapes, kink, force, mid, out):
     return finite
 
 
-@nb.njit(cache=True)
+@njit
 def _time_loop(n_steps, dt, coeffs, rail, sup, veh, path, contact, state, mid, out):
     """Integrate `n_steps`; 0 on success, else the step at which it failed."""
     q, s, z = state[0], state[3], state[6]
@@ -400,7 +400,7 @@ def _time_loop(n_steps, dt, coeffs, rail, sup, veh, path, contact, state, mid, o
     return 0
 
 
-@nb.njit(cache=True)
+@njit
 def influence_half_width(inverse: np.ndarray, tolerance: float = INFLUENCE_TOLERANCE) -> int:
     """DOFs beyond which every row of `A⁻¹` has fallen below `tolerance` of its peak.
 
