@@ -1,6 +1,7 @@
 """Bad input is refused before any work, with one line naming the key, value and allowed.
 
-`validated` does what workflow/rules/common.smk does: the schema through
+`validated` does what workflow/rules/common.smk does: YAML 1.2's floats read as numbers
+(`with_yaml12_numbers`), the schema through
 `snakemake.utils.validate` (filling defaults), then `check_config`.
 """
 
@@ -20,16 +21,19 @@ from corrugation import ModelParameters
 from corrugation.study.config import (
     ConfigError,
     check_config,
+    check_yaml_file,
     design_settings,
     format_schema_error,
     over_budget,
     travel_m,
+    with_yaml12_numbers,
 )
 
 SCHEMA = str(Path(__file__).resolve().parents[2] / "workflow" / "schemas" / "config.schema.yaml")
 
 
 def validated(config: dict) -> dict:
+    config = with_yaml12_numbers(config, SCHEMA)
     try:
         validate(config, SCHEMA, set_default=True)
     except WorkflowError as error:
@@ -274,8 +278,40 @@ BAD_INPUTS = [
     (vehicle, "study", "Cache", "config study = 'Cache' is reserved"),
     (vehicle, "histories.0.name", "h\n", "config histories[0].name = 'h\\n' must be letters"),
     (vehicle, "histories.0.name", "h" * 250, "config histories.0.name = 'hhhh"),
-    (vehicle, "budget", {"max_steps": "1e9"}, "= '1e9' was read as a string, not a number: YAML"),
-    (vehicle, "base.depth_mm", "5e-1", "config base.depth_mm = '5e-1' must be a number (if you"),
+    (vehicle, "budget", {"max_steps": "1e9"}, "= '1e9' was read as a string, not a number: an"),
+    (vehicle, "base.depth_mm", "5e", "config base.depth_mm = '5e' must be a number (e.g. 5.0e6)"),
+    # issue 14: a string that is no YAML 1.2 float stays refused; non-finite ones too
+    (vehicle, "base.depth_mm", "fast", "config base.depth_mm = 'fast' must be a number"),
+    (vehicle, "parameters.depth_mm.min", "1e", "config parameters.depth_mm.min = '1e': '1e' is"),
+    (vehicle, "parameters.depth_mm.max", "inf", "config parameters.depth_mm.max = 'inf': 'inf'"),
+    (vehicle, "parameters.depth_mm.max", "nan", "config parameters.depth_mm.max = 'nan': 'nan'"),
+    (
+        vehicle,
+        "parameters.depth_mm.max",
+        "5",
+        "depth_mm.max = '5' was read as a string, not a number; unquote",
+    ),
+    (vehicle, "parameters.depth_mm.max", "1_0.0", "config parameters.depth_mm.max = '1_0.0'"),
+    (vehicle, "parameters.depth_mm.max", ".inf", "config parameters.depth_mm.max = inf must be"),
+    (vehicle, "base.speed_kmh", "1e999", "config base.speed_kmh = inf must be a finite number"),
+    (
+        vehicle,
+        "designs.oat.levels.depth_mm",
+        [".nan"],
+        "levels.depth_mm[0] = nan must be a finite",
+    ),
+    (
+        vehicle,
+        "fixed",
+        {"params": {"supports": {"stiffness_n_per_m": "-.inf"}}},
+        "config fixed.params.supports.stiffness_n_per_m = -inf must be a finite number",
+    ),  # fmt: skip
+    (
+        vehicle,
+        "fixed",
+        {"params": {"supports": {"stiffness_n_per_m": "5.0e6x"}}},
+        "config fixed.params.supports.stiffness_n_per_m = '5.0e6x' must be a number",
+    ),  # fmt: skip
     (vehicle, "designs.sobol.seed", 0, "config designs.sobol.seed = 0: 0 is less than"),
     (vehicle, "designs.morris.seed", 0, "config designs.morris.seed = 0: 0 is less than"),
     (
@@ -369,3 +405,150 @@ def test_design_settings_leave_out_what_does_not_change_the_design():
     assert "outputs" not in design_settings(config)
     assert "histories" not in design_settings(config)
     assert design_settings(config)["shard_size"] == 40
+
+
+# ------------------------------------------------- YAML numbers and aliases (issue 14)
+
+YAML11_NUMBERS = """
+study: t
+fixed:
+  params:
+    supports: {stiffness_n_per_m: 1.1e7, damping_n_s_per_m: 2e+4}
+parameters:
+  depth_mm: {min: 5e-2, max: 1E0}
+  wavelength_m: {min: 0.05, max: 1.0, distribution: loguniform}
+  axle_load_t: {min: 1.0e1, max: 22.0}
+  speed_kmh: {min: 5.0e1, max: 2e2}
+base: {depth_mm: 5e-1, wavelength_m: 0.2, axle_load_t: 14.875, speed_kmh: 1e2}
+outputs: [dynamic_factor]
+designs:
+  oat: {levels: {depth_mm: [0.0, 1e0], supports.ballast_stiffness_n_per_m: [5.0e6, 2e7]}}
+  grid: {factors: {wavelength_m: [2e-1, 1.0], speed_kmh: [50.0, 1e2]}}
+histories:
+  - {name: h, depth_mm: 0.0, wavelength_m: 2e-1, axle_load_t: 14.875, speed_kmh: 1e2}
+"""
+
+
+def test_yaml_1_2_floats_are_numbers_wherever_the_schema_wants_one():
+    import yaml
+
+    loaded = yaml.safe_load(YAML11_NUMBERS)
+    assert loaded["base"]["depth_mm"] == "5e-1"  # YAML 1.1 (PyYAML, Snakemake) reads a string
+    config = validated(loaded)
+    assert config["fixed"]["params"]["supports"] == {
+        "stiffness_n_per_m": 1.1e7,
+        "damping_n_s_per_m": 2e4,
+    }
+    assert config["parameters"]["depth_mm"] == {"min": 0.05, "max": 1.0, "distribution": "uniform"}
+    assert config["base"] == {
+        "depth_mm": 0.5,
+        "wavelength_m": 0.2,
+        "axle_load_t": 14.875,
+        "speed_kmh": 100.0,
+    }
+    levels = config["designs"]["oat"]["levels"]
+    assert levels == {"depth_mm": [0.0, 1.0], "supports.ballast_stiffness_n_per_m": [5e6, 2e7]}
+    assert config["designs"]["grid"]["factors"] == {
+        "wavelength_m": [0.2, 1.0],
+        "speed_kmh": [50.0, 100.0],
+    }
+    assert config["histories"][0]["speed_kmh"] == 100.0
+    assert config["study"] == "t"  # a string where the schema wants one is left alone
+
+
+def test_calibration_and_variants_read_yaml_1_2_floats_too():
+    import yaml
+
+    text = """
+    calibration:
+      parameters: {supports.stiffness_n_per_m: {min: 5.0e6, max: 5e7}}
+      targets:
+        - {name: a, depth_mm: 1e-1, wavelength_m: 0.2, axle_load_t: 14.875, speed_kmh: 1e2,
+           output: dynamic_factor, value: 1.5e0}
+      tolerance_pct: 5e0
+      plausible: {supports.stiffness_n_per_m: {min: 1e6, max: 1e8, source: x}}
+    variants:
+      soft: {fixed: {params: {supports: {stiffness_n_per_m: 5.0e6}}}, base: {speed_kmh: 8e1}}
+    """
+    part = with_yaml12_numbers(yaml.safe_load(text), SCHEMA)
+    calibration = part["calibration"]
+    assert calibration["parameters"]["supports.stiffness_n_per_m"] == {"min": 5e6, "max": 5e7}
+    assert calibration["targets"][0]["depth_mm"] == 0.1
+    assert calibration["targets"][0]["value"] == 1.5
+    assert calibration["targets"][0]["output"] == "dynamic_factor"
+    assert calibration["tolerance_pct"] == 5.0
+    assert calibration["plausible"]["supports.stiffness_n_per_m"]["min"] == 1e6
+    soft = part["variants"]["soft"]
+    assert soft["fixed"]["params"]["supports"]["stiffness_n_per_m"] == 5e6
+    assert soft["base"]["speed_kmh"] == 80.0
+
+
+def test_three_spellings_of_a_number_give_the_same_design_and_run_ids():
+    from corrugation.study.design import build_design
+
+    def design(spelling):
+        config = vehicle()
+        config["designs"] = {
+            "oat": {"levels": {"supports.ballast_stiffness_n_per_m": [spelling, 2.0e7]}}
+        }
+        config["fixed"] = {"params": {"supports": {"stiffness_n_per_m": spelling}}}
+        config["histories"] = []
+        return build_design(validated(config))
+
+    first = design("5.0e6")
+    assert first["supports.ballast_stiffness_n_per_m"].iloc[0] == 5e6
+    for spelling in ("5.0e+6", 5000000.0):
+        other = design(spelling)
+        assert other.equals(first)
+        assert list(other["run_id"]) == list(first["run_id"])
+
+
+def _alias_bomb(depth: int, where: str = "fixed.params.rail") -> str:
+    """A "billion laughs": each level repeats the one below ten times (10**depth leaves)."""
+    lines = ["l0: &l0 [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]"]
+    for level in range(1, depth):
+        lines.append(f"l{level}: &l{level} [{', '.join([f'*l{level - 1}'] * 10)}]")
+    anchors = "\n".join(f"  {line}" for line in lines)
+    group = where.rsplit(".", 1)[-1]
+    return f"x:\n{anchors}\nstudy: t\nfixed:\n  params:\n    {group}:\n      bomb: *l{depth - 1}\n"
+
+
+@pytest.mark.parametrize("depth", [6, 9])
+def test_an_alias_bomb_is_refused_before_anything_walks_it(depth):
+    import yaml
+
+    bomb = yaml.safe_load(_alias_bomb(depth))
+    config = vehicle() | {"fixed": bomb["fixed"]}
+    message = f"at most {1_000_000:g} (an alias bomb?)"
+    with pytest.raises(ConfigError, match=re.escape(message)) as caught:
+        validated(config)  # expanded, depth 9 would take hours to walk
+    assert str(caught.value).startswith("config fixed: expands to 1.11e+0")
+    with pytest.raises(ConfigError, match=re.escape(message)):
+        check_config(config)  # the API's entry too
+
+
+def test_an_alias_bomb_in_a_config_file_is_refused(tmp_path):
+    path = tmp_path / "bomb.yaml"
+    path.write_text(_alias_bomb(9))
+    with pytest.raises(ConfigError, match=r"config x: expands to 1\.\d+e\+09 values"):
+        check_yaml_file(path)
+
+
+def test_a_config_that_contains_itself_is_refused():
+    import yaml
+
+    config = vehicle()
+    config["fixed"] = yaml.safe_load("params: &p {rail: {loop: *p}}")
+    with pytest.raises(ConfigError, match="config fixed: a YAML alias"):
+        validated(config)
+
+
+def test_aliases_that_stay_small_are_still_accepted():
+    import yaml
+
+    text = "a: &range {min: 50.0, max: 200.0}\nb: *range\n"
+    ranges = yaml.safe_load(text)
+    config = vehicle()
+    config["parameters"]["speed_kmh"] = ranges["b"]
+    config["parameters"]["axle_load_t"] = ranges["a"] | {"min": 10.0, "max": 22.0}
+    assert validated(config)["parameters"]["speed_kmh"]["max"] == 200.0

@@ -105,3 +105,40 @@ def test_a_yte_config_is_refused_before_its_code_runs(workdir):
     assert proc.returncode != 0
     assert "__use_yte__ turns on YTE templating" in proc.output, proc.output
     assert not marker.exists()
+
+
+def test_numbers_as_yaml_1_2_writes_them_run_a_dry_run(workdir):
+    """`5.0e6`, `1e-1`, `2e+2` are strings to YAML 1.1 (Snakemake): read as numbers, the
+    plan is the one of the same study written with dots."""
+    config = vehicle_config(fixed={"discretisation": "paper", "params": {}})
+    config["fixed"]["params"] = {"supports": {"ballast_stiffness_n_per_m": 5.0e6}}
+    config["parameters"]["depth_mm"] = {"min": 0.1, "max": 1.0}
+    plain = yaml.safe_dump(config)
+    written = plain.replace(
+        "ballast_stiffness_n_per_m: 5000000.0", "ballast_stiffness_n_per_m: 5.0e6"
+    )
+    written = written.replace("min: 0.1", "min: 1e-1").replace("max: 200.0", "max: 2e+2")
+    assert yaml.safe_load(written)["fixed"]["params"]["supports"] == {
+        "ballast_stiffness_n_per_m": "5.0e6"  # what Snakemake's YAML hands the workflow
+    }
+    plans = []
+    for text in (written, plain):
+        (workdir.root / "config" / "config.yaml").write_text(text)
+        lines = [line.split() for line in workdir.run("-n").output.splitlines()]
+        plans.append({w[0]: w[1] for w in lines if len(w) == 2 and w[1].isdigit()})
+    assert plans[0]["simulate"] and plans[0]["total"]
+    assert plans[0] == plans[1]
+
+
+def test_an_alias_bomb_given_with_configfile_is_refused_at_once(workdir):
+    """A "billion laughs" of lists (10**9 values once expanded): one line, no hang."""
+    workdir.write_config(ishigami_config())
+    levels = ["l0: &l0 [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]"]
+    levels += [f"l{i}: &l{i} [{', '.join([f'*l{i - 1}'] * 10)}]" for i in range(1, 9)]
+    body = yaml.safe_dump(ishigami_config(study="bomb")).replace("base:", "base:\n  x9: *l8", 1)
+    bomb = workdir.root / "bomb.yaml"
+    bomb.write_text("laughs:\n" + "".join(f"  {line}\n" for line in levels) + body)
+    proc = workdir.run("-n", "--configfile", str(bomb), check=False)
+    assert proc.returncode != 0
+    assert "config laughs: expands to" in proc.output, proc.output
+    assert "Traceback" not in proc.output

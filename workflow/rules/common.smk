@@ -16,6 +16,7 @@ from corrugation.study.config import (
     design_settings,
     format_schema_error,
     made_from,
+    with_yaml12_numbers,
 )
 from corrugation.study.io import SchemaVersionError
 from corrugation.study.results_dir import check_results_dir
@@ -24,9 +25,12 @@ from corrugation.study.variants import variant_fixed
 
 
 def validated(config):
-    """The config with the schema's defaults filled in, or one line saying what is wrong."""
+    """The config with YAML 1.2's floats read as numbers (`5.0e6`) and the schema's
+    defaults filled in, or one line saying what is wrong."""
+    schema = "../schemas/config.schema.yaml"
+    config = with_yaml12_numbers(config, workflow.source_path(schema))
     try:
-        validate(config, "../schemas/config.schema.yaml", set_default=True)
+        validate(config, schema, set_default=True)
     except WorkflowError as error:
         cause = error.__context__
         if isinstance(cause, jsonschema.ValidationError):

@@ -48,6 +48,7 @@ __all__ = [
     "over_budget",
     "run_cost",
     "study_inputs",
+    "with_yaml12_numbers",
 ]
 
 # What one run returns: every metric of the simulator, or the Ishigami function's `y`.
@@ -63,6 +64,16 @@ MAX_NAME_CHARS = 200
 RESERVED_STUDY_NAMES = ("cache",)
 # An int beyond this is no setting of a study (and may not fit a float or an int64).
 MAX_CONFIG_INT = 2**53
+# Values a config may hold once YAML's aliases (*name) are expanded: far above any real
+# study (5,000 variants are some 10^5), far below a "billion laughs" alias bomb.
+MAX_CONFIG_NODES = 1_000_000
+# The YAML 1.2 core schema's float (and int, which it tries first): 5.0e6, 1e-3, .5, .inf.
+# YAML 1.1 (PyYAML, Snakemake) reads a float without a dot or a signed exponent as a string.
+YAML12_FLOAT = re.compile(
+    r"[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?"
+    r"|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN)"
+)
+YAML12_INT = re.compile(r"[-+]?[0-9]+|0o[0-7]+|0x[0-9a-fA-F]+")
 
 
 class ConfigError(ValueError):
@@ -167,6 +178,126 @@ def design_base(config: dict) -> dict:
     return base
 
 
+def check_config_size(config) -> None:
+    """Refuse a config whose YAML aliases expand beyond `MAX_CONFIG_NODES` values (or
+    into themselves), before anything walks it: an alias is one shared object, and every
+    walk over the config would visit it once per use. Counts each shared object once."""
+    sizes: dict[int, int] = {}
+    open_ids: set[int] = set()
+
+    def size(node) -> int:
+        if not isinstance(node, dict | list):
+            return 1
+        key = id(node)
+        if key in sizes:
+            return sizes[key]
+        if key in open_ids:
+            raise ValueError("a YAML alias (*name) inside the value it names")
+        open_ids.add(key)
+        total = 1 + sum(size(item) for item in (node.values() if isinstance(node, dict) else node))
+        open_ids.discard(key)
+        sizes[key] = total
+        return total
+
+    items = config.items() if isinstance(config, dict) else [("", config)]
+    for name, value in items:
+        try:
+            expanded = size(value)
+        except RecursionError:
+            raise ConfigError(f"config {name}: nested too deeply") from None
+        except ValueError as error:
+            raise ConfigError(
+                f"config {name}: {error} would repeat it without end; a config must not "
+                "contain itself"
+            ) from None
+        if expanded > MAX_CONFIG_NODES:
+            raise ConfigError(
+                f"config {name}: expands to {expanded:.3g} values once its YAML aliases "
+                f"(*name) are repeated; at most {MAX_CONFIG_NODES:g} (an alias bomb?)"
+            )
+
+
+def yaml12_float(text: str) -> float | None:
+    """`text` as a float if YAML 1.2's core schema reads it as one, else None."""
+    if YAML12_INT.fullmatch(text) or not YAML12_FLOAT.fullmatch(text):
+        return None
+    return float(text.replace(".", "") if text.lower().lstrip("+-") in (".inf", ".nan") else text)
+
+
+def with_yaml12_numbers(config: dict, schema) -> dict:
+    """`config` (changed in place) with every string where `schema` (a dict, or the path
+    of workflow/schemas/config.schema.yaml) wants a number and
+    YAML 1.2 reads a float (`5.0e6`, `1e-3`) made that float, as YAML 1.2 would have
+    read it; anything else is left for the schema to refuse. Inside the free-form
+    `fixed.params` groups every such string is converted (their string fields hold
+    names). Refuses an alias bomb first (`check_config_size`)."""
+    check_config_size(config)
+    if not isinstance(schema, dict):
+        import yaml
+
+        with open(schema) as handle:
+            schema = yaml.safe_load(handle)
+    return _numbers(config, schema, schema)
+
+
+def _resolved(schema: dict, root: dict) -> list[dict]:
+    """`schema` and its `anyOf`/`oneOf` alternatives, `$ref`s followed."""
+    if "$ref" in schema:
+        node = root
+        for part in schema["$ref"].removeprefix("#/").split("/"):
+            node = node[part]
+        schema = {**node, **{k: v for k, v in schema.items() if k != "$ref"}}
+    found = [schema]
+    for key in ("anyOf", "oneOf"):
+        for alternative in schema.get(key, []):
+            found += _resolved(alternative, root)
+    return found
+
+
+def _types(schema: dict) -> list:
+    kind = schema.get("type", [])
+    return kind if isinstance(kind, list) else [kind]
+
+
+def _numbers(value, schema: dict, root: dict):
+    schemas = _resolved(schema, root)
+    if isinstance(value, str):
+        if any("number" in _types(s) for s in schemas):
+            number = yaml12_float(value)
+            return value if number is None else number
+        return value
+    if isinstance(value, dict):
+        for key, item in value.items():
+            for s in schemas:
+                sub = _property_schema(s, key)
+                if sub is not None:
+                    value[key] = _numbers(item, sub, root)
+                    break
+    elif isinstance(value, list):
+        for s in schemas:
+            if isinstance(s.get("items"), dict):
+                value[:] = [_numbers(item, s["items"], root) for item in value]
+                break
+    return value
+
+
+# A mapping the schema leaves open (a `fixed.params` group): any YAML 1.2 float converts.
+_FREE_NUMBER = {"type": ["number", "string"]}
+
+
+def _property_schema(schema: dict, key) -> dict | None:
+    if "object" not in _types(schema) and "properties" not in schema:
+        return None
+    if key in schema.get("properties", {}):
+        return schema["properties"][key]
+    extra = schema.get("additionalProperties")
+    if isinstance(extra, dict):
+        return extra
+    if extra is None and not schema.get("properties"):
+        return _FREE_NUMBER
+    return None
+
+
 def format_schema_error(error) -> str:
     """One line for a `jsonschema.ValidationError`: the key, its value, what is allowed."""
     path = ".".join(str(p) for p in error.absolute_path)
@@ -180,10 +311,12 @@ def format_schema_error(error) -> str:
     if error.validator == "required":
         return f"config{where}: {error.message}"
     if error.validator == "type" and isinstance(value, str) and _looks_numeric(value):
-        return (
-            f"config{where} = {value!r} was read as a string, not a number: YAML reads 1e9 "
-            "so; write 1.0e+9 (a dot and a signed exponent) or 1000000000"
-        )
+        if "integer" in error.validator_value:
+            return (
+                f"config{where} = {value!r} was read as a string, not a number: an integer "
+                "is wanted here; write its digits (e.g. 1000000000 for 1e9), unquoted"
+            )
+        return f"config{where} = {value!r} was read as a string, not a number; unquote it"
     if error.validator == "enum":
         allowed = ", ".join(map(str, error.schema["enum"]))
         if "propertyNames" in error.schema_path:
@@ -205,11 +338,7 @@ def format_schema_error(error) -> str:
 
 
 def _looks_numeric(text: str) -> bool:
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
+    return yaml12_float(text) is not None or YAML12_INT.fullmatch(text) is not None
 
 
 def _short(value, limit: int = 80) -> str:
@@ -223,6 +352,7 @@ def check_config(config: dict) -> None:
     `config` must already have passed the schema (with its defaults filled). A study
     with `variants` is checked as each of its variants.
     """
+    check_config_size(config)
     _check_finite_numbers(config, "config")
     _check_file_names(config)
     _check_run_count(config)
@@ -358,6 +488,7 @@ def check_yaml_file(path) -> None:
     except yaml.YAMLError as error:
         reason = " ".join(str(error).split())
         raise ConfigError(f"config file {path}: not valid YAML ({reason})") from None
+    check_config_size(loaded)  # before Snakemake's merge walks it
     if isinstance(loaded, dict) and loaded.get("__use_yte__"):
         raise ConfigError(
             f"config file {path}: __use_yte__ turns on YTE templating, which runs Python "
@@ -401,10 +532,7 @@ def _check_numbers(where: str, values) -> None:
     """A scenario input's values are numbers (the schema also lets factors' strings in)."""
     for value in values if isinstance(values, list) else [values]:
         if isinstance(value, str):
-            raise ConfigError(
-                f"config {where} = {value!r} must be a number (if you wrote e.g. 1e9, YAML "
-                "reads it as a string: write 1.0e+9)"
-            )
+            raise ConfigError(f"config {where} = {value!r} must be a number (e.g. 5.0e6)")
 
 
 def _check_factor(config: dict, where: str, name: str, fixed_params: dict) -> None:
