@@ -161,3 +161,118 @@ def test_track_options_reach_simulate_and_bad_ones_are_one_line(capsys):
     assert main([*base.split(), "--param", "supports.model=three_layer"]) == 2
     err = capsys.readouterr().err.strip()
     assert err.count("\n") == 0 and "allowed: single, two_layer" in err
+
+
+# ---------------------------------------------------------------- issue 14: receptance, flags
+
+
+@pytest.fixture
+def no_receptance(monkeypatch):
+    import corrugation.solver.receptance as module
+
+    def computed(*args, **kwargs):
+        raise AssertionError("the receptance was computed")
+
+    monkeypatch.setattr(module, "receptance", computed)
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (
+            ["--f-max-hz", "1e308"],
+            "--f-max-hz 1e+308 is outside the allowed range [0.001, 100000]",
+        ),
+        (["--f-min-hz", "1e-300"], "--f-min-hz 1e-300 is outside the allowed range [0.001, 1"),
+        (["--f-min-hz", "0"], "--f-min-hz 0 is outside the allowed range [0.001, 100000] Hz"),
+        (["--f-max-hz", "inf"], "--f-max-hz inf is outside the allowed range [0.001, 100000] Hz"),
+        (["--f-min-hz", "nan"], "--f-min-hz nan is outside the allowed range"),
+        (["--f-min-hz", "100", "--f-max-hz", "10"], "--f-min-hz 100 must be below --f-max-hz 10"),
+        (["--points", "100000000"], "--points 100000000 is not allowed; allowed: 2 to 10000"),
+        (["--points", "1"], "--points 1 is not allowed; allowed: 2 to 10000"),
+        (["--points", "-5"], "--points -5 is not allowed; allowed: 2 to 10000"),
+    ],
+)
+def test_bad_receptance_ranges_are_one_short_line_before_any_work(
+    args, message, tmp_path, capsys, no_receptance
+):
+    out = tmp_path / "r.csv"
+    assert main(["receptance", "--out", str(out), *args]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("corrugation: error: ") and message in err
+    assert err.count("\n") == 0 and len(err) < 160
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("where", ["missing-folder", "read-only", "a-directory"])
+def test_an_unwritable_receptance_out_is_refused_before_computing(
+    where, tmp_path, capsys, no_receptance
+):
+    import os
+
+    if where == "missing-folder":
+        path = tmp_path / "no" / "such" / "r.csv"
+    elif where == "a-directory":
+        path = tmp_path
+    else:
+        folder = tmp_path / "ro"
+        folder.mkdir()
+        folder.chmod(0o500)
+        path = folder / "r.csv"
+        if os.access(folder, os.W_OK):  # root ignores permissions: make it a folder instead
+            folder.chmod(0o700)
+            path.mkdir()
+    assert main(["receptance", "--out", str(path)]) == 2  # nothing computed (no_receptance)
+    err = capsys.readouterr().err.strip()
+    assert err.startswith(f"corrugation: error: --out {path}") and err.count("\n") == 0
+
+
+def test_receptance_out_dash_writes_the_table_to_standard_output(tmp_path, capsys, monkeypatch):
+    import io
+
+    monkeypatch.chdir(tmp_path)
+    assert main(["receptance", "--out", "-", "--points", "3"]) == 0
+    out = capsys.readouterr().out
+    table = pd.read_csv(io.StringIO(out))
+    assert len(table) == 3 and list(table)[0] == "frequency_hz"
+    assert not (tmp_path / "-").exists()
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (
+            ["--rail-theory", "euler_bernoulli", "--param", "rail.theory=timoshenko"],
+            "--rail-theory euler_bernoulli contradicts --param rail.theory=timoshenko; give one",
+        ),
+        (
+            ["--supports-model", "single", "--param", "supports.model=two_layer"],
+            "--supports-model single contradicts --param supports.model=two_layer",
+        ),
+        (
+            ["--param", "supports.sleeper_mass_kg=200", "--param", "supports.sleeper_mass_kg=300"],
+            "--param supports.sleeper_mass_kg is given twice; give each parameter once",
+        ),
+        (
+            ["--param", "rail.theory=timoshenko", "--param", "rail.theory=timoshenko"],
+            "--param rail.theory is given twice",
+        ),
+    ],
+)
+def test_contradicting_or_repeated_track_options_are_refused(args, message, capsys, no_solve):
+    assert main([*NOMINAL, *args]) == 2  # before the run (no_solve)
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("corrugation: error: ") and message in err
+    assert err.count("\n") == 0
+    assert main(["receptance", "--out", "-", *args]) == 2
+    assert message in capsys.readouterr().err
+
+
+def test_a_flag_and_a_param_that_agree_are_accepted():
+    from argparse import Namespace
+
+    from corrugation.cli import model_parameters
+
+    args = Namespace(rail_theory="timoshenko", supports_model=None,
+                     param=["rail.theory=timoshenko"])  # fmt: skip
+    assert model_parameters(args).rail.theory == "timoshenko"

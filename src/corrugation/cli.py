@@ -22,6 +22,7 @@ from corrugation.scenario import (
 )
 from corrugation.solver.discretisation import DEFAULT_BUDGET
 from corrugation.solver.metrics import METRIC_NAMES
+from corrugation.solver.receptance import FREQUENCY_RANGE_HZ, MAX_FREQUENCIES
 from corrugation.study.factors import is_factor, row_parameters, split_row
 
 __all__ = ["main"]
@@ -104,27 +105,49 @@ def _parser() -> argparse.ArgumentParser:
         "Columns: frequency_hz, then per position magnitude (m/N), phase (deg), real and "
         "imaginary parts.",
     )
-    rec.add_argument("--f-min-hz", type=float, default=10.0, help="lowest frequency (> 0)")
-    rec.add_argument("--f-max-hz", type=float, default=2000.0, help="highest frequency")
-    rec.add_argument("--points", type=int, default=400, help="number of frequencies (>= 2)")
-    rec.add_argument("--out", metavar="FILE.csv", required=True, help="the table to write")
+    low, high = FREQUENCY_RANGE_HZ
+    rec.add_argument(
+        "--f-min-hz", type=float, default=10.0, help=f"lowest frequency ({low:g} to {high:g})"
+    )
+    rec.add_argument(
+        "--f-max-hz", type=float, default=2000.0, help="highest frequency (above --f-min-hz)"
+    )
+    rec.add_argument(
+        "--points", type=int, default=400, help=f"number of frequencies (2 to {MAX_FREQUENCIES})"
+    )
+    rec.add_argument(
+        "--out", metavar="FILE.csv", required=True, help="the table to write; - for stdout"
+    )
     _track_arguments(rec)
     return parser
 
 
-def _history_problem(path: str) -> str | None:
-    """Why the history cannot be written to `path`, checked before the run."""
+def _output_problem(option: str, path: str) -> str | None:
+    """Why `option`'s file cannot be written to `path`, checked before any work."""
     target = Path(path)
     if target.is_dir():
-        return f"--history {path} is a directory; give a file name"
+        return f"{option} {path} is a directory; give a file name"
     folder = target.parent if str(target.parent) else Path(".")
     if not folder.is_dir():
-        return f"--history {path}: folder {folder} does not exist"
+        return f"{option} {path}: folder {folder} does not exist"
     if target.exists() and not os.access(target, os.W_OK):
-        return f"--history {path} is not writable"
+        return f"{option} {path} is not writable"
     if not target.exists() and not os.access(folder, os.W_OK | os.X_OK):
-        return f"--history {path}: folder {folder} is not writable"
+        return f"{option} {path}: folder {folder} is not writable"
     return None
+
+
+def _receptance_problem(args: argparse.Namespace) -> str | None:
+    """What is wrong with the receptance command's frequencies or --out, or None."""
+    low, high = FREQUENCY_RANGE_HZ
+    for option, value in (("--f-min-hz", args.f_min_hz), ("--f-max-hz", args.f_max_hz)):
+        if not low <= value <= high:  # NaN included
+            return f"{option} {value:g} is outside the allowed range [{low:g}, {high:g}] Hz"
+    if not args.f_min_hz < args.f_max_hz:
+        return f"--f-min-hz {args.f_min_hz:g} must be below --f-max-hz {args.f_max_hz:g}"
+    if not 2 <= args.points <= MAX_FREQUENCIES:
+        return f"--points {args.points} is not allowed; allowed: 2 to {MAX_FREQUENCIES}"
+    return None if args.out == "-" else _output_problem("--out", args.out)
 
 
 def _track_arguments(parser: argparse.ArgumentParser) -> None:
@@ -170,7 +193,16 @@ def model_parameters(args: argparse.Namespace) -> ModelParameters:
         name, sep, value = item.partition("=")
         if not sep or not is_factor(name):
             raise ValueError(f"--param {item!r} must be written GROUP.FIELD=VALUE")
+        if name in named:
+            raise ValueError(f"--param {name} is given twice; give each parameter once")
         named[name] = _number_or_text(value)
+    for flag, name in (("--rail-theory", "rail.theory"), ("--supports-model", "supports.model")):
+        group, _, field = name.partition(".")
+        chosen = overrides.get(group, {}).get(field)
+        if chosen is not None and name in named and named[name] != chosen:
+            raise ValueError(
+                f"{flag} {chosen} contradicts --param {name}={named[name]}; give one of them"
+            )
     return row_parameters(overrides, split_row(named)[1])
 
 
@@ -180,11 +212,6 @@ def _receptance_table(args: argparse.Namespace, params: ModelParameters):
 
     from corrugation.solver.receptance import POSITIONS, receptance
 
-    if not 0 < args.f_min_hz < args.f_max_hz or args.points < 2:
-        raise ValueError(
-            f"--f-min-hz {args.f_min_hz}, --f-max-hz {args.f_max_hz}, --points {args.points}: "
-            "need 0 < f_min < f_max and at least 2 points"
-        )
     freqs = np.geomspace(args.f_min_hz, args.f_max_hz, args.points)
     table = {"frequency_hz": freqs}
     for at in POSITIONS:
@@ -208,15 +235,21 @@ def _table(metrics: dict) -> str:
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     if getattr(args, "history", None) is not None:
-        problem = _history_problem(args.history)
-        if problem is not None:
-            print(f"corrugation: error: {problem}", file=sys.stderr)
-            return 2
+        problem = _output_problem("--history", args.history)
+    else:
+        problem = _receptance_problem(args) if args.command == "receptance" else None
+    if problem is not None:
+        print(f"corrugation: error: {problem}", file=sys.stderr)
+        return 2
     try:
         params = model_parameters(args)
         if args.command == "receptance":
-            _receptance_table(args, params).to_csv(args.out, index=False)
-            print(f"wrote {args.out}")
+            table = _receptance_table(args, params)
+            if args.out == "-":
+                table.to_csv(sys.stdout, index=False)
+            else:
+                table.to_csv(args.out, index=False)
+                print(f"wrote {args.out}")
             return 0
     except ValueError as error:
         print(f"corrugation: error: {error}", file=sys.stderr)

@@ -8,7 +8,11 @@ import numpy as np
 import pytest
 
 from corrugation import ModelParameters, receptance
-from corrugation.solver.receptance import p2_frequency_hz, pinned_pinned_frequency_hz
+from corrugation.solver.receptance import (
+    FREQUENCY_RANGE_HZ,
+    p2_frequency_hz,
+    pinned_pinned_frequency_hz,
+)
 
 TIMOSHENKO = {"rail": {"theory": "timoshenko"}}
 TWO_LAYER = {"supports": {"model": "two_layer"}}
@@ -121,5 +125,34 @@ def test_p2_estimate_lies_where_the_wheel_mass_meets_the_track_stiffness():
 def test_bad_input_is_one_line_naming_the_field():
     with pytest.raises(ValueError, match="at = 'rail' is unknown; allowed: midspan, sleeper"):
         receptance([100.0], "rail")
-    with pytest.raises(ValueError, match="must be > 0"):
+    with pytest.raises(ValueError, match=r"0 Hz is outside the allowed range \[0.001, 100000\]"):
         receptance([0.0, 10.0])
+
+
+@pytest.mark.parametrize(
+    ("frequencies", "message"),
+    [
+        (
+            [1e308],
+            r"frequencies_hz: 1e\+308 Hz is outside the allowed range \[0.001, 100000\] Hz$",
+        ),
+        ([1e-320, 10.0], "frequencies_hz: 9.99989e-321 Hz is outside the allowed range"),
+        (np.full(400, np.inf), r"frequencies_hz: inf Hz \(and 399 more\) is outside the allowed"),
+        ([10.0, np.nan], "frequencies_hz: nan Hz is outside the allowed range"),
+        ([[10.0, 20.0], [30.0, 40.0]], r"frequencies_hz has shape \(2, 2\); allowed: one number"),
+        ([], r"frequencies_hz has shape \(0,\); allowed"),
+        (np.full(10_001, 100.0), "frequencies_hz has 10001 values; at most 10000 per call"),
+        (["fast"], "frequencies_hz = \\['fast'\\] must be numbers"),
+    ],
+)
+def test_bad_frequencies_are_one_short_line_before_any_work(frequencies, message):
+    """Issue 14: no ZeroDivisionError, no 400-element array in the message, no hang."""
+    with pytest.raises(ValueError, match=message) as caught:
+        receptance(frequencies)
+    assert "\n" not in str(caught.value) and len(str(caught.value)) < 160
+
+
+def test_the_allowed_range_ends_are_computed():
+    low, high = FREQUENCY_RANGE_HZ
+    h = receptance([low, high], "sleeper")
+    assert np.all(np.isfinite(h)) and h.shape == (2,)

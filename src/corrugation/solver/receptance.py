@@ -28,6 +28,8 @@ from corrugation.scenario import ModelParameters
 from corrugation.solver.discretisation import bending_wavelength_m
 
 __all__ = [
+    "FREQUENCY_RANGE_HZ",
+    "MAX_FREQUENCIES",
     "POSITIONS",
     "p2_frequency_hz",
     "pinned_pinned_frequency_hz",
@@ -40,6 +42,12 @@ ELEMENTS_PER_WAVE = 12
 MIN_ELEMENTS_PER_BAY = 4
 P2_SEARCH_HZ = (5.0, 500.0)
 HALF_BANDWIDTH = 3  # of the rail's matrices: two DOF per node, one element's coupling
+# Frequencies the receptance is computed for, inclusive: far beyond the model's validity
+# (a few kHz) either way, inside what the mesh rule and the arithmetic stand (below,
+# omega**2 underflows; above, the mesh grows as sqrt(f): 8,642 DOF at 1e5 Hz).
+FREQUENCY_RANGE_HZ = (1e-3, 1e5)
+# The most frequencies one call computes (about 4 s at 2 kHz, 140 s at 1e5 Hz).
+MAX_FREQUENCIES = 10_000
 
 
 def receptance_mesh(rail: RailParameters, f_max_hz: float) -> RailMesh:
@@ -57,12 +65,28 @@ def point_x_m(rail: RailParameters, at: str) -> float:
 
 
 def _check(frequencies_hz: np.ndarray, at: str) -> None:
+    """One line naming what is wrong (a bad value, not the whole array)."""
     if at not in POSITIONS:
         raise ValueError(f"at = {at!r} is unknown; allowed: {', '.join(POSITIONS)}")
-    if frequencies_hz.size == 0 or not np.all(np.isfinite(frequencies_hz)):
-        raise ValueError(f"frequencies_hz = {frequencies_hz!r} must be finite numbers > 0")
-    if (frequencies_hz <= 0).any():
-        raise ValueError(f"frequencies_hz: {frequencies_hz.min()} must be > 0 Hz")
+    if frequencies_hz.ndim != 1 or frequencies_hz.size == 0:
+        raise ValueError(
+            f"frequencies_hz has shape {frequencies_hz.shape}; allowed: one number or a "
+            "non-empty 1-D sequence of them"
+        )
+    if frequencies_hz.size > MAX_FREQUENCIES:
+        raise ValueError(
+            f"frequencies_hz has {frequencies_hz.size} values; at most {MAX_FREQUENCIES} "
+            "per call (receptance.MAX_FREQUENCIES)"
+        )
+    low, high = FREQUENCY_RANGE_HZ
+    outside = ~((frequencies_hz >= low) & (frequencies_hz <= high))  # NaN included
+    if outside.any():
+        bad = frequencies_hz[outside]
+        more = f" (and {bad.size - 1} more)" if bad.size > 1 else ""
+        raise ValueError(
+            f"frequencies_hz: {bad[0]:g} Hz{more} is outside the allowed range "
+            f"[{low:g}, {high:g}] Hz"
+        )
 
 
 class _TrackParts:
@@ -101,13 +125,17 @@ def receptance(frequencies_hz, at: str = "midspan", params: ModelParameters | No
     """Complex vertical point receptance (m/N) of the track alone at the middle of the
     rail, above a sleeper (`at="sleeper"`) or midway between two (`"midspan"`).
 
-    Returns an array shaped like `frequencies_hz`. Raises `ValueError` for bad input.
+    Returns an array shaped like `frequencies_hz` (a number or a 1-D sequence, at most
+    `MAX_FREQUENCIES`, each within `FREQUENCY_RANGE_HZ`). Raises `ValueError` for bad input.
     The support DOFs (sleepers) are condensed out exactly at each frequency, `Z_rr -
     Z_rs Z_ss⁻¹ Z_sr` (only the rail's diagonal changes), and the rail's band is solved.
     """
     params = params or ModelParameters()
     params.validate()
-    freqs = np.atleast_1d(np.asarray(frequencies_hz, dtype=float))
+    try:
+        freqs = np.atleast_1d(np.asarray(frequencies_hz, dtype=float))
+    except (TypeError, ValueError):
+        raise ValueError(f"frequencies_hz = {frequencies_hz!r:.60} must be numbers (Hz)") from None
     _check(freqs, at)
     mesh = receptance_mesh(params.rail, float(freqs.max()))
     mass, damping, stiffness = track_matrices(mesh, params.supports)
