@@ -324,3 +324,48 @@ def test_one_default_contact_law_for_api_cli_and_pipeline():
     schema = Path(__file__).parents[1] / "workflow" / "schemas" / "config.schema.yaml"
     fixed = yaml.safe_load(schema.read_text())["properties"]["fixed"]["properties"]
     assert api == cli == fixed["contact"]["default"] == DEFAULT_CONTACT == "linear"
+
+
+# ---------------------------------------------------------------- API leftovers (issue 14)
+
+
+@pytest.mark.parametrize("limit", [np.int64(1000), np.int32(1000), np.uint16(1000), 1000])
+def test_numpy_integers_in_the_budget_are_numbers(limit, no_solve):
+    scenario = Scenario(**(NOMINAL | {"speed_kmh": 10.0}))  # 38,880 steps
+    with pytest.raises(ValueError, match="over the budget of max_steps = 1000 "):
+        simulate(scenario, budget={"max_steps": limit})
+    with pytest.raises(AssertionError, match="the solver started"):  # passes the budget
+        simulate(scenario, budget={"max_steps": np.int64(10**6), "max_memory_mb": np.int64(100)})
+
+
+@pytest.mark.parametrize(
+    ("value", "message"),
+    [
+        (np.bool_(True), "budget.max_steps = True must be a number > 0"),
+        (np.float64("nan"), "budget.max_steps = nan must be a number > 0"),
+        (np.int64(0), "budget.max_steps = 0 must be a number > 0"),
+        ("1e6", "budget.max_steps = '1e6' must be a number > 0"),
+    ],
+)
+def test_a_budget_that_is_no_positive_number_is_refused(value, message, no_solve):
+    with pytest.raises(ValueError) as error:
+        simulate(Scenario(**NOMINAL), budget={"max_steps": value})
+    assert message in str(error.value) and "\n" not in str(error.value)
+
+
+def test_params_may_be_a_dict_and_gives_the_same_run():
+    overrides = {"supports": {"stiffness_n_per_m": 2e7}}
+    by_dict = simulate(Scenario(**NOMINAL), discretisation="paper", params=overrides).metrics
+    built = ModelParameters.from_dict(overrides)
+    by_params = simulate(Scenario(**NOMINAL), discretisation="paper", params=built).metrics
+    assert {k: v for k, v in by_dict.items() if k != "wall_s"} == {
+        k: v for k, v in by_params.items() if k != "wall_s"
+    }
+    with pytest.raises(ValueError, match="params.supports.stifness is unknown"):
+        simulate(Scenario(**NOMINAL), params={"supports": {"stifness": 1.0}})
+
+
+@pytest.mark.parametrize("params", ["timoshenko", [("rail", {})], 3.0])
+def test_params_of_another_type_is_a_type_error_naming_it(params, no_solve):
+    with pytest.raises(TypeError, match=r"params = .* is a \w+; allowed: ModelParameters, a dict"):
+        simulate(Scenario(**NOMINAL), params=params)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, replace
+from numbers import Real
 
 import numpy as np
 import pandas as pd
@@ -63,19 +64,19 @@ def simulate(
     discretisation: str = "converged",
     contact: str = DEFAULT_CONTACT,
     history: bool = False,
-    params: ModelParameters | None = None,
+    params: ModelParameters | dict | None = None,
     solver: str = "fast",
     budget: dict | None = None,
 ) -> SimulationResult:
-    """Simulate the half car passing over the corrugated rail of `scenario`.
+    """Simulate the half car passing over the corrugated rail of `scenario`, with the
+    model's `params` (`ModelParameters`, or a dict for `ModelParameters.from_dict`).
 
     Raises `ValueError` for bad input before any work (a run over `budget`, by default
     `DEFAULT_BUDGET`, included: pass e.g. `budget={"max_steps": 10**7, "max_memory_mb":
     8000}` to allow a bigger one), and `SimulationError` when the run diverges or its
     results leave `scenario.RESULT_BOUNDS`.
     """
-    params = params or ModelParameters()
-    params.validate()
+    params = _as_model_parameters(params)
     params = params.as_floats()
     scenario.validate(params.vehicle)
     scenario = scenario.as_floats()
@@ -118,6 +119,22 @@ def simulate(
     )
 
 
+def _as_model_parameters(params) -> ModelParameters:
+    """`params` as validated `ModelParameters`: None is the defaults, a dict goes through
+    `ModelParameters.from_dict`; `TypeError` for anything else."""
+    if params is None:
+        return ModelParameters()
+    if isinstance(params, dict):
+        return ModelParameters.from_dict(params)
+    if not isinstance(params, ModelParameters):
+        raise TypeError(
+            f"params = {params!r:.60} is a {type(params).__name__}; allowed: ModelParameters, "
+            'a dict such as {"supports": {"stiffness_n_per_m": 2e7}}, or None'
+        )
+    params.validate()
+    return params
+
+
 def check_run_size(
     scenario: Scenario,
     discretisation: str,
@@ -130,8 +147,10 @@ def check_run_size(
         if key not in DEFAULT_BUDGET:
             raise ValueError(f"budget.{key} is unknown; allowed: {', '.join(DEFAULT_BUDGET)}")
         value = limits[key]
-        if isinstance(value, bool) or not isinstance(value, int | float) or not value > 0:
-            raise ValueError(f"budget.{key} = {value!r} must be a number > 0")
+        # numbers.Real: numpy's integers and floats too (np.int64(5) is no int)
+        if isinstance(value, bool | np.bool_) or not isinstance(value, Real) or not value > 0:
+            shown = value.item() if isinstance(value, np.generic) else value
+            raise ValueError(f"budget.{key} = {shown!r} must be a number > 0")
     _, travel = run_path_m(params)
     size = run_size(
         discretisation,
