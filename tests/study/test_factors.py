@@ -81,7 +81,8 @@ def test_a_factor_at_its_default_hashes_like_no_factor():
         ("parameters", K_S, {"min": 0.0, "max": 2e7}, "must be > 0"),
         ("designs.oat.levels", K_S, [1e7, 0.0], f"designs.oat.levels.{K_S}[1] = 0.0 must be > 0"),
         ("base", K_S, -5.0, f"config base.{K_S} = -5.0 must be > 0"),
-        ("designs.grid.factors", C_S, ["1e4"], "must be a finite number"),
+        ("designs.grid.factors", C_S, ["1e4x"], "must be a finite number"),  # 1e4 is (YAML 1.2)
+        ("designs.grid.factors", C_S, ["1e"], "= '1e' must be a finite number"),
         ("designs.grid.factors", "speed_kmh", ["fast"], "must be a number"),
         ("parameters", "contact.linear_stiffness_n_per_m", {"min": 1e9, "max": 2e9}, "base."),
         ("parameters", "speed", {"min": 1, "max": 2}, "or a model parameter written group.field"),
