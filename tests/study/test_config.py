@@ -552,3 +552,13 @@ def test_aliases_that_stay_small_are_still_accepted():
     config["parameters"]["speed_kmh"] = ranges["b"]
     config["parameters"]["axle_load_t"] = ranges["a"] | {"min": 10.0, "max": 22.0}
     assert validated(config)["parameters"]["speed_kmh"]["max"] == 200.0
+
+
+def test_an_explicit_step_and_the_memory_budget_read_yaml_1_2_floats_but_integers_do_not():
+    part = {
+        "fixed": {"discretisation": {"dt_s": "1e-4", "elements_per_bay": 4}},
+        "budget": {"max_memory_mb": "2e3", "max_steps": "1e9"},
+    }
+    part = with_yaml12_numbers(part, SCHEMA)
+    assert part["fixed"]["discretisation"]["dt_s"] == 1e-4
+    assert part["budget"] == {"max_memory_mb": 2000.0, "max_steps": "1e9"}  # an integer field

@@ -142,3 +142,21 @@ def test_an_alias_bomb_given_with_configfile_is_refused_at_once(workdir):
     assert proc.returncode != 0
     assert "config laughs: expands to" in proc.output, proc.output
     assert "Traceback" not in proc.output
+
+
+def test_a_mapping_alias_bomb_in_the_default_config_is_refused_before_snakemake_merges_it(
+    workdir,
+):
+    """Snakemake's own merge of a config file walks mappings: the default config file is
+    checked before it loads (`check_yaml_file`)."""
+    levels = ["d0: &d0 {" + ", ".join(f"k{j}: 1.0" for j in range(10)) + "}"]
+    levels += [
+        f"d{i}: &d{i} {{{', '.join(f'k{j}: *d{i - 1}' for j in range(10))}}}" for i in range(1, 9)
+    ]
+    body = yaml.safe_dump(ishigami_config())
+    text = "laughs:\n" + "".join(f"  {line}\n" for line in levels) + body
+    (workdir.root / "config" / "config.yaml").write_text(text)
+    proc = workdir.run("-n", check=False)
+    assert proc.returncode != 0
+    assert "config laughs: expands to 1.23e+09 values" in proc.output, proc.output
+    assert "Traceback" not in proc.output
