@@ -276,3 +276,15 @@ def test_a_flag_and_a_param_that_agree_are_accepted():
     args = Namespace(rail_theory="timoshenko", supports_model=None,
                      param=["rail.theory=timoshenko"])  # fmt: skip
     assert model_parameters(args).rail.theory == "timoshenko"
+
+
+def test_a_reader_that_stops_early_gets_no_traceback():
+    """`corrugation receptance --out - | head -1`: the pipe closes after one line."""
+    command = [sys.executable, "-m", "corrugation.cli", "receptance", "--out", "-",
+               "--points", "5000"]  # fmt: skip
+    proc = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert proc.stdout.readline().startswith("frequency_hz,")
+    proc.stdout.close()
+    stderr = proc.stderr.read()
+    assert proc.wait(timeout=120) == 0
+    assert "Traceback" not in stderr and "BrokenPipeError" not in stderr

@@ -233,6 +233,16 @@ def _table(metrics: dict) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
+    try:
+        return _main(argv)
+    except BrokenPipeError:
+        # The reader stopped early (`| head`): the rest has nowhere to go, and that is
+        # not an error. Python would print a traceback at exit when it flushes stdout.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
+
+
+def _main(argv: list[str] | None) -> int:
     args = _parser().parse_args(argv)
     if getattr(args, "history", None) is not None:
         problem = _output_problem("--history", args.history)
