@@ -145,7 +145,14 @@ def test_a_design_made_with_other_fixed_settings_is_refused(tmp_path):
 # ---------------------------------------------------------------- item 9: the scale of a design
 
 
-@pytest.mark.parametrize("make", [vehicle, ishigami_config])
+def ignored_factor() -> dict:
+    """A grid over a field the single-layer supports ignore: 6 rows, 4 distinct runs."""
+    factors = {"speed_kmh": [50.0], "supports.model": ["single", "two_layer"],
+               "supports.sleeper_mass_kg": [100.0, 150.0, 200.0]}  # fmt: skip
+    return with_change(vehicle(), "designs", {"grid": {"factors": factors}})
+
+
+@pytest.mark.parametrize("make", [vehicle, ishigami_config, ignored_factor])
 def test_the_cheap_counts_agree_with_the_design(make):
     config = validated(make())
     design = build_design(config)

@@ -87,3 +87,26 @@ def test_adding_a_factor_at_its_default_reuses_the_runs(workdir):
     workdir.write_config(vehicle_config(designs={"grid": grid}, histories=[]))
     workdir.run("results/veh/results.parquet")
     assert gather_counts(workdir, "veh") == {"runs": 8, "computed": 4, "reused": 4}
+
+
+def test_a_factor_the_run_ignores_plans_no_empty_shard(workdir):
+    """Issue 14, 7.2: `supports.sleeper_mass_kg` changes no single-layer run, so a grid
+    `supports.model x supports.sleeper_mass_kg` has 1 + 3 = 4 distinct runs, not 6: the
+    first run plans 4 one-run shards (it planned 6, and shards 4 and 5 failed with "has
+    no runs")."""
+    grid = {
+        "speed_kmh": [50.0],
+        "supports.model": ["single", "two_layer"],
+        "supports.sleeper_mass_kg": [100.0, 150.0, 200.0],
+    }
+    workdir.write_config(
+        vehicle_config(designs={"grid": {"factors": grid}}, histories=[], shard_size=1)
+    )
+    proc = workdir.run("results/veh/results.parquet")
+
+    shards = sorted((workdir.results("veh") / "runs").glob("shard-*.parquet"))
+    assert len(shards) == 4, proc.output[-3000:]
+    assert "has no runs" not in proc.output
+    results = read_parquet_checked(workdir.results("veh") / "results.parquet", "results")
+    assert len(results) == 6 and results["run_id"].nunique() == 4
+    assert (results["status"] == "ok").all()

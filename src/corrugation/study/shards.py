@@ -10,14 +10,17 @@ else counted from the sampled inputs without hashing them (`count_shards`).
 
 from __future__ import annotations
 
+import json
 import math
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
+from corrugation.scenario import OPTION_FIELDS
 from corrugation.study.config import made_from
-from corrugation.study.design import _design_frames, build_design
+from corrugation.study.design import _canonical, _design_frames, build_design
+from corrugation.study.factors import is_factor, row_parameters, split_row
 from corrugation.study.io import read_footer, write_parquet_atomic
 
 __all__ = [
@@ -72,7 +75,29 @@ def count_distinct_runs(config: dict) -> int:
     inputs = pd.concat(frames, ignore_index=True)
     numeric = inputs.select_dtypes("number").columns
     inputs[numeric] = inputs[numeric].astype(np.float64) + 0.0
+    inputs = _parameters_as_run_sees_them(inputs, config)
     return int((~inputs.duplicated()).sum())
+
+
+def _parameters_as_run_sees_them(inputs: pd.DataFrame, config: dict) -> pd.DataFrame:
+    """`inputs` with its option-field factors (e.g. `supports.sleeper_mass_kg`, which a
+    single-layer support ignores) replaced by what `run_id` hashes of them: the
+    parameters' `identity`, built once per distinct set of factor values. Rows that
+    differ only in a field their option ignores are then one run, as their run_ids are."""
+    factors = [c for c in inputs.columns if is_factor(c)]
+    if config["model"] != "vehicle_track" or not any(map(_is_option_field, factors)):
+        return inputs
+    keys = {}
+    for row in inputs[factors].drop_duplicates().to_dict("records"):
+        params = row_parameters(config["fixed"]["params"], split_row(row)[1])
+        keys[tuple(row.values())] = json.dumps(_canonical(params.identity()), sort_keys=True)
+    identity = [keys[row] for row in inputs[factors].itertuples(index=False, name=None)]
+    return inputs.drop(columns=factors).assign(_identity=identity)
+
+
+def _is_option_field(name: str) -> bool:
+    group, _, field = name.partition(".")
+    return any(g == group and field in fields for (g, _, _), fields in OPTION_FIELDS.items())
 
 
 def shard_count(config: dict, design_path: str | Path | None = None) -> int:
