@@ -9,14 +9,19 @@ import pandas as pd
 import pytest
 import yaml
 from snakemake.utils import validate
+from test_config import validated
 
+from corrugation.study.config import ConfigError
 from corrugation.study.design import build_design
 from corrugation.study.paper import (
     CLAIMS,
     COMPARISON_COLUMNS,
+    FIG5_SPEEDS,
+    SETTINGS,
     comparison_table,
     dt_sweep_table,
     paper_sentences,
+    paper_tables,
     support_sweep_table,
     verdict,
 )
@@ -163,3 +168,111 @@ def test_the_support_sentences_name_the_closest_value(results, config):
     )
     assert any("the closest, 5.5e6 N/m, is 0.00 mm RMS" in s for s in sentences)
     assert "supports stiffness 5.5e6 N/m brings all four speeds within 10 %" in sentences[-1]
+
+
+# ---------------------------------------------------------------- issue 14, 7.5: the check
+
+
+def paper_study() -> dict:
+    """config/paper.yaml's three settings on a small grid through Fig. 5's cases."""
+    config = yaml.safe_load((REPO / "config" / "paper.yaml").read_text())
+    config["variants"] = {name: config["variants"][name] for name in SETTINGS}
+    config["fixed"]["discretisation"] = "paper"
+    config["histories"] = []
+    config["designs"]["grid"]["factors"] = {
+        "axle_load_t": [14.0],
+        "wavelength_m": [0.2, 1.0],
+        "speed_kmh": [50.0, 100.0, 150.0, 200.0],
+    }
+    return config
+
+
+def _grid(**factors) -> dict:
+    grid = {"axle_load_t": [14.0], "wavelength_m": [0.2], "speed_kmh": list(FIG5_SPEEDS)}
+    return {"designs": {"grid": {"factors": {**grid, **factors}}}}
+
+
+def _without(name: str):
+    def change(config):
+        del config["variants"][name]
+
+    return change
+
+
+def _variant(name: str, spec: dict):
+    def change(config):
+        config["variants"][name] = spec
+
+    return change
+
+
+def _no_variants(config):
+    del config["variants"]
+
+
+def _ishigami(config):
+    config.update(model="ishigami", base={"x1": 0.0, "x2": 0.0, "x3": 0.0}, outputs=["y"])
+    config.update(designs={"grid": {"factors": {"x1": [0.0, 1.0]}}}, fixed={}, variants={
+        name: {} for name in SETTINGS})  # fmt: skip
+
+
+def _grid_without_axle_load(config):
+    del config["designs"]["grid"]["factors"]["axle_load_t"]
+
+
+BAD_PAPER_STUDIES = {
+    "no variants": (_no_variants, "config paper_check = true needs the variants "
+                    "paper_discretisation, converged_linear, converged_hertz; missing: "
+                    "paper_discretisation, converged_linear, converged_hertz"),
+    "no converged_hertz": (_without("converged_hertz"), "needs the variants "
+                           "paper_discretisation, converged_linear, converged_hertz; missing: "
+                           "converged_hertz (see config/paper.yaml)"),
+    "no grid": (_variant("converged_linear", {"designs": {"oat": {"levels": {
+                "depth_mm": [0.0, 0.5]}}}}), "config variants.converged_linear: paper_check "
+                "= true needs a grid design in this variant"),
+    "depth not 0.5": (_variant("converged_linear", _grid(depth_mm=[1.0])),
+                      "config variants.converged_linear: designs.grid.factors.depth_mm = "
+                      "[1.0] lacks 0.5, which paper_check = true needs (Fig. 5: axle_load_t "
+                      "14, depth_mm 0.5, wavelength_m 0.2, speed_kmh 50/100/150/200)"),
+    "no 150 km/h": (_variant("converged_hertz", _grid(speed_kmh=[50.0, 100.0, 200.0])),
+                    "config variants.converged_hertz: designs.grid.factors.speed_kmh = "
+                    "[50.0, 100.0, 200.0] lacks 150, which"),
+    "no 0.2 m": (_variant("paper_discretisation", _grid(wavelength_m=[0.5, 1.0])),
+                 "designs.grid.factors.wavelength_m = [0.5, 1.0] lacks 0.2"),
+    "base 14.875 t": (_grid_without_axle_load, "config variants.paper_discretisation: "
+                      "base.axle_load_t = [14.875] lacks 14, which"),
+    "ishigami": (_ishigami, "config paper_check = true: model ishigami is not the paper's"),
+}  # fmt: skip
+
+
+@pytest.mark.parametrize("case", list(BAD_PAPER_STUDIES))
+def test_a_paper_check_without_what_it_draws_is_refused_before_any_run(case):
+    """Every run used to complete, then `figures` failed three times (KeyError
+    'on_edge', or "results have no `variant` column")."""
+    change, message = BAD_PAPER_STUDIES[case]
+    config = paper_study()
+    change(config)
+    with pytest.raises(ConfigError) as caught:
+        validated(config)
+    assert message in str(caught.value)
+    assert "\n" not in str(caught.value)
+
+
+def test_a_paper_check_the_config_check_accepts_draws_its_tables_and_figures():
+    """The smallest study the check lets through: its tables, sentences and figures
+    are made from its runs without an error."""
+    from corrugation.report.paper_figures import paper_figures
+
+    config = validated(paper_study())
+    table = build_design(config)
+    table["static_rail_disp_mm"] = 0.13 * table["axle_load_t"]
+    hump = np.exp(-(((table["speed_kmh"] - F_RES_KMH_PER_M * table["wavelength_m"]) / 40) ** 2))
+    table["rail_disp_max_mm"] = table["static_rail_disp_mm"] + 0.4 * table["depth_mm"] * hump
+    table["dt_s"], table["elements_per_bay"], table["status"] = 1e-4, 2, "ok"
+    tables = paper_tables(table, config)
+    assert paper_sentences(*tables.values(), table)
+    assert "paper_speed" in [name for name, _ in paper_figures(config, table)]
+
+
+def test_the_paper_study_passes_its_check():
+    validated(yaml.safe_load((REPO / "config" / "paper.yaml").read_text()))

@@ -226,6 +226,8 @@ def check_config(config: dict) -> None:
     _check_finite_numbers(config, "config")
     _check_file_names(config)
     _check_run_count(config)
+    if config.get("paper_check"):
+        _check_paper(config)
     if config.get("variants"):
         _check_variants(config)
         return
@@ -253,9 +255,58 @@ def _check_variants(config: dict) -> None:
                 "with variants (its indices assume one setting); run it as its own study"
             )
         try:
-            check_config(one)
+            check_config({k: v for k, v in one.items() if k != "paper_check"})  # the study's
         except ConfigError as error:
             raise ConfigError(f"{error} (in variants.{name})") from None
+
+
+def _check_paper(config: dict) -> None:
+    """What the paper's tables and figures read (`study.paper`): the three settings as
+    variants, each with a grid through Fig. 5's scenarios."""
+    from corrugation.study.paper import GRID_NEEDS, SETTINGS  # only a paper check needs it
+
+    if config["model"] != "vehicle_track":
+        raise ConfigError(
+            f"config paper_check = true: model {config['model']} is not the paper's; "
+            "use model vehicle_track (see config/paper.yaml)"
+        )
+    variants = config.get("variants") or {}
+    missing = [name for name in SETTINGS if name not in variants]
+    if missing:
+        raise ConfigError(
+            f"config paper_check = true needs the variants {', '.join(SETTINGS)}; missing: "
+            f"{', '.join(missing)} (see config/paper.yaml)"
+        )
+    configs = variant_configs(config)
+    for name in SETTINGS:
+        one = configs[name]
+        where = f"config variants.{name}"
+        factors = one["designs"].get("grid", {}).get("factors")
+        if factors is None:
+            raise ConfigError(
+                f"{where}: paper_check = true needs a grid design in this variant (Figs. 5 "
+                "and 6); give designs.grid as in config/paper.yaml"
+            )
+        for input_name, needed in GRID_NEEDS.items():
+            values = factors.get(input_name, [one["base"].get(input_name)])
+            lacking = [v for v in needed if not any(_same(v, x) for x in values)]
+            if lacking:
+                source = "designs.grid.factors" if input_name in factors else "base"
+                raise ConfigError(
+                    f"{where}: {source}.{input_name} = {values} lacks "
+                    f"{', '.join(f'{v:g}' for v in lacking)}, which paper_check = true needs "
+                    f"(Fig. 5: {', '.join(f'{k} {_needs(v)}' for k, v in GRID_NEEDS.items())})"
+                )
+
+
+def _same(a: float, b) -> bool:
+    """`b` is the number `a` (as `study.paper` matches a run's scenario)."""
+    number = isinstance(b, int | float) and not isinstance(b, bool)
+    return number and math.isclose(a, b, rel_tol=1e-12)
+
+
+def _needs(values: tuple) -> str:
+    return "/".join(f"{v:g}" for v in values)
 
 
 def _check_finite_numbers(value, where: str) -> None:

@@ -23,6 +23,7 @@ from corrugation.study.variants import VARIANT
 __all__ = [
     "CLAIMS",
     "COMPARISON_COLUMNS",
+    "GRID_NEEDS",
     "SETTINGS",
     "VERDICT_RULE",
     "comparison_table",
@@ -45,6 +46,10 @@ FIG5_T = 14.0
 FIG5_SPEEDS = (50.0, 100.0, 150.0, 200.0)
 FIG5_PAPER_MM = (3.1, 3.8, 4.7, 4.6)
 PAPER_SMOOTH_MM = 2.0
+# The scenario values each setting's grid must reach (as a grid factor's values, or its
+# base): Fig. 5's four speeds at 14 t, λ 0.2 m, d 0.5 mm; the critical-speed line.
+GRID_NEEDS = {"axle_load_t": (FIG5_T,), "depth_mm": (0.5,), "wavelength_m": (0.2,),
+              "speed_kmh": FIG5_SPEEDS}  # fmt: skip
 
 VERDICT_RULE = (
     "A claim is reproduced when the converged model with linear contact (the paper's "
