@@ -297,6 +297,33 @@ BAD_INPUTS = [
         "params.vehicle.car_body_mass_kg = 1e+12 is outside its plausible range [100, 1e+07]",
     ),  # fmt: skip
     (vehicle, "base.depth_mm", 500.0, "config base: depth_mm = 500 is outside its plausible"),
+    # issue 14, 7.9: a geometry that leaves no travel names the key that set it
+    (
+        vehicle,
+        "designs.grid.factors",
+        {"speed_kmh": [50.0], "rail.length_m": [20.0, 200.0]},
+        "config designs.grid.factors.rail.length_m = 20.0: rail length_m = 20.0 leaves -1.00 "
+        "m of travel",
+    ),  # fmt: skip
+    (
+        vehicle,
+        "designs.grid.factors",
+        {"speed_kmh": [50.0], "vehicle.half_bogie_distance_m": [6.25, 100.0]},
+        "config designs.grid.factors.vehicle.half_bogie_distance_m = 100.0: rail length_m = "
+        "48.0 leaves -160.50 m of travel",
+    ),  # fmt: skip
+    (
+        vehicle,
+        "designs.oat.levels",
+        {"rail.length_m": [20.0, 48.0]},
+        "config designs.oat.levels.rail.length_m = 20.0: rail length_m = 20.0 leaves",
+    ),  # fmt: skip
+    (
+        vehicle,
+        "fixed",
+        {"params": {"rail": {"length_m": 20.0}}},
+        "config fixed.params: rail length_m = 20.0 leaves -1.00 m of travel",
+    ),  # fmt: skip
 ]
 
 

@@ -33,8 +33,8 @@ from corrugation.study.config import (
     MODEL_METRICS,
     NOT_OUTPUTS,
     ConfigError,
+    corner_travel_m,
     over_budget,
-    travel_m,
 )
 from corrugation.study.design import run_id, run_settings
 from corrugation.study.factors import factor_label, is_factor, row_parameters, split_row
@@ -176,7 +176,7 @@ def _check_corners(config: dict) -> None:
             params = row_parameters(config["fixed"]["params"], overrides)
         except ValueError as error:
             raise ConfigError(f"config calibration.parameters: {error}") from None
-        travel = travel_m(params)
+        travel = corner_travel_m(params, "calibration.parameters", corner, config)
         for i, target in enumerate(section["targets"]):
             where = f"config calibration.targets[{i}] ({target['name']})"
             inputs = _target_inputs(target)

@@ -39,6 +39,7 @@ __all__ = [
     "ConfigError",
     "check_config",
     "check_yaml_file",
+    "corner_travel_m",
     "design_base",
     "design_row_count",
     "design_settings",
@@ -638,19 +639,51 @@ def _check_budget(config: dict, params: ModelParameters) -> None:
             inputs, _ = split_row(corner)
             _, corner_params = _corner_problem(corner, config)
             if corner_params not in travels:
-                travels[corner_params] = travel_m(corner_params)
+                travels[corner_params] = corner_travel_m(corner_params, where, corner, config)
             travel = travels[corner_params]
             problem = over_budget(inputs, discretisation, corner_params, config["budget"], travel)
             if problem is not None:
                 raise ConfigError(f"config {where}: {problem}")
 
 
-def travel_m(params: ModelParameters) -> float:
-    """How far the vehicle travels in every run (the rail length less the margins)."""
+def travel_m(params: ModelParameters, source: str = "fixed.params") -> float:
+    """How far the vehicle travels in every run (the rail length less the margins);
+    `ConfigError` naming `source`, the config key that set the geometry, if none."""
     try:
         return run_path_m(params)[1]
     except ValueError as error:
-        raise ConfigError(f"config fixed.params: {error}") from error
+        raise ConfigError(f"config {source}: {error}") from error
+
+
+def corner_travel_m(params: ModelParameters, where: str, corner: dict, config: dict) -> float:
+    """`travel_m` of a box's corner; `ConfigError` naming the factors of `where` (e.g.
+    `designs.grid.factors.rail.length_m = 20.0`) that leave no travel, not fixed.params."""
+    try:
+        return run_path_m(params)[1]
+    except ValueError as error:
+        raise ConfigError(f"config {_travel_source(where, corner, config)}: {error}") from None
+
+
+def _travel_source(where: str, corner: dict, config: dict) -> str:
+    """The factors of a corner that leave no travel on their own (all of those held
+    apart from the study's values if none does alone); `fixed.params` if none is."""
+    fixed = model_parameters(config)
+    moved = {n: v for n, v in corner.items() if is_factor(n) and v != factor_value(n, fixed)}
+
+    def fails(name, value) -> bool:
+        try:
+            run_path_m(row_parameters(config["fixed"]["params"], split_row({name: value})[1]))
+        except ValueError:
+            return True
+        return False
+
+    culprits = {n: v for n, v in moved.items() if fails(n, v)} or moved
+    if not culprits:
+        return "fixed.params"
+    return ", ".join(
+        f"{where if where.endswith(name) else f'{where}.{name}'} = {value!r}"
+        for name, value in culprits.items()
+    )
 
 
 def run_cost(values: dict, discretisation: str, params: ModelParameters, travel: float) -> dict:
