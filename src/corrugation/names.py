@@ -33,18 +33,26 @@ class Name:
     per_si` is SI), None where there is no SI unit. `label` (axis label, sentence name)
     and `short` (titles, ticks) are None where the figures show the bare name;
     `axis_unit` is what a figure's axis of it shows where that is not `unit` (the share
-    of runs with contact loss)."""
+    of runs with contact loss). `response`: a physical response of the model, which a
+    calibration may target (not a flag, a count or a setting of the run); `minimum`: the
+    least value it can take (0.0: never negative), None where it may have either sign."""
 
     unit: str
     per_si: float | None = 1.0
     label: str | None = None
     short: str | None = None
     axis_unit: str | None = None
+    response: bool = False
+    minimum: float | None = None
 
     @property
     def figure_unit(self) -> str:
         return self.axis_unit if self.axis_unit is not None else self.unit
 
+
+# A response that is never negative (a maximum of a deflection under load, of a force,
+# of an absolute acceleration).
+_NON_NEGATIVE = {"response": True, "minimum": 0.0}
 
 NAMES = {
     # vehicle_track inputs
@@ -53,14 +61,31 @@ NAMES = {
     "axle_load_t": Name("t", 1e-3, "axle load Q", "axle load Q"),
     "speed_kmh": Name("km/h", KMH_PER_MS, "train speed v", "speed v"),
     # vehicle_track metrics (solver.metrics.METRIC_NAMES; listed in the figures' old order)
-    "rail_disp_max_mm": Name("mm", 1000.0, "max rail deflection under a wheel", "rail deflection"),
-    "rail_disp_mid_max_mm": Name("mm", 1000.0, "max mid-rail deflection", "mid-rail deflection"),
-    "static_rail_disp_mm": Name("mm", 1000.0, "static rail deflection", "static deflection"),
-    "contact_force_max_kN": Name("kN", 1e-3, "max contact force", "max contact force"),
-    "contact_force_min_kN": Name("kN", 1e-3, "min contact force", "min contact force"),
-    "dynamic_factor": Name("–", None, "dynamic factor P_max/P_0", "dynamic factor"),
-    "wheel_disp_max_mm": Name("mm", 1000.0, "max wheel displacement", "wheel displacement"),
-    "carbody_acc_max_ms2": Name("m/s²", 1.0, "max car-body acceleration", "car-body acceleration"),
+    "rail_disp_max_mm": Name(
+        "mm", 1000.0, "max rail deflection under a wheel", "rail deflection", **_NON_NEGATIVE
+    ),
+    "rail_disp_mid_max_mm": Name(
+        "mm", 1000.0, "max mid-rail deflection", "mid-rail deflection", **_NON_NEGATIVE
+    ),
+    "static_rail_disp_mm": Name(
+        "mm", 1000.0, "static rail deflection", "static deflection", **_NON_NEGATIVE
+    ),
+    "contact_force_max_kN": Name(
+        "kN", 1e-3, "max contact force", "max contact force", **_NON_NEGATIVE
+    ),
+    # negative where linear contact pulls the wheel down
+    "contact_force_min_kN": Name(
+        "kN", 1e-3, "min contact force", "min contact force", response=True
+    ),
+    "dynamic_factor": Name(
+        "–", None, "dynamic factor P_max/P_0", "dynamic factor", **_NON_NEGATIVE
+    ),
+    "wheel_disp_max_mm": Name(
+        "mm", 1000.0, "max wheel displacement", "wheel displacement", **_NON_NEGATIVE
+    ),
+    "carbody_acc_max_ms2": Name(
+        "m/s²", 1.0, "max car-body acceleration", "car-body acceleration", **_NON_NEGATIVE
+    ),
     "contact_loss": Name("", None, "contact loss", "contact loss", axis_unit="share of runs"),
     "dt_s": Name("s"),
     "elements_per_bay": Name("", None),

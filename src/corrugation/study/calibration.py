@@ -26,6 +26,7 @@ import pandas as pd
 from scipy.optimize import least_squares
 from scipy.stats import qmc
 
+from corrugation.names import NAMES
 from corrugation.scenario import ModelParameters, Scenario
 from corrugation.study.cache import RunCache
 from corrugation.study.config import (
@@ -74,6 +75,10 @@ DIFF_STEP = 1e-3
 # A target scenario whose run fails gives this residual, so the search moves away from it.
 FAILED_RESIDUAL = 10.0
 _DESIGN_KEYS = ("parameters", "targets", "samples", "seed")
+# The sizes a target may have, in its output's unit (mm, kN, m/s², or a ratio): far
+# beyond any track's response either way, and small enough that a relative residual,
+# squared, stays finite.
+TARGET_MAGNITUDE = (1e-6, 1e6)
 LOG = logging.getLogger("corrugation.calibration")
 
 
@@ -151,16 +156,36 @@ def _check_target(where: str, target: dict, names: list[str], config: dict) -> N
     if names.count(target["name"]) > 1:
         raise ConfigError(f"config {where}: name {target['name']!r} is used twice")
     metrics = [m for m in MODEL_METRICS["vehicle_track"] if m not in NOT_OUTPUTS]
-    if target["output"] not in metrics:
+    responses = [m for m in metrics if NAMES[m].response]
+    output = target["output"]
+    if output not in metrics:
         raise ConfigError(
-            f"config {where}.output = {target['output']!r} is not a metric; allowed: "
-            f"{', '.join(metrics)}"
+            f"config {where}.output = {output!r} is not a metric; allowed: {', '.join(responses)}"
+        )
+    if output not in responses:
+        raise ConfigError(
+            f"config {where}.output = {output!r} is a setting or count of the run, not a "
+            f"response of the track; allowed: {', '.join(responses)}"
         )
     value = target["value"]
     if isinstance(value, bool) or not math.isfinite(value) or value == 0:
         raise ConfigError(
             f"config {where}.value = {value!r} must be a finite non-zero number "
             "(the misfit is relative to it)"
+        )
+    unit = NAMES[output].unit.replace("–", "").strip()
+    unit = f" {unit}" if unit else ""
+    minimum = NAMES[output].minimum
+    if minimum is not None and value < minimum:
+        raise ConfigError(
+            f"config {where}.value = {value!r}: {output} is never below {minimum:g}{unit}; "
+            f"give a value > {minimum:g}"
+        )
+    low, high = TARGET_MAGNITUDE
+    if not low <= abs(value) <= high:
+        raise ConfigError(
+            f"config {where}.value = {value!r} is no physical value of {output}: its size "
+            f"must lie between {low:g} and {high:g}{unit}"
         )
 
 
@@ -364,7 +389,12 @@ def calibrate(study: dict, results: pd.DataFrame, cache_dir) -> dict:
     box = section["parameters"]
     samples = sample_misfits(results, section)
     if not np.isfinite(samples["misfit"]).any():
-        raise ValueError("every calibration sample has a failed target run; nothing to refine")
+        if target_matrix(results, section).isna().any(axis=1).all():
+            raise ValueError("every calibration sample has a failed target run; nothing to refine")
+        raise ValueError(
+            "no calibration sample has a finite misfit though its runs succeeded: a "
+            "target's value is too small against the model's (calibration.targets)"
+        )
     targets = CachedTargets(study, cache_dir)
     plausible = section.get("plausible", {})
     searches = {"box": {name: (spec["min"], spec["max"]) for name, spec in box.items()}}
