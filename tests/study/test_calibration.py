@@ -98,6 +98,29 @@ BAD_CALIBRATIONS = [
     (("plausible", K_S, "max"), 1.0e6, f"config calibration.plausible.{K_S} = "
      "[6000000.0, 1000000.0] is empty or reversed"),
     (("tolerance_pct",), 0, "config calibration.tolerance_pct = 0"),
+    # issue 14, 7.3: the sample runs count against budget.max_runs, before any sampling
+    (("samples",), 2**20, "config calibration: the design has 2097152 rows (calibration."
+     "samples = 1048576 x 2 targets among them) and the refinement up to 610 runs, over "
+     "budget.max_runs = 1000000"),
+    (("samples",), 2**40, "config calibration: the design has 2199023255552 rows"),
+    # issue 14, 7.6: targets that no track can give, and settings of the run
+    (("targets", 0, "value"), 1e-160, "config calibration.targets[0] (slow).value = 1e-160 is "
+     "no physical value of rail_disp_max_mm: its size must lie between 1e-06 and 1e+06 mm"),
+    (("targets", 0, "value"), 1e300, "config calibration.targets[0] (slow).value = 1e+300 is "
+     "no physical value of rail_disp_max_mm"),
+    (("targets", 0, "value"), -3.1, "config calibration.targets[0] (slow).value = -3.1: "
+     "rail_disp_max_mm is never below 0 mm; give a value > 0"),
+    (("targets", 0, "output"), "n_steps", "config calibration.targets[0] (slow).output = "
+     "'n_steps' is a setting or count of the run, not a response of the track; allowed: "
+     "rail_disp_max_mm,"),
+    (("targets", 0, "output"), "dt_s", "config calibration.targets[0] (slow).output = 'dt_s' "
+     "is a setting or count of the run"),
+    (("targets", 0, "output"), "elements_per_bay", "config calibration.targets[0] (slow)."
+     "output = 'elements_per_bay' is a setting or count of the run"),
+    (("targets", 0, "output"), "contact_loss", "config calibration.targets[0] (slow).output "
+     "= 'contact_loss' is a setting or count of the run"),
+    (("targets", 0, "output"), "wall_s", "config calibration.targets[0] (slow).output = "
+     "'wall_s' is not a metric"),
 ]  # fmt: skip
 
 
@@ -123,6 +146,65 @@ def test_a_bad_calibration_is_refused_naming_the_key(keys, value, message):
     text = str(caught.value)
     assert message in text
     assert "\n" not in text
+
+
+def test_a_calibration_in_a_study_with_variants_is_refused():
+    """Issue 14, 7.1: its samples would hold one row per variant, and its best misfit
+    and refinement mix them."""
+    config = calibration()
+    config["variants"] = {"linear": {}, "hertz": {"fixed": {"contact": "hertz"}}}
+    with pytest.raises(ConfigError) as caught:
+        validated(config)
+    assert str(caught.value) == (
+        "config calibration: not offered in a study with variants (linear, hertz): the "
+        "samples would mix the variants' runs; calibrate each setting in a study of its own "
+        "(its fixed settings, no variants)"
+    )
+
+
+def test_the_refinement_counts_against_the_run_budget():
+    """8 samples x 2 targets are 16 rows; the refinement adds up to (50 evaluations x
+    (2 parameters + 1) + 1) x 2 searches + 3 points, each of 2 targets: 610."""
+    config = with_change(calibration(), "budget", {"max_runs": 16 + 610})
+    validated(config)
+    config = with_change(calibration(), "budget", {"max_runs": 16 + 610 - 1})
+    with pytest.raises(ConfigError, match=r"the design has 16 rows .* and the refinement up "
+                       r"to 610 runs, over budget.max_runs = 625"):  # fmt: skip
+        validated(config)
+
+
+def test_a_negative_target_is_accepted_where_the_output_can_be_negative():
+    config = changed(calibration(), ("targets", 0, "output"), "contact_force_min_kN")
+    validated(changed(config, ("targets", 0, "value"), -5.0))
+
+
+def test_a_box_that_leaves_no_travel_names_the_box_not_fixed_params():
+    """Issue 14, 7.9: the rail-length check blamed fixed.params for a box corner."""
+    config = calibration()
+    config["calibration"]["parameters"]["rail.length_m"] = {"min": 10.0, "max": 200.0}
+    third = config["calibration"]["targets"][0] | {"name": "third", "speed_kmh": 60.0}
+    config["calibration"]["targets"].append(third)
+    with pytest.raises(ConfigError) as caught:
+        validated(config)
+    assert str(caught.value).startswith(
+        "config calibration.parameters.rail.length_m = 10.0: rail length_m = 10.0 leaves "
+    )
+
+
+@pytest.mark.filterwarnings("ignore:overflow encountered")
+def test_a_misfit_that_is_not_finite_is_not_called_a_failed_run():
+    """A calibrate job whose runs all succeeded says so, whatever the misfit does."""
+    from corrugation.study.calibration import calibrate
+
+    section = validated(calibration())["calibration"]
+    rows = [
+        {"design": "calibration", "design_index": i, "sweep": t["name"], "status": "ok",
+         "rail_disp_max_mm": 1e300, K_S: 1e7, C_S: 2e4}
+        for i in range(8) for t in section["targets"]
+    ]  # fmt: skip
+    tiny = section | {"targets": [t | {"value": 1e-10} for t in section["targets"]]}
+    with pytest.raises(ValueError, match="no calibration sample has a finite misfit though "):
+        calibrate({"calibration": tiny}, pd.DataFrame(rows), None)
 
 
 def test_a_calibrated_parameter_also_in_fixed_params_is_refused():

@@ -47,6 +47,7 @@ __all__ = [
     "made_from",
     "model_parameters",
     "over_budget",
+    "refinement_run_count",
     "run_cost",
     "study_inputs",
 ]
@@ -248,6 +249,13 @@ def check_config(config: dict) -> None:
 
 def _check_variants(config: dict) -> None:
     """Each variant is a study of its own; prefix its messages with its name."""
+    if "calibration" in config:
+        # one sample's target runs would come from every variant, and its misfit mix them
+        raise ConfigError(
+            f"config calibration: not offered in a study with variants "
+            f"({', '.join(config['variants'])}): the samples would mix the variants' runs; "
+            "calibrate each setting in a study of its own (its fixed settings, no variants)"
+        )
     for name, one in variant_configs(config).items():
         single = [d for d in SINGLE_SETTING_DESIGNS if d in one["designs"]]
         if single:
@@ -368,13 +376,39 @@ def design_row_count(config: dict) -> int:
         rows += sobol["n"] * ((2 * d + 2) if sobol.get("second_order") else (d + 2))
     if "morris" in designs:
         rows += designs["morris"]["trajectories"] * (d + 1)
+    if "calibration" in config:
+        section = config["calibration"]
+        rows += section["samples"] * len(section["targets"])
     return rows
+
+
+def refinement_run_count(config: dict) -> int:
+    """The most runs the calibration's refinement adds to its sample runs: each search
+    (the box, and the plausible ranges if given) evaluates every target up to
+    `max_evaluations` times, each with a Jacobian of one step per parameter, and the
+    tables evaluate the best sample and each optimum once more."""
+    section = config.get("calibration")
+    if not section:
+        return 0
+    searches = 2 if section.get("plausible") else 1
+    evaluations = section.get("max_evaluations", 50) * (len(section["parameters"]) + 1) + 1
+    return (searches * evaluations + 1 + searches) * len(section["targets"])
 
 
 def _check_run_count(config: dict) -> None:
     rows = design_row_count(config)
     limit = config["budget"]["max_runs"]
-    if rows > limit:
+    refinement = 0 if config.get("variants") else refinement_run_count(config)
+    if rows + refinement > limit:
+        if "calibration" in config and not config.get("variants"):
+            section = config["calibration"]
+            raise ConfigError(
+                f"config calibration: the design has {rows} rows (calibration.samples = "
+                f"{section['samples']} x {len(section['targets'])} targets among them) and "
+                f"the refinement up to {refinement} runs, over budget.max_runs = {limit} "
+                "(fewer calibration.samples, targets or max_evaluations, a smaller design; "
+                "or raise the budget)"
+            )
         raise ConfigError(
             f"config designs: the design has {rows} rows, over budget.max_runs = {limit} "
             "(a smaller sobol.n, fewer grid values or trajectories; or raise the budget)"
