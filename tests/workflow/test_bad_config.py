@@ -9,6 +9,15 @@ from workflow_helpers import REPO, ishigami_config, vehicle_config
 
 from corrugation.study.design import build_design
 
+
+def calibration_section(samples: int = 8, value: float = 3.1) -> dict:
+    """One target, one support parameter."""
+    target = {"name": "t", "depth_mm": 0.5, "wavelength_m": 0.2, "axle_load_t": 14.0,
+              "speed_kmh": 50.0, "output": "rail_disp_max_mm", "value": value}  # fmt: skip
+    box = {"supports.stiffness_n_per_m": {"min": 5.0e6, "max": 2.0e7}}
+    return {"parameters": box, "targets": [target], "samples": samples, "seed": 2}
+
+
 CASES = {
     "typo": (ishigami_config(shard_sise=3), "config: unknown key 'shard_sise'"),
     "power-of-two": (
@@ -39,6 +48,34 @@ CASES = {
     "grid-without-speed": (
         vehicle_config(designs={"grid": {"factors": {"wavelength_m": [0.2, 0.5]}}}),
         "config designs.grid.factors = ['wavelength_m'] lacks speed_kmh",
+    ),
+    # issue 14, 7: what the review found in the new features
+    "calibration-samples": (
+        vehicle_config(calibration=calibration_section(samples=2**24)),
+        "config calibration: the design has 16777304 rows (calibration.samples = 16777216 x "
+        "1 targets among them) and the refinement up to 103 runs, over budget.max_runs",
+    ),
+    "calibration-with-variants": (
+        vehicle_config(
+            calibration=calibration_section(),
+            variants={"a": {}, "b": {}},
+            designs={"oat": {"levels": {"depth_mm": [0.0, 0.5]}}},
+        ),  # fmt: skip
+        "config calibration: not offered in a study with variants (a, b)",
+    ),
+    "calibration-target": (
+        vehicle_config(calibration=calibration_section(value=1e-160)),
+        "config calibration.targets[0] (t).value = 1e-160 is no physical value",
+    ),
+    "paper-check": (
+        vehicle_config(paper_check=True),
+        "config paper_check = true needs the variants paper_discretisation, ",
+    ),
+    "grid-rail-length": (
+        vehicle_config(
+            designs={"grid": {"factors": {"speed_kmh": [50.0], "rail.length_m": [20.0, 48.0]}}}
+        ),
+        "config designs.grid.factors.rail.length_m = 20.0: rail length_m = 20.0 leaves",
     ),
 }
 
