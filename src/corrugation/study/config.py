@@ -39,6 +39,7 @@ __all__ = [
     "ConfigError",
     "check_config",
     "check_yaml_file",
+    "corner_travel_m",
     "design_base",
     "design_row_count",
     "design_settings",
@@ -46,6 +47,7 @@ __all__ = [
     "made_from",
     "model_parameters",
     "over_budget",
+    "refinement_run_count",
     "run_cost",
     "study_inputs",
     "with_yaml12_numbers",
@@ -356,6 +358,8 @@ def check_config(config: dict) -> None:
     _check_finite_numbers(config, "config")
     _check_file_names(config)
     _check_run_count(config)
+    if config.get("paper_check"):
+        _check_paper(config)
     if config.get("variants"):
         _check_variants(config)
         return
@@ -375,6 +379,13 @@ def check_config(config: dict) -> None:
 
 def _check_variants(config: dict) -> None:
     """Each variant is a study of its own; prefix its messages with its name."""
+    if "calibration" in config:
+        # one sample's target runs would come from every variant, and its misfit mix them
+        raise ConfigError(
+            f"config calibration: not offered in a study with variants "
+            f"({', '.join(config['variants'])}): the samples would mix the variants' runs; "
+            "calibrate each setting in a study of its own (its fixed settings, no variants)"
+        )
     for name, one in variant_configs(config).items():
         single = [d for d in SINGLE_SETTING_DESIGNS if d in one["designs"]]
         if single:
@@ -383,9 +394,58 @@ def _check_variants(config: dict) -> None:
                 "with variants (its indices assume one setting); run it as its own study"
             )
         try:
-            check_config(one)
+            check_config({k: v for k, v in one.items() if k != "paper_check"})  # the study's
         except ConfigError as error:
             raise ConfigError(f"{error} (in variants.{name})") from None
+
+
+def _check_paper(config: dict) -> None:
+    """What the paper's tables and figures read (`study.paper`): the three settings as
+    variants, each with a grid through Fig. 5's scenarios."""
+    from corrugation.study.paper import GRID_NEEDS, SETTINGS  # only a paper check needs it
+
+    if config["model"] != "vehicle_track":
+        raise ConfigError(
+            f"config paper_check = true: model {config['model']} is not the paper's; "
+            "use model vehicle_track (see config/paper.yaml)"
+        )
+    variants = config.get("variants") or {}
+    missing = [name for name in SETTINGS if name not in variants]
+    if missing:
+        raise ConfigError(
+            f"config paper_check = true needs the variants {', '.join(SETTINGS)}; missing: "
+            f"{', '.join(missing)} (see config/paper.yaml)"
+        )
+    configs = variant_configs(config)
+    for name in SETTINGS:
+        one = configs[name]
+        where = f"config variants.{name}"
+        factors = one["designs"].get("grid", {}).get("factors")
+        if factors is None:
+            raise ConfigError(
+                f"{where}: paper_check = true needs a grid design in this variant (Figs. 5 "
+                "and 6); give designs.grid as in config/paper.yaml"
+            )
+        for input_name, needed in GRID_NEEDS.items():
+            values = factors.get(input_name, [one["base"].get(input_name)])
+            lacking = [v for v in needed if not any(_same(v, x) for x in values)]
+            if lacking:
+                source = "designs.grid.factors" if input_name in factors else "base"
+                raise ConfigError(
+                    f"{where}: {source}.{input_name} = {values} lacks "
+                    f"{', '.join(f'{v:g}' for v in lacking)}, which paper_check = true needs "
+                    f"(Fig. 5: {', '.join(f'{k} {_needs(v)}' for k, v in GRID_NEEDS.items())})"
+                )
+
+
+def _same(a: float, b) -> bool:
+    """`b` is the number `a` (as `study.paper` matches a run's scenario)."""
+    number = isinstance(b, int | float) and not isinstance(b, bool)
+    return number and math.isclose(a, b, rel_tol=1e-12)
+
+
+def _needs(values: tuple) -> str:
+    return "/".join(f"{v:g}" for v in values)
 
 
 def _check_finite_numbers(value, where: str) -> None:
@@ -446,13 +506,39 @@ def design_row_count(config: dict) -> int:
         rows += sobol["n"] * ((2 * d + 2) if sobol.get("second_order") else (d + 2))
     if "morris" in designs:
         rows += designs["morris"]["trajectories"] * (d + 1)
+    if "calibration" in config:
+        section = config["calibration"]
+        rows += section["samples"] * len(section["targets"])
     return rows
+
+
+def refinement_run_count(config: dict) -> int:
+    """The most runs the calibration's refinement adds to its sample runs: each search
+    (the box, and the plausible ranges if given) evaluates every target up to
+    `max_evaluations` times, each with a Jacobian of one step per parameter, and the
+    tables evaluate the best sample and each optimum once more."""
+    section = config.get("calibration")
+    if not section:
+        return 0
+    searches = 2 if section.get("plausible") else 1
+    evaluations = section.get("max_evaluations", 50) * (len(section["parameters"]) + 1) + 1
+    return (searches * evaluations + 1 + searches) * len(section["targets"])
 
 
 def _check_run_count(config: dict) -> None:
     rows = design_row_count(config)
     limit = config["budget"]["max_runs"]
-    if rows > limit:
+    refinement = 0 if config.get("variants") else refinement_run_count(config)
+    if rows + refinement > limit:
+        if "calibration" in config and not config.get("variants"):
+            section = config["calibration"]
+            raise ConfigError(
+                f"config calibration: the design has {rows} rows (calibration.samples = "
+                f"{section['samples']} x {len(section['targets'])} targets among them) and "
+                f"the refinement up to {refinement} runs, over budget.max_runs = {limit} "
+                "(fewer calibration.samples, targets or max_evaluations, a smaller design; "
+                "or raise the budget)"
+            )
         raise ConfigError(
             f"config designs: the design has {rows} rows, over budget.max_runs = {limit} "
             "(a smaller sobol.n, fewer grid values or trajectories; or raise the budget)"
@@ -715,19 +801,51 @@ def _check_budget(config: dict, params: ModelParameters) -> None:
             inputs, _ = split_row(corner)
             _, corner_params = _corner_problem(corner, config)
             if corner_params not in travels:
-                travels[corner_params] = travel_m(corner_params)
+                travels[corner_params] = corner_travel_m(corner_params, where, corner, config)
             travel = travels[corner_params]
             problem = over_budget(inputs, discretisation, corner_params, config["budget"], travel)
             if problem is not None:
                 raise ConfigError(f"config {where}: {problem}")
 
 
-def travel_m(params: ModelParameters) -> float:
-    """How far the vehicle travels in every run (the rail length less the margins)."""
+def travel_m(params: ModelParameters, source: str = "fixed.params") -> float:
+    """How far the vehicle travels in every run (the rail length less the margins);
+    `ConfigError` naming `source`, the config key that set the geometry, if none."""
     try:
         return run_path_m(params)[1]
     except ValueError as error:
-        raise ConfigError(f"config fixed.params: {error}") from error
+        raise ConfigError(f"config {source}: {error}") from error
+
+
+def corner_travel_m(params: ModelParameters, where: str, corner: dict, config: dict) -> float:
+    """`travel_m` of a box's corner; `ConfigError` naming the factors of `where` (e.g.
+    `designs.grid.factors.rail.length_m = 20.0`) that leave no travel, not fixed.params."""
+    try:
+        return run_path_m(params)[1]
+    except ValueError as error:
+        raise ConfigError(f"config {_travel_source(where, corner, config)}: {error}") from None
+
+
+def _travel_source(where: str, corner: dict, config: dict) -> str:
+    """The factors of a corner that leave no travel on their own (all of those held
+    apart from the study's values if none does alone); `fixed.params` if none is."""
+    fixed = model_parameters(config)
+    moved = {n: v for n, v in corner.items() if is_factor(n) and v != factor_value(n, fixed)}
+
+    def fails(name, value) -> bool:
+        try:
+            run_path_m(row_parameters(config["fixed"]["params"], split_row({name: value})[1]))
+        except ValueError:
+            return True
+        return False
+
+    culprits = {n: v for n, v in moved.items() if fails(n, v)} or moved
+    if not culprits:
+        return "fixed.params"
+    return ", ".join(
+        f"{where if where.endswith(name) else f'{where}.{name}'} = {value!r}"
+        for name, value in culprits.items()
+    )
 
 
 def run_cost(values: dict, discretisation: str, params: ModelParameters, travel: float) -> dict:
