@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import time
 
-from workflow_helpers import REPO
+from workflow_helpers import REPO, ishigami_config
 
 
 def test_dry_run_of_the_large_study_shows_the_whole_plan(workdir):
@@ -30,3 +30,23 @@ def test_the_slurm_profile_builds_the_plan(workdir):
         proc.output
     )
     assert "simulate" in proc.output and "This was a dry-run" in proc.output
+
+
+def test_a_dry_run_set_in_a_profile_removes_nothing(workdir):
+    """`dryrun: true` in a profile is a dry run too: Snakemake's own settings say so, not
+    the command line (which has no -n here), so a damaged shard is reported, not removed."""
+    workdir.write_config(ishigami_config(shard_size=25))
+    workdir.run("results/ish/results.parquet")
+    shard = workdir.results("ish") / "runs" / "shard-00002.parquet"
+    shard.write_bytes(shard.read_bytes()[:100])
+    damaged = shard.read_bytes()
+    profile = workdir.root / "dry-profile"
+    profile.mkdir()
+    (profile / "config.yaml").write_text("dryrun: true\n")
+
+    proc = workdir.run("--profile", str(profile), "results/ish/results.parquet")
+
+    relative = shard.relative_to(workdir.root)
+    assert f"would remove (dry run: nothing removed) unreadable {relative}" in proc.output
+    assert "This was a dry-run" in proc.output
+    assert shard.read_bytes() == damaged  # still there, as it was

@@ -2,7 +2,6 @@
 # cluster, so everything here is cheap (the shard count comes from design.parquet's
 # footer once the design exists); the config-file and results-directory checks run only
 # in the main process.
-import re
 import sys
 
 import jsonschema
@@ -36,28 +35,18 @@ def validated(config):
     return config
 
 
-def is_dry_run(argv):
-    """Whether the command line asks for a dry run (-n, --dry-run, or -n among short
-    flags such as -np): Snakemake says so only after the workflow is parsed."""
-    for arg in argv:
-        if arg == "--":
-            break
-        if arg in ("-n", "--dry-run", "--dryrun", "--dry_run"):
-            return True
-        if (
-            re.fullmatch(r"-[A-Za-z]+", arg)
-            and "n" in arg[1:]
-            and arg[1] not in "sdcjCRUOP"
-        ):
-            return True
-    return False
+def is_dry_run():
+    """Whether this is a dry run, however it was asked for (-n on the command line, or
+    `dryrun: true` / `dry-run: true` in a profile): Snakemake's own output settings say
+    so while the Snakefile is parsed (the executor is chosen only later)."""
+    return bool(getattr(workflow.output_settings, "dryrun", False))
 
 
 def checked_results(results_dir, expected):
     """Remove the tables that are damaged or were made from another config, so that
     they are made again (not in a dry run: it says what a real run would remove, and
     removes nothing); refuse foreign versions and foreign files at pipeline paths."""
-    dry = is_dry_run(sys.argv[1:])
+    dry = is_dry_run()
     try:
         damaged, stale = check_results_dir(
             results_dir, remove=not dry, expected=expected
