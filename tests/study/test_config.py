@@ -17,6 +17,8 @@ from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
 from corrugation import ModelParameters
+from corrugation.scenario import PLAUSIBLE_RANGES
+from corrugation.study import config as config_module
 from corrugation.study.config import (
     ConfigError,
     check_config,
@@ -25,6 +27,7 @@ from corrugation.study.config import (
     over_budget,
     travel_m,
 )
+from corrugation.study.factors import factor_value
 
 SCHEMA = str(Path(__file__).resolve().parents[2] / "workflow" / "schemas" / "config.schema.yaml")
 
@@ -369,3 +372,137 @@ def test_design_settings_leave_out_what_does_not_change_the_design():
     assert "outputs" not in design_settings(config)
     assert "histories" not in design_settings(config)
     assert design_settings(config)["shard_size"] == 40
+
+
+# Issue 14 (7.4): the corner checks are linear in the number of varied model parameters.
+SCREENED = [
+    name
+    for name in PLAUSIBLE_RANGES
+    if factor_value(name, ModelParameters()) is not None  # contact.linear_stiffness: None
+]
+
+
+def screening(n_params: int) -> dict:
+    """A Morris screening of the four inputs and `n_params` model parameters, each ±10 %."""
+    config = copy.deepcopy(vehicle())
+    config["designs"] = {"morris": {"trajectories": 4}}
+    config["fixed"] = {"discretisation": "paper"}
+    for name in SCREENED[:n_params]:
+        value = factor_value(name, ModelParameters())
+        config["parameters"][name] = {"min": 0.9 * value, "max": 1.1 * value}
+    return config
+
+
+def count_point_checks(monkeypatch, config: dict, most: int) -> int:
+    """How many corners `check_config` checks; fails at once beyond `most` (2^n would)."""
+    calls = []
+    checked = config_module._corner_problem
+
+    def counted(point, whole_config):
+        calls.append(point)
+        assert len(calls) <= most, f"over {most} corners checked: exponential in the factors"
+        return checked(point, whole_config)
+
+    monkeypatch.setattr(config_module, "_corner_problem", counted)
+    validated(config)
+    return len(calls)
+
+
+def test_a_screening_of_20_model_parameters_checks_a_linear_number_of_corners(monkeypatch):
+    assert len(SCREENED) >= 24
+    ten = count_point_checks(monkeypatch, screening(10), most=20_000)
+    twenty = count_point_checks(monkeypatch, screening(20), most=20_000)
+    twenty_four = count_point_checks(monkeypatch, screening(24), most=20_000)
+    # every corner of 4 inputs and 20 parameters would be 2^24 = 16.8 million per pass;
+    # here each parameter adds the same few corners
+    assert (twenty - ten) / 10 == pytest.approx((twenty_four - twenty) / 4, rel=0.25)
+    assert twenty < 2 * ten
+
+
+def two_layer_screening(parameters: dict, max_steps: int) -> dict:
+    """Sleeper pad, ballast and mass varied around a soft base: the sleeper's frequency
+    decides the step only when pad and ballast are both stiff (and the sleeper light)."""
+    config = copy.deepcopy(vehicle())
+    config["designs"] = {"morris": {"trajectories": 4}}
+    config["parameters"] = parameters
+    config["base"] = {
+        "depth_mm": 0.5,
+        "wavelength_m": 1.0,
+        "axle_load_t": 14.875,
+        "speed_kmh": 50.0,
+        "supports.pad_stiffness_n_per_m": 1e6,
+        "supports.ballast_stiffness_n_per_m": 1e6,
+        "supports.sleeper_mass_kg": 1500.0,
+    }
+    config["fixed"] = {
+        "discretisation": "converged",
+        "params": {"supports": {"model": "two_layer"}},
+    }
+    config["budget"] = {"max_steps": max_steps}
+    config["histories"] = []
+    return config
+
+
+SLEEPER_BOX = {
+    "supports.pad_stiffness_n_per_m": {"min": 1e6, "max": 6e7},
+    "supports.ballast_stiffness_n_per_m": {"min": 1e6, "max": 4e7},
+    "supports.sleeper_mass_kg": {"min": 150.0, "max": 1500.0},
+}
+
+
+def with_ranges(config: dict, ranges: dict) -> dict:
+    """`config` with more `parameters` (factor names hold dots: not `with_change`)."""
+    config = copy.deepcopy(config)
+    config["parameters"] |= ranges
+    return config
+
+
+SHORT_TRAVEL = {
+    "rail.length_m": {"min": 34.0, "max": 48.0},
+    "vehicle.half_bogie_distance_m": {"min": 6.25, "max": 10.0},
+    "vehicle.half_wheelbase_m": {"min": 1.25, "max": 3.0},
+}
+HEAVY_RUNNING_GEAR = {
+    "vehicle.bogie_mass_kg": {"min": 3200.0, "max": 12e3},
+    "vehicle.wheelset_mass_kg": {"min": 900.0, "max": 5000.0},
+}
+
+
+@pytest.mark.parametrize(
+    ("config", "message"),
+    [
+        # 34 m of rail leaves 13 m of travel; 10 m bogie centres alone 5.5, a 3 m wheelbase
+        # alone 9.5, both 2 m: only the joint corner is refused
+        (
+            with_ranges(screening(0), SHORT_TRAVEL),
+            "config fixed.params: rail length_m = 34.0 leaves 2.00 m of travel",
+        ),
+        # heavy bogies or heavy wheelsets alone leave a car body at 10 t; both do not
+        (
+            with_ranges(screening(0), HEAVY_RUNNING_GEAR),
+            "config parameters: axle_load_t = 10.0 must exceed 11 t",
+        ),
+        # a stiff pad alone gives 102 Hz, stiff ballast alone 83 Hz (below the 100 Hz floor:
+        # no change in steps at all), both 130 Hz: 10,105 steps, over 9,000
+        (
+            two_layer_screening(SLEEPER_BOX, 9000),
+            "config parameters: a run at depth_mm = 0.5, wavelength_m = 1, axle_load_t = "
+            "14.875, speed_kmh = 50 needs 10105 steps",
+        ),
+    ],
+    ids=["travel", "car-body-mass", "sleeper-frequency"],
+)
+def test_a_worst_case_that_needs_several_parameters_at_once_is_still_refused(config, message):
+    with pytest.raises(ConfigError, match=re.escape(message)):
+        validated(config)
+
+
+def test_each_parameter_alone_at_its_worst_passes():
+    """The cases above less one parameter pass: the refusals come from the joint corner."""
+    validated(two_layer_screening(SLEEPER_BOX, 11_000))
+    only_pad = {k: v for k, v in SLEEPER_BOX.items() if "ballast" not in k}
+    validated(two_layer_screening(only_pad, 9000))
+    one_heavy = {k: v for k, v in HEAVY_RUNNING_GEAR.items() if "bogie" in k}
+    validated(with_ranges(screening(0), one_heavy))
+    no_wheelbase = {k: v for k, v in SHORT_TRAVEL.items() if "wheelbase" not in k}
+    validated(with_ranges(screening(0), no_wheelbase))

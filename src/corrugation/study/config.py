@@ -16,9 +16,15 @@ import math
 import re
 
 from corrugation.model.system import run_path_m
+from corrugation.model.vehicle import car_body_mass_kg
 from corrugation.names import KMH_PER_MS, MODEL_INPUTS
 from corrugation.scenario import MAX_SPEED_KMH, ModelParameters, Scenario
-from corrugation.solver.discretisation import run_size
+from corrugation.solver.discretisation import (
+    F_SYSTEM_HZ,
+    bending_wavelength_m,
+    run_size,
+    sleeper_frequency_hz,
+)
 from corrugation.solver.metrics import METRIC_NAMES
 from corrugation.study.factors import (
     STRING,
@@ -239,8 +245,9 @@ def check_config(config: dict) -> None:
 
         check_calibration(config)
     if config["model"] == "vehicle_track":
-        _check_limits(config, params)
-        _check_budget(config, params)
+        points = _box_points(config)
+        _check_limits(config, points)
+        _check_budget(config, params, points)
 
 
 def _check_variants(config: dict) -> None:
@@ -534,11 +541,11 @@ def _corner_problem(corner: dict, config: dict) -> tuple[str | None, ModelParame
     return None, params
 
 
-def _check_limits(config: dict, params: ModelParameters) -> None:
+def _check_limits(config: dict, box_points: list[tuple[str, list[dict]]]) -> None:
     """Every value a design can produce must be a valid `Scenario` with valid parameters."""
-    for where, box in _boxes(config):
-        for corner in _corners(box):
-            problem, _ = _corner_problem(corner, config)
+    for where, points in box_points:
+        for point in points:
+            problem, _ = _corner_problem(point, config)
             if problem is not None:
                 raise ConfigError(f"config {where}: {problem}")
 
@@ -565,6 +572,11 @@ def _boxes(config: dict) -> list[tuple[str, dict]]:
     return boxes
 
 
+def _box_points(config: dict) -> list[tuple[str, list[dict]]]:
+    """(config key, the corners whose checks bound every run of its box), for every box."""
+    return [(where, _bounding_points(box, config)) for where, box in _boxes(config)]
+
+
 def _corners(box: dict) -> list[dict]:
     """The extreme combinations of a box; every value of a string-valued factor."""
     names = list(box)
@@ -577,15 +589,101 @@ def _corners(box: dict) -> list[dict]:
     return [dict(zip(names, combo, strict=True)) for combo in itertools.product(*extremes)]
 
 
-def _check_budget(config: dict, params: ModelParameters) -> None:
+def _bounding_points(box: dict, config: dict) -> list[dict]:
+    """The corners of a box that bound its runs, linear in its numeric model parameters.
+
+    Every corner of the scenario inputs (at most 2^4) and every value of a string-valued
+    factor is taken, as before; the numeric model parameters (2^n corners, 2^20 for a
+    Morris screening of 20: hours) are not enumerated. What the checks guard is monotone
+    in each of them: each field's plausible range (checked value by value), the car body
+    mass `4Q - 2m_t - 4m_w` (> 0), the travel `L - margins - 2(l_c + l_t)` (> 0), and the
+    steps and memory of the discretisation, which grow with the travel, the highest
+    frequency (speed over the sleeper spacing or the wavelength, the sleeper on its pad
+    and ballast) and the bending wavenumber. So for each scenario corner we take the box's
+    lowest corner, each parameter flipped to its highest end alone (which end is worse
+    for each check is read from these), and for each check the corner with every
+    parameter at its worse end: 1 + n + 4 corners instead of 2^n.
+    """
+    numeric = [n for n in box if is_factor(n) and len(set(box[n])) > 1
+               and not any(isinstance(v, str) for v in box[n])]  # fmt: skip
+    ends = {n: (min(box[n]), max(box[n])) for n in numeric}
+    rest = {n: values for n, values in box.items() if n not in ends}
+    points = []
+    for corner in _corners(rest):
+        low = corner | {n: lo for n, (lo, _) in ends.items()}
+        flipped = {n: low | {n: hi} for n, (_, hi) in ends.items()}
+        points.append(low)
+        points.extend(flipped.values())
+        low_measures = _measures(low, config)
+        worse = {n: [_is_worse(_measures(p, config), low_measures, check)
+                     for check in range(len(_CHECK_KEYS))]
+                 for n, p in flipped.items()}  # fmt: skip
+        for check in range(len(_CHECK_KEYS)):
+            joint = low | {n: ends[n][int(worse[n][check])] for n in numeric}
+            if joint not in points:
+                points.append(joint)
+    return points
+
+
+# Per check, the measures that order two corners (bigger is worse), the check's own first
+# and then the smooth quantities behind it, so that a parameter whose effect is hidden by a
+# max() or a ceil() at the lowest corner (a sleeper frequency below the wheel's) still
+# gets its worse end: car body mass, travel, steps, memory.
+_CHECK_KEYS = (
+    ("light_body_kg",),
+    ("short_travel_m",),
+    ("n_steps", "travel_m", "frequency_hz"),
+    ("memory_mb", "elements", "n_steps", "travel_m", "frequency_hz"),
+)
+
+
+def _is_worse(measures: dict | None, reference: dict | None, check: int) -> bool:
+    """Whether a corner is worse than the reference for one check (invalid is worst)."""
+    if measures is None or reference is None:
+        return measures is None
+    key = _CHECK_KEYS[check]
+    return tuple(measures[k] for k in key) > tuple(reference[k] for k in key)
+
+
+def _measures(point: dict, config: dict) -> dict | None:
+    """What the checks of one corner measure, or None if the corner is refused."""
+    problem, params = _corner_problem(point, config)
+    if problem is not None:
+        return None
+    inputs, _ = split_row(point)
+    scenario = Scenario(**inputs).as_floats()
+    try:
+        travel = run_path_m(params)[1]
+    except ValueError:
+        return None
+    cost = run_cost(inputs, as_discretisation(config["fixed"]["discretisation"]), params, travel)
+    rail, speed = params.rail, scenario.speed_m_per_s
+    excitation = speed / scenario.wavelength_m if scenario.depth_m > 0 else 0.0
+    frequency = excitation + speed / rail.sleeper_spacing_m + sleeper_frequency_hz(params.supports)
+    bays = rail.length_m / rail.sleeper_spacing_m
+    return {
+        "light_body_kg": -car_body_mass_kg(params.vehicle, scenario.axle_load_t),
+        "short_travel_m": -travel,
+        "travel_m": travel,
+        "n_steps": cost["n_steps"],
+        "memory_mb": cost["memory_mb"],
+        "frequency_hz": frequency,
+        "elements": bays + rail.length_m / bending_wavelength_m(frequency + F_SYSTEM_HZ, rail),
+    }
+
+
+def _check_budget(
+    config: dict, params: ModelParameters, box_points: list[tuple[str, list[dict]]]
+) -> None:
     """The converged discretisation's steps and memory grow towards short wavelengths
-    and (for steps) low speeds, monotonically, so a box's corners bound all its runs."""
+    and (for steps) low speeds, monotonically, so a box's bounding corners
+    (`_bounding_points`) bound all its runs."""
     discretisation = as_discretisation(config["fixed"]["discretisation"])
     travels = {params: travel_m(params)}
-    for where, box in _boxes(config):
-        for corner in _corners(box):
-            inputs, _ = split_row(corner)
-            _, corner_params = _corner_problem(corner, config)
+    for where, points in box_points:
+        for point in points:
+            inputs, _ = split_row(point)
+            _, corner_params = _corner_problem(point, config)
             if corner_params not in travels:
                 travels[corner_params] = travel_m(corner_params)
             travel = travels[corner_params]
