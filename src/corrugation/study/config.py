@@ -541,11 +541,10 @@ def _corner_problem(corner: dict, config: dict) -> tuple[str | None, ModelParame
     return None, params
 
 
-def _check_limits(config: dict, box_points: list[tuple[str, list[dict]]]) -> None:
+def _check_limits(config: dict, box_points: list) -> None:
     """Every value a design can produce must be a valid `Scenario` with valid parameters."""
     for where, points in box_points:
-        for point in points:
-            problem, _ = _corner_problem(point, config)
+        for _, problem, _ in points:
             if problem is not None:
                 raise ConfigError(f"config {where}: {problem}")
 
@@ -572,9 +571,21 @@ def _boxes(config: dict) -> list[tuple[str, dict]]:
     return boxes
 
 
-def _box_points(config: dict) -> list[tuple[str, list[dict]]]:
-    """(config key, the corners whose checks bound every run of its box), for every box."""
-    return [(where, _bounding_points(box, config)) for where, box in _boxes(config)]
+def _box_points(config: dict) -> list[tuple[str, list[tuple]]]:
+    """(config key, [(corner, its problem or None, its parameters)]) for every box, the
+    corners being those that bound every run of the box; each corner checked once."""
+    checked = {}
+
+    def check(point: dict) -> tuple[str | None, ModelParameters | None]:
+        key = tuple(point.items())
+        if key not in checked:
+            checked[key] = _corner_problem(point, config)
+        return checked[key]
+
+    return [
+        (where, [(point, *check(point)) for point in _bounding_points(box, config, check)])
+        for where, box in _boxes(config)
+    ]
 
 
 def _corners(box: dict) -> list[dict]:
@@ -589,7 +600,7 @@ def _corners(box: dict) -> list[dict]:
     return [dict(zip(names, combo, strict=True)) for combo in itertools.product(*extremes)]
 
 
-def _bounding_points(box: dict, config: dict) -> list[dict]:
+def _bounding_points(box: dict, config: dict, check) -> list[dict]:
     """The corners of a box that bound its runs, linear in its numeric model parameters.
 
     Every corner of the scenario inputs (at most 2^4) and every value of a string-valued
@@ -602,7 +613,8 @@ def _bounding_points(box: dict, config: dict) -> list[dict]:
     and ballast) and the bending wavenumber. So for each scenario corner we take the box's
     lowest corner, each parameter flipped to its highest end alone (which end is worse
     for each check is read from these), and for each check the corner with every
-    parameter at its worse end: 1 + n + 4 corners instead of 2^n.
+    parameter at its worse end: 1 + n + 4 corners instead of 2^n. `check(corner)` is
+    `_corner_problem` of the corner.
     """
     numeric = [n for n in box if is_factor(n) and len(set(box[n])) > 1
                and not any(isinstance(v, str) for v in box[n])]  # fmt: skip
@@ -614,12 +626,12 @@ def _bounding_points(box: dict, config: dict) -> list[dict]:
         flipped = {n: low | {n: hi} for n, (_, hi) in ends.items()}
         points.append(low)
         points.extend(flipped.values())
-        low_measures = _measures(low, config)
-        worse = {n: [_is_worse(_measures(p, config), low_measures, check)
-                     for check in range(len(_CHECK_KEYS))]
+        low_measures = _measures(low, config, check)
+        worse = {n: [_is_worse(_measures(p, config, check), low_measures, k)
+                     for k in range(len(_CHECK_KEYS))]
                  for n, p in flipped.items()}  # fmt: skip
-        for check in range(len(_CHECK_KEYS)):
-            joint = low | {n: ends[n][int(worse[n][check])] for n in numeric}
+        for k in range(len(_CHECK_KEYS)):
+            joint = low | {n: ends[n][int(worse[n][k])] for n in numeric}
             if joint not in points:
                 points.append(joint)
     return points
@@ -645,9 +657,9 @@ def _is_worse(measures: dict | None, reference: dict | None, check: int) -> bool
     return tuple(measures[k] for k in key) > tuple(reference[k] for k in key)
 
 
-def _measures(point: dict, config: dict) -> dict | None:
+def _measures(point: dict, config: dict, check) -> dict | None:
     """What the checks of one corner measure, or None if the corner is refused."""
-    problem, params = _corner_problem(point, config)
+    problem, params = check(point)
     if problem is not None:
         return None
     inputs, _ = split_row(point)
@@ -672,18 +684,15 @@ def _measures(point: dict, config: dict) -> dict | None:
     }
 
 
-def _check_budget(
-    config: dict, params: ModelParameters, box_points: list[tuple[str, list[dict]]]
-) -> None:
+def _check_budget(config: dict, params: ModelParameters, box_points: list) -> None:
     """The converged discretisation's steps and memory grow towards short wavelengths
     and (for steps) low speeds, monotonically, so a box's bounding corners
     (`_bounding_points`) bound all its runs."""
     discretisation = as_discretisation(config["fixed"]["discretisation"])
     travels = {params: travel_m(params)}
     for where, points in box_points:
-        for point in points:
+        for point, _, corner_params in points:
             inputs, _ = split_row(point)
-            _, corner_params = _corner_problem(point, config)
             if corner_params not in travels:
                 travels[corner_params] = travel_m(corner_params)
             travel = travels[corner_params]
