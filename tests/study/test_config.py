@@ -506,3 +506,20 @@ def test_each_parameter_alone_at_its_worst_passes():
     validated(with_ranges(screening(0), one_heavy))
     no_wheelbase = {k: v for k, v in SHORT_TRAVEL.items() if "wheelbase" not in k}
     validated(with_ranges(screening(0), no_wheelbase))
+
+
+def test_more_variants_than_the_limit_are_refused_in_one_line_at_once():
+    """Issue 14 (7.9): 5,000 variants took 48 s to parse (each is checked as a study, in
+    every job); the schema allows 100, and says so in one line before any check runs."""
+    config = copy.deepcopy(vehicle())
+    config["designs"] = {"oat": {"levels": {"depth_mm": [0.0, 1.0]}}}
+    stiffnesses = [1e7 * (1 + i / 10_000) for i in range(5000)]
+    config["variants"] = {
+        f"k{i}": {"fixed": {"params": {"supports": {"stiffness_n_per_m": k}}}}
+        for i, k in enumerate(stiffnesses)
+    }
+    with pytest.raises(ConfigError) as caught:
+        validated(config)
+    assert str(caught.value) == "config variants: 5000 entries; at most 100 allowed (the schema)"
+    config["variants"] = dict(list(config["variants"].items())[:100])
+    validated(config)  # the limit itself passes

@@ -211,9 +211,12 @@ properties:
   variants:
     description: >
       several settings in one study: name -> overrides of fixed (key by key, params
-      merged), base (merged) and designs (replaced); docs/pipeline.md, "Variants"
+      merged), base (merged) and designs (replaced); docs/pipeline.md, "Variants".
+      At most 100: every job checks each variant (~7 ms each); a bigger sweep is a
+      grid factor or several studies
     type: object
     minProperties: 1
+    maxProperties: 100
     propertyNames: {type: string, pattern: "^[A-Za-z0-9][A-Za-z0-9_.-]*$"}
     additionalProperties:
       type: [object, "null"]

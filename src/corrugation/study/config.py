@@ -185,6 +185,9 @@ def format_schema_error(error) -> str:
         return f"config{where}: unknown key {extra}; allowed keys: {allowed}"
     if error.validator == "required":
         return f"config{where}: {error.message}"
+    if error.validator in ("maxProperties", "maxItems"):
+        limit = error.validator_value
+        return f"config{where}: {len(value)} entries; at most {limit} allowed (the schema)"
     if error.validator == "type" and isinstance(value, str) and _looks_numeric(value):
         return (
             f"config{where} = {value!r} was read as a string, not a number: YAML reads 1e9 "
