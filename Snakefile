@@ -26,10 +26,13 @@ include: "workflow/rules/calibration.smk"
 include: "workflow/rules/report.smk"
 
 
-# Every table's config hash is known only now (the analysis tables are in analysis.smk).
+# Every table's config hash is known only now (the analysis tables are in analysis.smk);
+# a design that stays is checked here once, not in every shard job.
 if workflow.is_main_process:
     try:
-        checked_results(RESULTS, pipeline_tables())
+        remade = checked_results(RESULTS, pipeline_tables())
+        if f"{RESULTS}/design.parquet" not in remade:
+            checked_design(f"{RESULTS}/design.parquet", config)
     except ConfigError as error:
         raise ConfigError(str(error)) from None
 

@@ -95,3 +95,24 @@ def test_shard_numbers_beyond_five_digits_are_jobs_not_missing_input(workdir):
     workdir.write_config(ishigami_config())
     proc = workdir.run("-n", "results/ish/runs/shard-100000.parquet")
     assert "shard=100000" in proc.output and "simulate" in proc.output
+
+
+def test_a_hand_edited_design_is_refused_once_at_start_up(workdir):
+    """Issue 14 (7.9): an edited design.parquet with its footer intact was refused by every
+    shard job, three tries each; now the main process refuses it once, before any job."""
+    workdir.write_config(ishigami_config(shard_size=25))
+    workdir.run("results/ish/design.parquet")
+    path = workdir.results("ish") / "design.parquet"
+    design = pd.read_parquet(path)
+    design.loc[7, "x1"] = design.loc[7, "x1"] + 0.5  # the inputs change, the run_id stays
+    meta = pq.read_schema(path).metadata
+    table = pa.Table.from_pandas(design, preserve_index=False).replace_schema_metadata(meta)
+    pq.write_table(table, path)
+
+    proc = workdir.run("results/ish/results.parquet", check=False)
+
+    assert proc.returncode != 0
+    assert proc.output.count("has run_id") == 1, proc.output[-3000:]
+    assert "row 7 (" in proc.output and "delete it and run the workflow again" in proc.output
+    assert "rule simulate" not in proc.output  # no job started
+    assert not (workdir.results("ish") / "runs").exists()

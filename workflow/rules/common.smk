@@ -2,6 +2,7 @@
 # cluster, so everything here is cheap (the shard count comes from design.parquet's
 # footer once the design exists); the config-file and results-directory checks run only
 # in the main process.
+import os
 import sys
 
 import jsonschema
@@ -16,7 +17,8 @@ from corrugation.study.config import (
     format_schema_error,
     made_from,
 )
-from corrugation.study.io import SchemaVersionError
+from corrugation.study.design import verify_run_ids
+from corrugation.study.io import SchemaVersionError, read_parquet_checked
 from corrugation.study.results_dir import check_results_dir
 from corrugation.study.shards import shard_count, shard_paths
 from corrugation.study.variants import variant_fixed
@@ -45,7 +47,8 @@ def is_dry_run():
 def checked_results(results_dir, expected):
     """Remove the tables that are damaged or were made from another config, so that
     they are made again (not in a dry run: it says what a real run would remove, and
-    removes nothing); refuse foreign versions and foreign files at pipeline paths."""
+    removes nothing); refuse foreign versions and foreign files at pipeline paths.
+    Returns the paths removed (or that a real run would remove)."""
     dry = is_dry_run()
     try:
         damaged, stale = check_results_dir(
@@ -65,6 +68,20 @@ def checked_results(results_dir, expected):
             "runs from the cache",
             file=sys.stderr,
         )
+    return [*damaged, *stale]
+
+
+def checked_design(path, config):
+    """Refuse, once and here, a design whose run ids are not the hash of its rows'
+    inputs and settings (a hand-edited design.parquet with its footer intact): each
+    shard job would refuse it too, three times. Nothing to check before it is made."""
+    if not os.path.exists(path):
+        return
+    try:
+        design = read_parquet_checked(path, "design")
+        verify_run_ids(design, config, path, variant_fixed(config))
+    except (ValueError, OSError) as error:
+        raise ConfigError(str(error)) from None
 
 
 def checked_config_files(paths):
