@@ -27,13 +27,22 @@ __all__ = [
     "MODEL_VERSION",
     "SimulationError",
     "SimulationResult",
+    "HISTORY_FLOATS_PER_STEP",
     "check_run_size",
+    "history_memory_bytes",
     "simulate",
 ]
 
 # Part of every run's content hash (run_id): bump it whenever a change to the physics or
 # the discretisation rule changes any result, so that cached runs are not reused.
 MODEL_VERSION = "1"
+# What keeping the time histories (`history=True`, the `history` rule) adds to the working
+# memory per step, beyond run_size's FLOATS_PER_STEP: the 15 channels of the history
+# table, their unit-converted copies, the table's own block and the Arrow table the rule
+# writes. Measured (tracemalloc peak of `write_history`, 108,000 steps x 962 DOF): 36.7
+# floats per step in all against run_size's 26, and 40.8 in resident memory with the
+# Parquet write; 26 + 30 bounds both (tests/test_simulate.py checks it).
+HISTORY_FLOATS_PER_STEP = 30
 
 SOLVERS = {"fast": solve_fast, "reference": solve_reference}
 
@@ -82,7 +91,7 @@ def simulate(
     validate_options(discretisation, contact)
     if solver not in SOLVERS:
         raise ValueError(f"solver = {solver!r} is unknown; allowed: {', '.join(SOLVERS)}")
-    check_run_size(scenario, discretisation, params, budget)
+    check_run_size(scenario, discretisation, params, budget, history=history)
     start = time.perf_counter()
     choice = choose_discretisation(
         discretisation,
@@ -123,8 +132,10 @@ def check_run_size(
     discretisation: str,
     params: ModelParameters,
     budget: dict | None = None,
+    history: bool = False,
 ) -> dict:
-    """`run_size` of one run; `ValueError` with the estimate if it is over `budget`."""
+    """`run_size` of one run (its memory with the time histories if `history`);
+    `ValueError` with the estimate if it is over `budget`."""
     limits = DEFAULT_BUDGET | dict(budget or {})
     for key in limits:
         if key not in DEFAULT_BUDGET:
@@ -142,6 +153,8 @@ def check_run_size(
         travel,
         supports=params.supports,
     )
+    if history:
+        size = size | {"memory_bytes": size["memory_bytes"] + history_memory_bytes(size)}
     memory_mb = size["memory_bytes"] / 2**20
     if size["n_steps"] > limits["max_steps"] or memory_mb > limits["max_memory_mb"]:
         raise ValueError(
@@ -151,3 +164,8 @@ def check_run_size(
             "--max-memory-mb if you mean it)"
         )
     return size
+
+
+def history_memory_bytes(size: dict) -> int:
+    """What keeping the time histories adds to a run of `run_size` `size`."""
+    return 8 * HISTORY_FLOATS_PER_STEP * (size["n_steps"] + 1)

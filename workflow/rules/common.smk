@@ -15,6 +15,7 @@ from corrugation.study.config import (
     check_yaml_file,
     design_settings,
     format_schema_error,
+    history_memory_mb,
     made_from,
 )
 from corrugation.study.design import verify_run_ids
@@ -122,6 +123,12 @@ def shard_number(wildcards):
 def history_entry(wildcards):
     """The `histories:` entry of a history job."""
     return HISTORIES[wildcards.name]
+
+
+def history_mem_mb(wildcards):
+    """A history job's memory: its run with the time histories kept, plus the
+    interpreter and the tables (as SIMULATE_MEM_MB)."""
+    return int(history_memory_mb(config, HISTORIES[wildcards.name])) + 1000
 
 
 def history_made_from(wildcards):

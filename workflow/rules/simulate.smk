@@ -53,6 +53,8 @@ rule history:
         f"{RESULTS}/logs/history/{{name}}.log",
     conda:
         "../envs/study.yaml"
+    resources:
+        mem_mb=history_mem_mb,
     params:
         entry=history_entry,
         fixed=config["fixed"],

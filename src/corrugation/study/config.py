@@ -19,6 +19,7 @@ from corrugation.model.system import run_path_m
 from corrugation.model.vehicle import car_body_mass_kg
 from corrugation.names import KMH_PER_MS, MODEL_INPUTS
 from corrugation.scenario import MAX_SPEED_KMH, ModelParameters, Scenario
+from corrugation.simulation import history_memory_bytes
 from corrugation.solver.discretisation import (
     F_SYSTEM_HZ,
     bending_wavelength_m,
@@ -49,6 +50,7 @@ __all__ = [
     "design_row_count",
     "design_settings",
     "format_schema_error",
+    "history_memory_mb",
     "made_from",
     "model_parameters",
     "over_budget",
@@ -694,12 +696,15 @@ def _check_budget(config: dict, params: ModelParameters, box_points: list) -> No
     discretisation = as_discretisation(config["fixed"]["discretisation"])
     travels = {params: travel_m(params)}
     for where, points in box_points:
+        history = where.startswith("histories[")  # its run keeps the time histories
         for point, _, corner_params in points:
             inputs, _ = split_row(point)
             if corner_params not in travels:
                 travels[corner_params] = travel_m(corner_params)
             travel = travels[corner_params]
-            problem = over_budget(inputs, discretisation, corner_params, config["budget"], travel)
+            problem = over_budget(
+                inputs, discretisation, corner_params, config["budget"], travel, history
+            )
             if problem is not None:
                 raise ConfigError(f"config {where}: {problem}")
 
@@ -712,8 +717,15 @@ def travel_m(params: ModelParameters) -> float:
         raise ConfigError(f"config fixed.params: {error}") from error
 
 
-def run_cost(values: dict, discretisation: str, params: ModelParameters, travel: float) -> dict:
-    """`run_size` of one scenario: steps and working memory (MiB)."""
+def run_cost(
+    values: dict,
+    discretisation: str,
+    params: ModelParameters,
+    travel: float,
+    history: bool = False,
+) -> dict:
+    """`run_size` of one scenario: steps and working memory (MiB), with the time histories
+    if `history` (a `histories:` entry)."""
     size = run_size(
         discretisation,
         values["depth_mm"] / 1000.0,
@@ -723,33 +735,49 @@ def run_cost(values: dict, discretisation: str, params: ModelParameters, travel:
         travel,
         supports=params.supports,
     )
-    return {"n_steps": size["n_steps"], "memory_mb": size["memory_bytes"] / 2**20}
+    memory = size["memory_bytes"] + (history_memory_bytes(size) if history else 0)
+    return {"n_steps": size["n_steps"], "memory_mb": memory / 2**20}
 
 
-def _fits(values, discretisation, params, budget, travel) -> bool:
-    cost = run_cost(values, discretisation, params, travel)
+def history_memory_mb(config: dict, entry: dict) -> float:
+    """The working memory (MiB) of one `histories:` entry's run, its histories kept."""
+    params = model_parameters(config)
+    values = {name: float(entry[name]) for name in MODEL_INPUTS["vehicle_track"]}
+    discretisation = as_discretisation(config["fixed"]["discretisation"])
+    return run_cost(values, discretisation, params, travel_m(params), history=True)["memory_mb"]
+
+
+def _fits(values, discretisation, params, budget, travel, history=False) -> bool:
+    cost = run_cost(values, discretisation, params, travel, history)
     return cost["n_steps"] <= budget["max_steps"] and cost["memory_mb"] <= budget["max_memory_mb"]
 
 
 def over_budget(
-    values: dict, discretisation: str, params: ModelParameters, budget: dict, travel: float
+    values: dict,
+    discretisation: str,
+    params: ModelParameters,
+    budget: dict,
+    travel: float,
+    history: bool = False,
 ) -> str | None:
-    """None if one run at `values` fits `budget`, else a line saying what would fit."""
-    if _fits(values, discretisation, params, budget, travel):
+    """None if one run at `values` (keeping its time histories if `history`) fits
+    `budget`, else a line saying what would fit."""
+    if _fits(values, discretisation, params, budget, travel, history):
         return None
-    cost = run_cost(values, discretisation, params, travel)
+    cost = run_cost(values, discretisation, params, travel, history)
     at = ", ".join(f"{k} = {v:g}" for k, v in values.items())
     message = (
         f"a run at {at} needs {cost['n_steps']} steps and {cost['memory_mb']:.0f} MiB, over "
         f"budget.max_steps = {budget['max_steps']} / budget.max_memory_mb = "
         f"{budget['max_memory_mb']:g}"
     )
-    return f"{message}; {_suggestion(values, discretisation, params, budget, travel)}"
+    suggestion = _suggestion(values, discretisation, params, budget, travel, history)
+    return f"{message}; {suggestion}"
 
 
-def _suggestion(values, discretisation, params, budget, travel) -> str:
+def _suggestion(values, discretisation, params, budget, travel, history=False) -> str:
     def fits(name, x):
-        return _fits(values | {name: x}, discretisation, params, budget, travel)
+        return _fits(values | {name: x}, discretisation, params, budget, travel, history)
 
     if fits("wavelength_m", 1e3):
         low, high = values["wavelength_m"], 1e3
