@@ -11,7 +11,7 @@ STAMP := $(VENV)/.installed
 # being in the lock too.
 LOCK := requirements.lock
 
-.PHONY: run test slurm-test lint format bench clean-results lock
+.PHONY: run test browser-test slurm-test lint format bench clean-results lock
 
 $(STAMP): $(LOCK) pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -30,6 +30,12 @@ run: $(STAMP)
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -n 2 --dist loadgroup -q
+
+# The default study's report in headless Chromium (figures load, no console errors, the
+# findings on screen) and page 1 of its PDF (pdftotext); installs chromium and
+# poppler-utils when missing (root on Debian): tests/report/check_browser.py.
+browser-test: $(STAMP)
+	$(BIN)/python tests/report/check_browser.py
 
 # A one-node SLURM cluster on localhost (installed and started here if none is running;
 # root on Debian), a small study through profiles/slurm, torn down after: tests/slurm/.
