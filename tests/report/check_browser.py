@@ -111,6 +111,7 @@ def ensure_tools() -> dict[str, str]:
 
 def build_default_report(root: Path) -> Path:
     """The default study end to end in `root` (links to the workflow, its own results)."""
+    root.mkdir()
     for name in ("Snakefile", "workflow", "profiles", "config"):
         (root / name).symlink_to(REPO / name)
     start = time.perf_counter()
