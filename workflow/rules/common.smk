@@ -2,7 +2,7 @@
 # cluster, so everything here is cheap (the shard count comes from design.parquet's
 # footer once the design exists); the config-file and results-directory checks run only
 # in the main process.
-import re
+import os
 import sys
 
 import jsonschema
@@ -15,11 +15,13 @@ from corrugation.study.config import (
     check_yaml_file,
     design_settings,
     format_schema_error,
+    history_memory_mb,
     made_from,
     with_yaml12_numbers,
 )
 from corrugation.study.cache import CacheFormatError, check_format
-from corrugation.study.io import SchemaVersionError
+from corrugation.study.design import verify_run_ids
+from corrugation.study.io import SchemaVersionError, read_parquet_checked
 from corrugation.study.results_dir import check_results_dir
 from corrugation.study.shards import shard_count, shard_paths
 from corrugation.study.variants import variant_fixed
@@ -41,28 +43,19 @@ def validated(config):
     return config
 
 
-def is_dry_run(argv):
-    """Whether the command line asks for a dry run (-n, --dry-run, or -n among short
-    flags such as -np): Snakemake says so only after the workflow is parsed."""
-    for arg in argv:
-        if arg == "--":
-            break
-        if arg in ("-n", "--dry-run", "--dryrun", "--dry_run"):
-            return True
-        if (
-            re.fullmatch(r"-[A-Za-z]+", arg)
-            and "n" in arg[1:]
-            and arg[1] not in "sdcjCRUOP"
-        ):
-            return True
-    return False
+def is_dry_run():
+    """Whether this is a dry run, however it was asked for (-n on the command line, or
+    `dryrun: true` / `dry-run: true` in a profile): Snakemake's own output settings say
+    so while the Snakefile is parsed (the executor is chosen only later)."""
+    return bool(getattr(workflow.output_settings, "dryrun", False))
 
 
 def checked_results(results_dir, expected):
     """Remove the tables that are damaged or were made from another config, so that
     they are made again (not in a dry run: it says what a real run would remove, and
-    removes nothing); refuse foreign versions and foreign files at pipeline paths."""
-    dry = is_dry_run(sys.argv[1:])
+    removes nothing); refuse foreign versions and foreign files at pipeline paths.
+    Returns the paths removed (or that a real run would remove)."""
+    dry = is_dry_run()
     try:
         damaged, stale = check_results_dir(
             results_dir, remove=not dry, expected=expected
@@ -81,13 +74,27 @@ def checked_results(results_dir, expected):
             "runs from the cache",
             file=sys.stderr,
         )
+    return [*damaged, *stale]
+
+
+def checked_design(path, config):
+    """Refuse, once and here, a design whose run ids are not the hash of its rows'
+    inputs and settings (a hand-edited design.parquet with its footer intact): each
+    shard job would refuse it too, three times. Nothing to check before it is made."""
+    if not os.path.exists(path):
+        return
+    try:
+        design = read_parquet_checked(path, "design")
+        verify_run_ids(design, config, path, variant_fixed(config))
+    except (ValueError, OSError) as error:
+        raise ConfigError(str(error)) from None
 
 
 def checked_cache(root):
     """One notice for a cache of an older format (its FORMAT file updated, not in a dry
     run); a refusal for a newer one."""
     try:
-        notice = check_format(root, write=not is_dry_run(sys.argv[1:]))
+        notice = check_format(root, write=not is_dry_run())
     except CacheFormatError as error:
         raise ConfigError(str(error)) from None
     if notice:
@@ -132,6 +139,12 @@ def shard_number(wildcards):
 def history_entry(wildcards):
     """The `histories:` entry of a history job."""
     return HISTORIES[wildcards.name]
+
+
+def history_mem_mb(wildcards):
+    """A history job's memory: its run with the time histories kept, plus the
+    interpreter and the tables (as SIMULATE_MEM_MB)."""
+    return int(history_memory_mb(config, HISTORIES[wildcards.name])) + 1000
 
 
 def history_made_from(wildcards):

@@ -16,9 +16,16 @@ import math
 import re
 
 from corrugation.model.system import run_path_m
+from corrugation.model.vehicle import car_body_mass_kg
 from corrugation.names import KMH_PER_MS, MODEL_INPUTS
 from corrugation.scenario import MAX_SPEED_KMH, ModelParameters, Scenario
-from corrugation.solver.discretisation import run_size
+from corrugation.simulation import history_memory_bytes
+from corrugation.solver.discretisation import (
+    F_SYSTEM_HZ,
+    bending_wavelength_m,
+    run_size,
+    sleeper_frequency_hz,
+)
 from corrugation.solver.metrics import METRIC_NAMES
 from corrugation.study.factors import (
     STRING,
@@ -44,6 +51,7 @@ __all__ = [
     "design_row_count",
     "design_settings",
     "format_schema_error",
+    "history_memory_mb",
     "made_from",
     "model_parameters",
     "over_budget",
@@ -312,6 +320,9 @@ def format_schema_error(error) -> str:
         return f"config{where}: unknown key {extra}; allowed keys: {allowed}"
     if error.validator == "required":
         return f"config{where}: {error.message}"
+    if error.validator in ("maxProperties", "maxItems"):
+        limit = error.validator_value
+        return f"config{where}: {len(value)} entries; at most {limit} allowed (the schema)"
     if error.validator == "type" and isinstance(value, str) and _looks_numeric(value):
         if "integer" in error.validator_value:
             return (
@@ -373,8 +384,9 @@ def check_config(config: dict) -> None:
 
         check_calibration(config)
     if config["model"] == "vehicle_track":
-        _check_limits(config, params)
-        _check_budget(config, params)
+        points = _box_points(config)
+        _check_limits(config, points)
+        _check_budget(config, params, points)
 
 
 def _check_variants(config: dict) -> None:
@@ -748,11 +760,10 @@ def _corner_problem(corner: dict, config: dict) -> tuple[str | None, ModelParame
     return None, params
 
 
-def _check_limits(config: dict, params: ModelParameters) -> None:
+def _check_limits(config: dict, box_points: list) -> None:
     """Every value a design can produce must be a valid `Scenario` with valid parameters."""
-    for where, box in _boxes(config):
-        for corner in _corners(box):
-            problem, _ = _corner_problem(corner, config)
+    for where, points in box_points:
+        for _, problem, _ in points:
             if problem is not None:
                 raise ConfigError(f"config {where}: {problem}")
 
@@ -779,6 +790,23 @@ def _boxes(config: dict) -> list[tuple[str, dict]]:
     return boxes
 
 
+def _box_points(config: dict) -> list[tuple[str, list[tuple]]]:
+    """(config key, [(corner, its problem or None, its parameters)]) for every box, the
+    corners being those that bound every run of the box; each corner checked once."""
+    checked = {}
+
+    def check(point: dict) -> tuple[str | None, ModelParameters | None]:
+        key = tuple(point.items())
+        if key not in checked:
+            checked[key] = _corner_problem(point, config)
+        return checked[key]
+
+    return [
+        (where, [(point, *check(point)) for point in _bounding_points(box, config, check)])
+        for where, box in _boxes(config)
+    ]
+
+
 def _corners(box: dict) -> list[dict]:
     """The extreme combinations of a box; every value of a string-valued factor."""
     names = list(box)
@@ -791,19 +819,106 @@ def _corners(box: dict) -> list[dict]:
     return [dict(zip(names, combo, strict=True)) for combo in itertools.product(*extremes)]
 
 
-def _check_budget(config: dict, params: ModelParameters) -> None:
+def _bounding_points(box: dict, config: dict, check) -> list[dict]:
+    """The corners of a box that bound its runs, linear in its numeric model parameters.
+
+    Every corner of the scenario inputs (at most 2^4) and every value of a string-valued
+    factor is taken, as before; the numeric model parameters (2^n corners, 2^20 for a
+    Morris screening of 20: hours) are not enumerated. What the checks guard is monotone
+    in each of them: each field's plausible range (checked value by value), the car body
+    mass `4Q - 2m_t - 4m_w` (> 0), the travel `L - margins - 2(l_c + l_t)` (> 0), and the
+    steps and memory of the discretisation, which grow with the travel, the highest
+    frequency (speed over the sleeper spacing or the wavelength, the sleeper on its pad
+    and ballast) and the bending wavenumber. So for each scenario corner we take the box's
+    lowest corner, each parameter flipped to its highest end alone (which end is worse
+    for each check is read from these), and for each check the corner with every
+    parameter at its worse end: 1 + n + 4 corners instead of 2^n. `check(corner)` is
+    `_corner_problem` of the corner.
+    """
+    numeric = [n for n in box if is_factor(n) and len(set(box[n])) > 1
+               and not any(isinstance(v, str) for v in box[n])]  # fmt: skip
+    ends = {n: (min(box[n]), max(box[n])) for n in numeric}
+    rest = {n: values for n, values in box.items() if n not in ends}
+    points = []
+    for corner in _corners(rest):
+        low = corner | {n: lo for n, (lo, _) in ends.items()}
+        flipped = {n: low | {n: hi} for n, (_, hi) in ends.items()}
+        points.append(low)
+        points.extend(flipped.values())
+        low_measures = _measures(low, config, check)
+        worse = {n: [_is_worse(_measures(p, config, check), low_measures, k)
+                     for k in range(len(_CHECK_KEYS))]
+                 for n, p in flipped.items()}  # fmt: skip
+        for k in range(len(_CHECK_KEYS)):
+            joint = low | {n: ends[n][int(worse[n][k])] for n in numeric}
+            if joint not in points:
+                points.append(joint)
+    return points
+
+
+# Per check, the measures that order two corners (bigger is worse), the check's own first
+# and then the smooth quantities behind it, so that a parameter whose effect is hidden by a
+# max() or a ceil() at the lowest corner (a sleeper frequency below the wheel's) still
+# gets its worse end: car body mass, travel, steps, memory.
+_CHECK_KEYS = (
+    ("light_body_kg",),
+    ("short_travel_m",),
+    ("n_steps", "travel_m", "frequency_hz"),
+    ("memory_mb", "elements", "n_steps", "travel_m", "frequency_hz"),
+)
+
+
+def _is_worse(measures: dict | None, reference: dict | None, check: int) -> bool:
+    """Whether a corner is worse than the reference for one check (invalid is worst)."""
+    if measures is None or reference is None:
+        return measures is None
+    key = _CHECK_KEYS[check]
+    return tuple(measures[k] for k in key) > tuple(reference[k] for k in key)
+
+
+def _measures(point: dict, config: dict, check) -> dict | None:
+    """What the checks of one corner measure, or None if the corner is refused."""
+    problem, params = check(point)
+    if problem is not None:
+        return None
+    inputs, _ = split_row(point)
+    scenario = Scenario(**inputs).as_floats()
+    try:
+        travel = run_path_m(params)[1]
+    except ValueError:
+        return None
+    cost = run_cost(inputs, as_discretisation(config["fixed"]["discretisation"]), params, travel)
+    rail, speed = params.rail, scenario.speed_m_per_s
+    excitation = speed / scenario.wavelength_m if scenario.depth_m > 0 else 0.0
+    frequency = excitation + speed / rail.sleeper_spacing_m + sleeper_frequency_hz(params.supports)
+    bays = rail.length_m / rail.sleeper_spacing_m
+    return {
+        "light_body_kg": -car_body_mass_kg(params.vehicle, scenario.axle_load_t),
+        "short_travel_m": -travel,
+        "travel_m": travel,
+        "n_steps": cost["n_steps"],
+        "memory_mb": cost["memory_mb"],
+        "frequency_hz": frequency,
+        "elements": bays + rail.length_m / bending_wavelength_m(frequency + F_SYSTEM_HZ, rail),
+    }
+
+
+def _check_budget(config: dict, params: ModelParameters, box_points: list) -> None:
     """The converged discretisation's steps and memory grow towards short wavelengths
-    and (for steps) low speeds, monotonically, so a box's corners bound all its runs."""
+    and (for steps) low speeds, monotonically, so a box's bounding corners
+    (`_bounding_points`) bound all its runs."""
     discretisation = as_discretisation(config["fixed"]["discretisation"])
     travels = {params: travel_m(params)}
-    for where, box in _boxes(config):
-        for corner in _corners(box):
-            inputs, _ = split_row(corner)
-            _, corner_params = _corner_problem(corner, config)
+    for where, points in box_points:
+        history = where.startswith("histories[")  # its run keeps the time histories
+        for point, _, corner_params in points:
+            inputs, _ = split_row(point)
             if corner_params not in travels:
-                travels[corner_params] = corner_travel_m(corner_params, where, corner, config)
+                travels[corner_params] = corner_travel_m(corner_params, where, point, config)
             travel = travels[corner_params]
-            problem = over_budget(inputs, discretisation, corner_params, config["budget"], travel)
+            problem = over_budget(
+                inputs, discretisation, corner_params, config["budget"], travel, history
+            )
             if problem is not None:
                 raise ConfigError(f"config {where}: {problem}")
 
@@ -848,8 +963,15 @@ def _travel_source(where: str, corner: dict, config: dict) -> str:
     )
 
 
-def run_cost(values: dict, discretisation: str, params: ModelParameters, travel: float) -> dict:
-    """`run_size` of one scenario: steps and working memory (MiB)."""
+def run_cost(
+    values: dict,
+    discretisation: str,
+    params: ModelParameters,
+    travel: float,
+    history: bool = False,
+) -> dict:
+    """`run_size` of one scenario: steps and working memory (MiB), with the time histories
+    if `history` (a `histories:` entry)."""
     size = run_size(
         discretisation,
         values["depth_mm"] / 1000.0,
@@ -859,33 +981,49 @@ def run_cost(values: dict, discretisation: str, params: ModelParameters, travel:
         travel,
         supports=params.supports,
     )
-    return {"n_steps": size["n_steps"], "memory_mb": size["memory_bytes"] / 2**20}
+    memory = size["memory_bytes"] + (history_memory_bytes(size) if history else 0)
+    return {"n_steps": size["n_steps"], "memory_mb": memory / 2**20}
 
 
-def _fits(values, discretisation, params, budget, travel) -> bool:
-    cost = run_cost(values, discretisation, params, travel)
+def history_memory_mb(config: dict, entry: dict) -> float:
+    """The working memory (MiB) of one `histories:` entry's run, its histories kept."""
+    params = model_parameters(config)
+    values = {name: float(entry[name]) for name in MODEL_INPUTS["vehicle_track"]}
+    discretisation = as_discretisation(config["fixed"]["discretisation"])
+    return run_cost(values, discretisation, params, travel_m(params), history=True)["memory_mb"]
+
+
+def _fits(values, discretisation, params, budget, travel, history=False) -> bool:
+    cost = run_cost(values, discretisation, params, travel, history)
     return cost["n_steps"] <= budget["max_steps"] and cost["memory_mb"] <= budget["max_memory_mb"]
 
 
 def over_budget(
-    values: dict, discretisation: str, params: ModelParameters, budget: dict, travel: float
+    values: dict,
+    discretisation: str,
+    params: ModelParameters,
+    budget: dict,
+    travel: float,
+    history: bool = False,
 ) -> str | None:
-    """None if one run at `values` fits `budget`, else a line saying what would fit."""
-    if _fits(values, discretisation, params, budget, travel):
+    """None if one run at `values` (keeping its time histories if `history`) fits
+    `budget`, else a line saying what would fit."""
+    if _fits(values, discretisation, params, budget, travel, history):
         return None
-    cost = run_cost(values, discretisation, params, travel)
+    cost = run_cost(values, discretisation, params, travel, history)
     at = ", ".join(f"{k} = {v:g}" for k, v in values.items())
     message = (
         f"a run at {at} needs {cost['n_steps']} steps and {cost['memory_mb']:.0f} MiB, over "
         f"budget.max_steps = {budget['max_steps']} / budget.max_memory_mb = "
         f"{budget['max_memory_mb']:g}"
     )
-    return f"{message}; {_suggestion(values, discretisation, params, budget, travel)}"
+    suggestion = _suggestion(values, discretisation, params, budget, travel, history)
+    return f"{message}; {suggestion}"
 
 
-def _suggestion(values, discretisation, params, budget, travel) -> str:
+def _suggestion(values, discretisation, params, budget, travel, history=False) -> str:
     def fits(name, x):
-        return _fits(values | {name: x}, discretisation, params, budget, travel)
+        return _fits(values | {name: x}, discretisation, params, budget, travel, history)
 
     if fits("wavelength_m", 1e3):
         low, high = values["wavelength_m"], 1e3
