@@ -13,6 +13,7 @@ import pytest
 import yaml
 from test_config import DELETE, validated, with_change
 
+from corrugation.scenario import ModelParameters
 from corrugation.study.calibration import (
     calibration_findings,
     influence,
@@ -22,6 +23,7 @@ from corrugation.study.calibration import (
 )
 from corrugation.study.config import ConfigError, design_settings
 from corrugation.study.design import build_design, run_id, run_settings
+from corrugation.study.factors import factor_value
 from corrugation.study.sensitivity import group_shares
 
 K_S = "supports.stiffness_n_per_m"
@@ -369,3 +371,35 @@ def test_the_readme_factor_example_gives_numbers():
     values = [v for spec in example["parameters"].values() for v in (spec["min"], spec["max"])]
     values += example["designs"]["grid"]["factors"]["vehicle.primary_stiffness_n_per_m"]
     assert all(isinstance(v, float) for v in values)
+
+
+def test_a_calibration_box_of_20_parameters_checks_a_linear_number_of_corners(monkeypatch):
+    """Issue 14 (7.4): the box's corners were all checked (2^20 for 20 parameters, hours);
+    now each parameter adds the same few."""
+    from test_config import SCREENED, count_point_checks
+
+    def box_of(n: int) -> dict:
+        config = calibration()
+        slow = config["calibration"]["targets"][0]
+        config["calibration"]["targets"] = [
+            slow | {"name": f"v{i}", "speed_kmh": 40.0 + 8.0 * i} for i in range(20)
+        ]  # as many targets as the most parameters, in every case
+        for name in SCREENED[:n]:
+            value = factor_value(name, ModelParameters())
+            config["calibration"]["parameters"][name] = {"min": 0.9 * value, "max": 1.1 * value}
+        return config
+
+    import corrugation.study.calibration as calibration_module
+
+    travels = []
+    travel = calibration_module.corner_travel_m
+
+    def counted_travel(*args):  # once per box corner checked, before and after the fix
+        travels.append(args)
+        assert len(travels) <= 20_000, "over 20,000 box corners checked: exponential"
+        return travel(*args)
+
+    monkeypatch.setattr(calibration_module, "corner_travel_m", counted_travel)
+    counts = [count_point_checks(monkeypatch, box_of(n), most=20_000) for n in (8, 16, 20)]
+    assert (counts[1] - counts[0]) / 8 == pytest.approx((counts[2] - counts[1]) / 4, rel=0.25)
+    assert counts[2] < 4 * counts[0]

@@ -17,7 +17,6 @@ whether a physically plausible track reproduces the targets, and at what misfit.
 
 from __future__ import annotations
 
-import itertools
 import logging
 import math
 
@@ -34,6 +33,7 @@ from corrugation.study.config import (
     MODEL_METRICS,
     NOT_OUTPUTS,
     ConfigError,
+    bounding_corners,
     corner_travel_m,
     over_budget,
 )
@@ -190,21 +190,24 @@ def _check_target(where: str, target: dict, names: list[str], config: dict) -> N
 
 
 def _check_corners(config: dict) -> None:
-    """Every target at every corner of the box: a valid run within the budget."""
+    """Every target at the corners of the box that bound its runs (`bounding_corners`:
+    1 + n + 4 of them for n parameters, not 2^n): a valid run within the budget."""
     section = config["calibration"]
     box = section["parameters"]
     discretisation = config["fixed"]["discretisation"]
-    extremes = [(spec["min"], spec["max"]) for spec in box.values()]
-    for corner in _product(list(box), extremes):
-        _, overrides = split_row(corner)
-        try:
-            params = row_parameters(config["fixed"]["params"], overrides)
-        except ValueError as error:
-            raise ConfigError(f"config calibration.parameters: {error}") from None
-        travel = corner_travel_m(params, "calibration.parameters", corner, config)
-        for i, target in enumerate(section["targets"]):
-            where = f"config calibration.targets[{i}] ({target['name']})"
-            inputs = _target_inputs(target)
+    for i, target in enumerate(section["targets"]):
+        where = f"config calibration.targets[{i}] ({target['name']})"
+        inputs = _target_inputs(target)
+        levels = {n: [v] for n, v in inputs.items()}
+        levels |= {n: [float(s["min"]), float(s["max"])] for n, s in box.items()}
+        for point in bounding_corners(levels, config):
+            corner = {n: point[n] for n in box}
+            _, overrides = split_row(corner)
+            try:
+                params = row_parameters(config["fixed"]["params"], overrides)
+            except ValueError as error:
+                raise ConfigError(f"config calibration.parameters: {error}") from None
+            travel = corner_travel_m(params, "calibration.parameters", corner, config)
             try:
                 Scenario(**inputs).validate(params.vehicle)
             except ValueError as error:
@@ -213,12 +216,6 @@ def _check_corners(config: dict) -> None:
             if problem is not None:
                 at = ", ".join(f"{k} = {v:g}" for k, v in corner.items())
                 raise ConfigError(f"{where} at the box corner {at}: {problem}")
-
-
-def _product(names: list[str], extremes: list[tuple]) -> list[dict]:
-    return [
-        dict(zip(names, map(float, combo), strict=True)) for combo in itertools.product(*extremes)
-    ]
 
 
 def _target_inputs(target: dict) -> dict:

@@ -807,6 +807,21 @@ def _box_points(config: dict) -> list[tuple[str, list[tuple]]]:
     ]
 
 
+def bounding_corners(box: dict, config: dict) -> list[dict]:
+    """The corners of `box` ({input or factor: [values]}) that bound every run in it for
+    the config checks (`_bounding_points`): linear, not exponential, in its numeric
+    model parameters."""
+    checked = {}
+
+    def check(point: dict) -> tuple[str | None, ModelParameters | None]:
+        key = tuple(point.items())
+        if key not in checked:
+            checked[key] = _corner_problem(point, config)
+        return checked[key]
+
+    return _bounding_points(box, config, check)
+
+
 def _corners(box: dict) -> list[dict]:
     """The extreme combinations of a box; every value of a string-valued factor."""
     names = list(box)
