@@ -375,13 +375,14 @@ def test_the_memory_estimate_of_a_history_run_bounds_its_peak(tmp_path):
     """Issue 14 (7.9): with the time histories kept (the `history` rule: run, table,
     Parquet file) the peak was 1.4x the plain estimate here (the review saw 1.7x);
     `check_run_size(..., history=True)` counts the history arrays. In a fresh process,
-    after a small history run (the kernel compiled), the peak resident memory of the
-    rule's work at 108,000 steps grows by less than the estimate."""
+    after a small history run (the kernel loaded), the peak of the memory the rule's work
+    allocates at 108,000 steps (tracemalloc, which numpy reports to; the resident size
+    peaks at compile or load time, which would hide it) is below the estimate."""
     import subprocess
     import sys
 
     code = (
-        "import resource, sys\n"
+        "import sys, tracemalloc\n"
         "from corrugation import Scenario, simulate, ModelParameters\n"
         "from corrugation.simulation import check_run_size\n"
         "from corrugation.study.histories import write_history\n"
@@ -389,14 +390,14 @@ def test_the_memory_estimate_of_a_history_run_bounds_its_peak(tmp_path):
         "small = {'name': 's', 'depth_mm': 0.1, 'wavelength_m': 0.5, 'axle_load_t': 14.875,\n"
         "         'speed_kmh': 100.0}\n"
         "write_history(small, fixed, sys.argv[1] + '/small.parquet')\n"
-        "before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss\n"
+        "tracemalloc.start()\n"
         "entry = small | {'name': 'long', 'wavelength_m': 0.01}\n"
         "s = Scenario(0.1, 0.01, 14.875, 100.0)\n"
         "kept = check_run_size(s, 'converged', ModelParameters(), history=True)\n"
         "plain = check_run_size(s, 'converged', ModelParameters())\n"
         "write_history(entry, fixed, sys.argv[1] + '/long.parquet')\n"
-        "after = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss\n"
-        "print((after - before) * 1024, kept['memory_bytes'], plain['memory_bytes'],\n"
+        "peak = tracemalloc.get_traced_memory()[1]\n"
+        "print(peak, kept['memory_bytes'], plain['memory_bytes'],\n"
         "      kept['n_steps'])\n"
     )
     # The kernel compiled in a process of its own first: compiling peaks higher than the
