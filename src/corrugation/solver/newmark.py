@@ -75,7 +75,9 @@ def _band_solve(unit, inv_d, b, out):
     """Solve `L D Lᵀ x = b` (half-bandwidth 3, n >= 4) into `out`.
 
     Each row's dependence on the previous one is a single multiply-add, kept last and
-    in registers: the sweeps are latency bound, not flop bound.
+    in registers: the sweeps are latency bound, not flop bound. Rows are indexed as a
+    non-negative offset from the loop's counter (`k + 3`, not `i - 3`), which spares
+    numba's negative-index wraparound on every load.
     """
     n = b.size
     l1, l2, l3 = unit[1], unit[2], unit[3]
@@ -83,16 +85,17 @@ def _band_solve(unit, inv_d, b, out):
     y2 = b[1] - l1[0] * y3
     y1 = b[2] - l2[0] * y3 - l1[1] * y2
     out[0], out[1], out[2] = y3, y2, y1
-    for i in range(3, n):
-        s = b[i] - l3[i - 3] * y3 - l2[i - 2] * y2 - l1[i - 1] * y1
-        out[i] = s
+    for k in range(n - 3):  # row k + 3
+        s = b[k + 3] - l3[k] * y3 - l2[k + 1] * y2 - l1[k + 2] * y1
+        out[k + 3] = s
         y3, y2, y1 = y2, y1, s
     m = n - 1
     x3 = out[m] * inv_d[m]
     x2 = out[m - 1] * inv_d[m - 1] - l1[m - 1] * x3
     x1 = out[m - 2] * inv_d[m - 2] - l2[m - 2] * x3 - l1[m - 2] * x2
     out[m], out[m - 1], out[m - 2] = x3, x2, x1
-    for i in range(n - 4, -1, -1):
+    for k in range(n - 3):  # row n - 4 - k
+        i = n - 4 - k
         s = out[i] * inv_d[i] - l3[i] * x3 - l2[i] * x2 - l1[i] * x1
         out[i] = s
         x3, x2, x1 = x2, x1, s
@@ -114,25 +117,50 @@ def band_inverse(unit, inv_d):
 
 
 @njit
+def _band_row(band, x, i):
+    """Row `i` of `A x` for symmetric `A` in lower band storage (half-bandwidth 3), at
+    the matrix's ends: the terms in `_band_matvec`'s order, those outside left out."""
+    n = x.size
+    s = band[0, i] * x[i]
+    if i >= 1:
+        s += band[1, i - 1] * x[i - 1]
+    if i >= 2:
+        s += band[2, i - 2] * x[i - 2]
+    if i >= 3:
+        s += band[3, i - 3] * x[i - 3]
+    if i + 1 < n:
+        s += band[1, i] * x[i + 1]
+    if i + 2 < n:
+        s += band[2, i] * x[i + 2]
+    if i + 3 < n:
+        s += band[3, i] * x[i + 3]
+    return s
+
+
+@njit
 def _band_matvec(band, x, out):
-    """`out = A x` for symmetric `A` in lower band storage (half-bandwidth 3)."""
+    """`out = A x` for symmetric `A` in lower band storage (half-bandwidth 3, n >= 7).
+
+    The interior rows have all seven terms: a loop without branches and with
+    non-negative offsets (`k`, `k + 1`, ... for rows `k + 3`), which numba vectorises;
+    the three rows at each end go through `_band_row`. Each row sums in one fixed order.
+    """
     n = x.size
     d0, d1, d2, d3 = band[0], band[1], band[2], band[3]
-    for i in range(n):
+    for i in range(3):
+        out[i] = _band_row(band, x, i)
+    for k in range(n - 6):  # row i = k + 3
+        i = k + 3
         s = d0[i] * x[i]
-        if i >= 1:
-            s += d1[i - 1] * x[i - 1]
-        if i >= 2:
-            s += d2[i - 2] * x[i - 2]
-        if i >= 3:
-            s += d3[i - 3] * x[i - 3]
-        if i + 1 < n:
-            s += d1[i] * x[i + 1]
-        if i + 2 < n:
-            s += d2[i] * x[i + 2]
-        if i + 3 < n:
-            s += d3[i] * x[i + 3]
+        s += d1[k + 2] * x[k + 2]
+        s += d2[k + 1] * x[k + 1]
+        s += d3[k] * x[k]
+        s += d1[i] * x[i + 1]
+        s += d2[i] * x[i + 2]
+        s += d3[i] * x[i + 3]
         out[i] = s
+    for i in range(n - 3, n):
+        out[i] = _band_row(band, x, i)
 
 
 @njit
@@ -310,14 +338,18 @@ def correct(coeffs, rail, sup, veh, state, work, first, shapes, force):
     n_r = q.size
     for j in range(n_r):
         q_new[j] = u_r[j]
-    for i in range(force.size):
+    for i in range(force.size):  # per DOF the four rows add in order k = 0..3
         lo = max(first[i] - window, 0)
         hi = min(first[i] + 4 + window, n_r)
-        for k in range(4):
-            c = shapes[i, k] * force[i]
-            row = inverse[first[i] + k]
-            for j in range(lo, hi):
-                q_new[j] += c * row[j]
+        c0, c1 = shapes[i, 0] * force[i], shapes[i, 1] * force[i]
+        c2, c3 = shapes[i, 2] * force[i], shapes[i, 3] * force[i]
+        f = first[i]
+        for j in range(lo, hi):
+            total = q_new[j] + c0 * inverse[f, j]
+            total += c1 * inverse[f + 1, j]
+            total += c2 * inverse[f + 2, j]
+            total += c3 * inverse[f + 3, j]
+            q_new[j] = total
     for k in range(s.size):
         s_new[k] = (rhs_s[k] - sup_a_rs[k] * q_new[sup_dof[k]]) / sup_a_ss[k]
     for j in range(z.size):
