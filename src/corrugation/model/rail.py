@@ -323,6 +323,17 @@ def _iie_stiffness(ei, kga, length, out):
 
 
 @njit
+def _iie_end_stiffness(ei, kga, length):
+    """`(k_ww, k_wθ, k_θθ)` of one end of an IIE element, as `_iie_stiffness` computes
+    them (`[0,0], [0,1], [1,1]`; the other end's `k_wθ` is the negative): no matrix to
+    allocate where a kernel calls it every step."""
+    phi = 12.0 * ei / (kga * length * length)
+    c = ei / ((1.0 + phi) * length**3)
+    el = length
+    return 12.0 * c, 6.0 * el * c, (4.0 + phi) * el * el * c
+
+
+@njit
 def shear_kink_flexibility(e, length, ei, kga):
     """What a Timoshenko rail deflects under a point load at `e` beyond the IIE's cubic
     interpolation of its nodal values, per newton (m/N); 0 when `kga = 0` (an
@@ -343,12 +354,11 @@ def shear_kink_flexibility(e, length, ei, kga):
     b = length - e
     if kga == 0.0 or a <= 1e-9 * length or b <= 1e-9 * length:
         return 0.0
-    ka = np.empty((4, 4))
-    kb = np.empty((4, 4))
-    _iie_stiffness(ei, kga, a, ka)
-    _iie_stiffness(ei, kga, b, kb)
-    k00 = ka[2, 2] + kb[0, 0]
-    k01 = ka[2, 3] + kb[0, 1]
-    k11 = ka[3, 3] + kb[1, 1]
+    # The common node's entries: the left element's right end, the right one's left end.
+    a_w, a_wt, a_tt = _iie_end_stiffness(ei, kga, a)
+    b_w, b_wt, b_tt = _iie_end_stiffness(ei, kga, b)
+    k00 = a_w + b_w
+    k01 = -a_wt + b_wt
+    k11 = a_tt + b_tt
     timoshenko = k11 / (k00 * k11 - k01 * k01)
     return timoshenko - a**3 * b**3 / (3.0 * ei * length**3)

@@ -67,7 +67,9 @@ def ldl_band(band: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     unit = chol / chol[0][None, :]
     for k in range(1, HALF_BANDWIDTH + 1):  # column i of L scaled by its diagonal
         unit[k, : chol.shape[1] - k] = chol[k, : chol.shape[1] - k] / chol[0, : chol.shape[1] - k]
-    return unit, 1.0 / chol[0] ** 2
+    # LAPACK hands back Fortran order: each diagonal of `unit` would be a strided view
+    # in the sweeps (numba's layout "A", one multiply per index, no vector loads).
+    return np.ascontiguousarray(unit), np.ascontiguousarray(1.0 / chol[0] ** 2)
 
 
 @njit
