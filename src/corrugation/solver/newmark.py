@@ -493,10 +493,13 @@ class SupportCoupling:
 
 
 def _diagonal_only(matrix, what: str) -> np.ndarray:
-    diagonal = matrix.diagonal()
-    if abs(matrix - sp.diags(diagonal)).sum() != 0.0:
+    """The diagonal of a square sparse matrix; `ValueError` if any entry off it is not
+    zero. Read from the CSR arrays: sparse arithmetic costs ~0.3 ms a check."""
+    csr = sp.csr_matrix(matrix)
+    rows = np.repeat(np.arange(csr.shape[0]), np.diff(csr.indptr))
+    if not (csr.data[rows != csr.indices] == 0.0).all():
         raise ValueError(f"the fast solver needs a diagonal {what}")
-    return np.ascontiguousarray(diagonal)
+    return np.ascontiguousarray(csr.diagonal())
 
 
 def support_coupling(system: TrackSystem, effective) -> SupportCoupling:
@@ -506,6 +509,9 @@ def support_coupling(system: TrackSystem, effective) -> SupportCoupling:
     coupled to each other, to more than one rail DOF, or through mass.
     """
     n_r = system.n_rail_dof
+    if system.n_track_dof == n_r:  # a single-layer track: no support DOFs
+        none = np.zeros(0)
+        return SupportCoupling(np.zeros(0, dtype=np.int64), none, none, none, none, none)
     coupling = sp.csr_matrix(effective[n_r:, :n_r])
     damping = sp.csr_matrix(system.track_damping[n_r:, :n_r])
     if sp.csr_matrix(system.track_mass[n_r:, :n_r]).count_nonzero():
@@ -522,7 +528,9 @@ def support_coupling(system: TrackSystem, effective) -> SupportCoupling:
         rail_dof=rail_dof,
         mass=_diagonal_only(system.track_mass[n_r:, n_r:], "support mass"),
         damping=_diagonal_only(system.track_damping[n_r:, n_r:], "support damping"),
-        coupling_damping=np.array([damping[k, r] for k, r in enumerate(rail_dof)], dtype=float),
+        coupling_damping=np.asarray(
+            damping[np.arange(rail_dof.size), rail_dof], dtype=float
+        ).ravel(),
         effective=_diagonal_only(effective[n_r:, n_r:], "support stiffness"),
         effective_coupling=values,
     )

@@ -9,7 +9,7 @@ import scipy.sparse.linalg as spla
 from corrugation.model.contact import contact_force_in_series
 from corrugation.model.system import N_VEHICLE_DOF, TrackSystem
 
-__all__ = ["ConvergenceError", "full_matrices", "static_equilibrium"]
+__all__ = ["ConvergenceError", "full_matrices", "full_stiffness", "static_equilibrium"]
 
 NEWTON_MAX_ITERATIONS = 60
 
@@ -18,17 +18,23 @@ class ConvergenceError(RuntimeError):
     """Newton's iteration on the contact did not converge."""
 
 
+def _block(track, vehicle) -> sp.csr_matrix:
+    return sp.block_diag([track, sp.csr_matrix(vehicle)], format="csr")
+
+
 def full_matrices(system: TrackSystem) -> tuple[sp.csr_matrix, sp.csr_matrix, sp.csr_matrix]:
     """Block-diagonal `(M, C, K)` of track and vehicle, without the contact springs."""
-
-    def block(rail, vehicle):
-        return sp.block_diag([rail, sp.csr_matrix(vehicle)], format="csr")
-
     return (
-        block(system.track_mass, system.vehicle_mass),
-        block(system.track_damping, system.vehicle_damping),
-        block(system.track_stiffness, system.vehicle_stiffness),
+        _block(system.track_mass, system.vehicle_mass),
+        _block(system.track_damping, system.vehicle_damping),
+        full_stiffness(system),
     )
+
+
+def full_stiffness(system: TrackSystem) -> sp.csr_matrix:
+    """`K` of `full_matrices` alone: statics needs no mass or damping (a run does
+    two static solves, and assembling `M` and `C` was two thirds of each)."""
+    return _block(system.track_stiffness, system.vehicle_stiffness)
 
 
 def external_load(system: TrackSystem) -> np.ndarray:
@@ -59,7 +65,7 @@ def solve_contact_newton(matrix, rhs, b, roughness, system, y_start, tolerance_m
 
 def static_equilibrium(system: TrackSystem) -> tuple[np.ndarray, np.ndarray]:
     """Displacements `y` (track then vehicle) and contact forces at rest at `t = 0`."""
-    _, _, k = full_matrices(system)
+    k = full_stiffness(system)
     x = system.wheel_positions(0.0)
     b = system.contact_matrix(x)
     r = system.roughness(x)
