@@ -1,6 +1,6 @@
 """Solver speed: the fast solver against the plain reference solver, in one run.
 
-    python benchmarks/bench_solver.py [--repeats 10] [--contact linear]
+    python benchmarks/bench_solver.py [--repeats 10] [--contact linear] [--no-before]
 
 Times the canonical converged case (100 km/h, λ 0.2 m, 0.5 mm, 14 t), the same case
 with the track options on (Timoshenko rail on two-layer supports: 81 sleeper DOFs more),
@@ -9,6 +9,11 @@ solver on the canonical case. The options' cost is reported as a ratio measured 
 the same run. The JIT compile is measured apart: this script points numba's
 cache at a fresh folder, so its first call compiles; a second process then loads
 the compiled code from that cache, as every shard process of a study does.
+
+Before and after in the same run: `benchmarks/newmark_before.py` is the fast solver as
+it was before the per-step work of issue 16 (main at a10364e). Both integrate the same
+systems, interleaved, and their histories must be bit for bit the same; the table gives
+the time of `solve_fast` (setup and steps, the best of `--repeats`) and µs per step.
 """
 
 from __future__ import annotations
@@ -24,7 +29,12 @@ import time
 CACHE = tempfile.mkdtemp(prefix="corrugation-numba-")
 os.environ["NUMBA_CACHE_DIR"] = CACHE
 
+import numpy as np  # noqa: E402
+
 from corrugation import ModelParameters, Scenario, simulate  # noqa: E402
+from corrugation.model.system import build_system  # noqa: E402
+from corrugation.solver import newmark  # noqa: E402
+from corrugation.solver.discretisation import choose_discretisation  # noqa: E402
 
 CANONICAL = Scenario(depth_mm=0.5, wavelength_m=0.2, axle_load_t=14.0, speed_kmh=100.0)
 HARDEST = Scenario(depth_mm=1.0, wavelength_m=0.05, axle_load_t=14.0, speed_kmh=200.0)
@@ -47,10 +57,58 @@ def timed(scenario, repeats, **kwargs):
     return statistics.median(walls), result.metrics
 
 
+CHANNELS = ("rail_mid_m", "rail_under_wheel_m", "contact_force_n", "wheel_disp_m",
+            "carbody_acc_m_per_s2")  # fmt: skip
+
+
+def converged_system(scenario, params, contact):
+    """The system and steps `simulate` integrates for `scenario` (converged rule)."""
+    params = (params or ModelParameters()).as_floats()
+    scenario = scenario.as_floats()
+    choice = choose_discretisation(
+        "converged",
+        scenario.depth_m,
+        scenario.wavelength_m,
+        scenario.speed_m_per_s,
+        params.rail,
+        params.supports,
+    )
+    system = build_system(params, scenario, choice.elements_per_bay, contact)
+    return system, *choice.steps(system.duration_s)
+
+
+def before_and_after(cases, contact, repeats):
+    """Rows (label, steps, DOF, before s, after s, identical) of `solve_fast` as it was
+    (benchmarks/newmark_before.py) and as it is, interleaved on the same systems."""
+    import newmark_before
+
+    rows = []
+    for label, scenario, params in cases:
+        system, dt, n_steps = converged_system(scenario, params, contact)
+        best = {}
+        for _ in range(repeats):
+            for name, solver in (("before", newmark_before), ("after", newmark)):
+                start = time.perf_counter()
+                history = solver.solve_fast(system, dt, n_steps)
+                wall = time.perf_counter() - start
+                best[name] = min(best.get(name, wall), wall)
+                best[name + "_history"] = history
+        same = all(
+            np.array_equal(getattr(best["before_history"], c), getattr(best["after_history"], c))
+            for c in CHANNELS
+        )
+        dof = system.n_track_dof + system.vehicle_mass.shape[0]
+        rows.append((label, n_steps, dof, best["before"], best["after"], same))
+    return rows
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=10)
     parser.add_argument("--contact", default="linear", choices=["linear", "hertz"])
+    parser.add_argument(
+        "--no-before", action="store_true", help="skip the comparison with the old kernel"
+    )
     args = parser.parse_args()
 
     start = time.perf_counter()
@@ -101,6 +159,26 @@ def main() -> None:
     )
     same = abs(rows[0][2]["rail_disp_max_mm"] - rows[3][2]["rail_disp_max_mm"])
     print(f"|Δ rail_disp_max_mm| fast vs reference: {same:.2e} mm")
+    if args.no_before:
+        return
+    cases = (
+        ("canonical", CANONICAL, None),
+        ("canonical, both options", CANONICAL, BOTH_OPTIONS),
+        ("hardest corner", HARDEST, None),
+    )
+    compared = before_and_after(cases, args.contact, max(3, args.repeats // 2))
+    print("solve_fast before (benchmarks/newmark_before.py) and after, same systems, best of")
+    print(f"{max(3, args.repeats // 2)} interleaved; histories bit for bit equal: identical")
+    print(
+        f"{'case':<26}{'steps':>7}{'DOF':>5}{'before [ms]':>13}{'after [ms]':>12}"
+        f"{'µs/step b/a':>14}{'ratio':>7}  identical"
+    )
+    for label, n_steps, dof, before, after, same in compared:
+        per_step = f"{1e6 * before / n_steps:.2f}/{1e6 * after / n_steps:.2f}"
+        print(
+            f"{label:<26}{n_steps:>7}{dof:>5}{1e3 * before:>13.1f}{1e3 * after:>12.1f}"
+            f"{per_step:>14}{before / after:>7.2f}  {same}"
+        )
 
 
 if __name__ == "__main__":

@@ -7,7 +7,6 @@ from importlib.metadata import PackageNotFoundError, version
 
 from corrugation.scenario import ModelParameters, Scenario
 from corrugation.simulation import MODEL_VERSION, SimulationError, SimulationResult, simulate
-from corrugation.solver.receptance import receptance
 
 try:
     __version__ = version("corrugation")
@@ -24,3 +23,13 @@ __all__ = [
     "receptance",
     "simulate",
 ]
+
+
+def __getattr__(name: str):
+    # `receptance` imports scipy.optimize (a quarter of a second on a busy machine),
+    # which a shard job, that only simulates, never needs: loaded on first use.
+    if name == "receptance":
+        from corrugation.solver.receptance import receptance
+
+        return receptance
+    raise AttributeError(f"module 'corrugation' has no attribute {name!r}")
