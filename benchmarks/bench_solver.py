@@ -167,8 +167,10 @@ def main() -> None:
         ("hardest corner", HARDEST, None),
     )
     compared = before_and_after(cases, args.contact, max(3, args.repeats // 2))
-    print("solve_fast before (benchmarks/newmark_before.py) and after, same systems, best of")
-    print(f"{max(3, args.repeats // 2)} interleaved; histories bit for bit equal: identical")
+    print(
+        "solve_fast before (benchmarks/newmark_before.py) and after on the same systems, "
+        f"best of {max(3, args.repeats // 2)} interleaved (identical: every history bit for bit)"
+    )
     print(
         f"{'case':<26}{'steps':>7}{'DOF':>5}{'before [ms]':>13}{'after [ms]':>12}"
         f"{'µs/step b/a':>14}{'ratio':>7}  identical"
