@@ -26,8 +26,8 @@ __all__ = [
 
 
 def __getattr__(name: str):
-    # `receptance` imports scipy.optimize (a quarter of a second on a busy machine),
-    # which a shard job, that only simulates, never needs: loaded on first use.
+    # `receptance` imports scipy.optimize, which a shard job (it only simulates) never
+    # needs: loaded on first use.
     if name == "receptance":
         from corrugation.solver.receptance import receptance
 

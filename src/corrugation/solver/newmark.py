@@ -141,7 +141,7 @@ def _band_row(band, x, i):
 
 @njit
 def _band_matvec(band, x, out):
-    """`out = A x` for symmetric `A` in lower band storage (half-bandwidth 3, n >= 7).
+    """`out = A x` for symmetric `A` in lower band storage (half-bandwidth 3, n >= 3).
 
     The interior rows have all seven terms: a loop without branches and with
     non-negative offsets (`k`, `k + 1`, ... for rows `k + 3`), which numba vectorises;
@@ -494,7 +494,8 @@ class SupportCoupling:
 
 def _diagonal_only(matrix, what: str) -> np.ndarray:
     """The diagonal of a square sparse matrix; `ValueError` if any entry off it is not
-    zero. Read from the CSR arrays: sparse arithmetic costs ~0.3 ms a check."""
+    zero. Read from the CSR arrays: sparse arithmetic here cost more than the rest of a
+    run's setup."""
     csr = sp.csr_matrix(matrix)
     rows = np.repeat(np.arange(csr.shape[0]), np.diff(csr.indptr))
     if not (csr.data[rows != csr.indices] == 0.0).all():

@@ -32,8 +32,8 @@ def full_matrices(system: TrackSystem) -> tuple[sp.csr_matrix, sp.csr_matrix, sp
 
 
 def full_stiffness(system: TrackSystem) -> sp.csr_matrix:
-    """`K` of `full_matrices` alone: statics needs no mass or damping (a run does
-    two static solves, and assembling `M` and `C` was two thirds of each)."""
+    """`K` of `full_matrices` alone: statics needs no mass or damping (a run does two
+    static solves, and assembling `M` and `C` as well was most of each)."""
     return _block(system.track_stiffness, system.vehicle_stiffness)
 
 
