@@ -5,6 +5,7 @@ Both solvers take this object; they differ only in their time loop.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -169,6 +170,20 @@ def track_matrices(
     return m_r.tocsr(), s.damping.tocsr(), (k_r + s.stiffness).tocsr()
 
 
+@functools.lru_cache(maxsize=16)
+def _assembled_once(mesh: RailMesh, supports: SupportParameters) -> tuple:
+    return track_matrices(mesh, supports)
+
+
+def shared_track_matrices(
+    mesh: RailMesh, supports: SupportParameters
+) -> tuple[sp.csr_matrix, sp.csr_matrix, sp.csr_matrix]:
+    """`track_matrices`, assembled once per process for each mesh and supports (a
+    shard's runs share a few meshes, and assembly is a good part of a run's setup);
+    each call gets its own copies, so no run can change another's."""
+    return tuple(matrix.copy() for matrix in _assembled_once(mesh, supports))
+
+
 def run_path_m(params) -> tuple[float, float]:
     """(car-body start position, travel) of every run (docs/model.md, "Loads, start and
     end of a run"): the rear wheel starts `START_MARGIN_M` from the rail's left end and the
@@ -188,7 +203,7 @@ def run_path_m(params) -> tuple[float, float]:
 def build_system(params, scenario, elements_per_bay: int, law: str) -> TrackSystem:
     """Assemble the system for `scenario` (a `Scenario`) with model `params`."""
     mesh = RailMesh(params.rail, elements_per_bay)
-    m_t, c_t, k_t = track_matrices(mesh, params.supports)
+    m_t, c_t, k_t = shared_track_matrices(mesh, params.supports)
     m_v, c_v, k_v, gravity = vehicle_matrices(params.vehicle, scenario.axle_load_t)
     offsets = wheel_offsets_m(params.vehicle)
     p0 = static_wheel_load_n(scenario.axle_load_t)
