@@ -14,8 +14,6 @@ import json
 
 import numpy as np
 import pandas as pd
-from SALib.sample import morris as morris_sample
-from SALib.sample import sobol as sobol_sample
 
 from corrugation import MODEL_VERSION
 from corrugation.scenario import ModelParameters
@@ -147,6 +145,8 @@ def sobol_design(
     parameters: dict, base: dict, names: tuple, n: int, second_order: bool, seed: int
 ) -> pd.DataFrame:
     """Saltelli's sample: `n (2D + 2)` rows with second order, else `n (D + 2)`."""
+    from SALib.sample import sobol as sobol_sample  # ~1 s of scipy.stats a shard job needs not
+
     unit = sobol_sample.sample(
         unit_problem(parameters), n, calc_second_order=second_order, scramble=True, seed=seed
     )
@@ -157,6 +157,8 @@ def morris_design(
     parameters: dict, base: dict, names: tuple, trajectories: int, levels: int, seed: int
 ) -> pd.DataFrame:
     """`trajectories (D + 1)` rows of Morris trajectories on a `levels`-point grid."""
+    from SALib.sample import morris as morris_sample
+
     unit = morris_sample.sample(
         unit_problem(parameters), trajectories, num_levels=levels, seed=seed
     )
