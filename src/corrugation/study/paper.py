@@ -377,9 +377,8 @@ def _aliasing_sentence(results: pd.DataFrame) -> list[str]:
         rows = _variant_rows(results, setting)
         grid = _match(rows[rows["design"] == "grid"], {"axle_load_t": FIG5_T, "depth_mm": 0.5})
         lines[setting] = grid.drop_duplicates("run_id").set_index(["wavelength_m", "speed_kmh"])
-    both = lines["paper_discretisation"][[RESPONSE]].join(
-        lines["converged_linear"][[RESPONSE]], rsuffix="_converged", how="inner"
-    )
+    converged = lines["converged_linear"][[RESPONSE]].add_suffix("_converged")
+    both = lines["paper_discretisation"][[RESPONSE]].join(converged, how="inner")
     if both.empty:
         return []
     difference = both[RESPONSE] - both[f"{RESPONSE}_converged"]
