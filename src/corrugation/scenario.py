@@ -200,6 +200,13 @@ class ModelParameters:
                     raise ValueError(f"params.{key} = {value!r} must be a number > 0")
                 if key in PLAUSIBLE_RANGES:
                     _check_range(f"params.{key}", number, PLAUSIBLE_RANGES[key])
+        vehicle = self.vehicle
+        if vehicle.half_wheelbase_m >= vehicle.half_bogie_distance_m:
+            raise ValueError(
+                f"params.vehicle.half_wheelbase_m = {vehicle.half_wheelbase_m!r} must be less "
+                f"than params.vehicle.half_bogie_distance_m = "
+                f"{vehicle.half_bogie_distance_m!r}: the two bogies' wheelsets would meet"
+            )
 
     def as_floats(self) -> ModelParameters:
         """The same parameters with every number a Python float (numpy scalars too)."""

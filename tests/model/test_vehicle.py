@@ -86,3 +86,15 @@ def test_rigid_rail_frequencies_match_energy_eigenproblem_and_two_mass_estimates
         assert np.min(np.abs(f_code - f) / f) < 0.05
     wheel_bounce = np.sqrt((k1 + kh) / 450) / (2 * np.pi)
     assert np.min(np.abs(f_code - wheel_bounce) / wheel_bounce) < 0.05
+
+
+@pytest.mark.parametrize(("wheelbase", "bogies"), [(7.0, 6.25), (6.25, 6.25)])
+def test_bogies_whose_wheelsets_would_meet_are_refused(wheelbase, bogies):
+    """Issue 14: a half wheelbase of 7 m under bogies 12.5 m apart was accepted; the two
+    bogies' inner wheelsets would pass through each other."""
+    from corrugation import ModelParameters
+
+    vehicle = {"half_wheelbase_m": wheelbase, "half_bogie_distance_m": bogies}
+    with pytest.raises(ValueError, match=r"half_wheelbase_m = .* must be less than params\."):
+        ModelParameters.from_dict({"vehicle": vehicle})
+    ModelParameters.from_dict({"vehicle": vehicle | {"half_wheelbase_m": 0.9 * bogies}})

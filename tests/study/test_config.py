@@ -353,6 +353,13 @@ BAD_INPUTS = [
     ),  # fmt: skip
     (
         vehicle,
+        "designs.grid.factors",
+        {"speed_kmh": [50.0], "vehicle.half_wheelbase_m": [1.25, 7.0]},
+        "config designs.grid.factors: params.vehicle.half_wheelbase_m = 7.0 must be less than "
+        "params.vehicle.half_bogie_distance_m = 6.25: the two bogies' wheelsets would meet",
+    ),  # fmt: skip
+    (
+        vehicle,
         "designs.oat.levels",
         {"rail.length_m": [20.0, 48.0]},
         "config designs.oat.levels.rail.length_m = 20.0: rail length_m = 20.0 leaves",
