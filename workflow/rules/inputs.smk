@@ -17,6 +17,12 @@ CALIBRATION_KINDS = (
 )
 
 
+def report_made_from(wildcards):
+    """The config hash of the figures and the report (`config.made_from`): a params
+    value, so that Snakemake remakes them when any key of the config changes."""
+    return made_from(config, "report")
+
+
 def analysis_design(name):
     """The settings of design `name`, or {} when the study does not run it."""
     return study_designs(config).get(name, {})

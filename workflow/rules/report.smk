@@ -8,6 +8,8 @@ rule figures:
     """Every figure the study's data supports, as PNG, SVG and PDF."""
     input:
         unpack(figures_inputs),
+    params:
+        made_from=report_made_from,
     output:
         report(
             directory(f"{REPORT_STUDY}/figures"),
@@ -29,6 +31,8 @@ rule report:
     """The self-contained study report (HTML and PDF) and its tables as CSV."""
     input:
         unpack(report_inputs),
+    params:
+        made_from=report_made_from,
     output:
         html=report(
             f"{REPORT_STUDY}/report/report.html",

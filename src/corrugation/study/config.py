@@ -123,7 +123,7 @@ def made_from(config: dict, kind: str, name: str | None = None) -> str:
     """A hash (16 hex) of what decides a table of `kind`: the design settings for the
     design, shards and results (`name` unused); the model, fixed settings and the entry
     `name` for a history; the design settings, outputs and `allow_incomplete_sobol` for
-    the analysis tables. Every table carries it (`io.write_parquet_atomic`), and a table
+    the analysis tables; the whole config for the figures and the report. Every table carries it (`io.write_parquet_atomic`), and a table
     whose hash is not the current config's is rebuilt (`results_dir.check_results_dir`)."""
     from corrugation.simulation import MODEL_VERSION
     from corrugation.study.io import SCHEMA_VERSION
@@ -139,6 +139,11 @@ def made_from(config: dict, kind: str, name: str | None = None) -> str:
             "outputs": config["outputs"],
             "allow_incomplete_sobol": config.get("allow_incomplete_sobol", False),
         }
+    elif kind == "report":
+        # figures and report: they draw and print from the whole config (its
+        # Configuration section, paper_check, the histories' names), so any change
+        # remakes them (Snakemake's params trigger, workflow/rules/report.smk)
+        parts = {"config": config}
     elif kind.startswith("calibration_"):
         # rule calibrate: the sample runs, and every setting of the refinement
         parts = {"design": design_settings(config), "calibration": config.get("calibration"),
