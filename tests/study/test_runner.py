@@ -200,3 +200,29 @@ def test_a_history_has_the_time_channels(tmp_path):
     history = read_parquet_checked(tmp_path / "h.parquet", "history")
     assert {"time_s", "vehicle_position_m", "contact_force_4_kN"} <= set(history.columns)
     assert np.all(np.diff(history["time_s"]) > 0)
+
+
+def test_a_run_within_a_raised_study_budget_runs_in_its_shard_and_history(tmp_path):
+    """A study that raises `budget.max_steps` had its runs checked against that budget,
+    but the shard job and the history rule ran them against `simulate`'s default
+    (200,000 steps), so every longer run failed after the checks let it through."""
+    from corrugation.study.histories import write_history
+
+    crawl = {"depth_mm": 0.5, "wavelength_m": 0.2, "axle_load_t": 14.875, "speed_kmh": 0.09}
+    config = validated(vehicle() | {
+        "fixed": {"discretisation": "paper", "contact": "linear"},
+        "base": crawl,
+        "designs": {"oat": {"levels": {"speed_kmh": [0.09]}}},
+        "budget": {"max_steps": 250_000},
+    })  # fmt: skip
+    write_design(config, tmp_path / "design.parquet")
+    shard = tmp_path / "shard.parquet"
+    for budget, status in ((None, "failed"), (config["budget"], "ok")):
+        run_shard(tmp_path / "design.parquet", 0, "vehicle_track", config["fixed"],
+                  tmp_path / "c", shard, budget=budget)  # fmt: skip
+        record = read_parquet_checked(shard, "shard").iloc[0]
+        assert record["status"] == status, record["error"]
+    assert record["n_steps"] == 216_000
+    entry = {"name": "crawl", **crawl}
+    write_history(entry, config["fixed"], tmp_path / "h.parquet", budget=config["budget"])
+    assert len(read_parquet_checked(tmp_path / "h.parquet", "history")) == 216_001

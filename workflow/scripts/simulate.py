@@ -17,6 +17,9 @@ with logged_job(snakemake.log[0], "simulate") as logger:  # noqa: F821 (snakemak
             log=LineWriter(logger),
             variants=snakemake.params.variants,  # noqa: F821
             made_from=snakemake.params.made_from,  # noqa: F821
+            # the study's run budget, read from the config rather than a params value: a
+            # params value would remake every finished shard when the budget is raised
+            budget=snakemake.config.get("budget"),  # noqa: F821
         )
     except StorageError as error:  # a full disk: one clear line, not a traceback
         logger.error("%s", error)

@@ -318,6 +318,7 @@ class CachedTargets:
     def __init__(self, study: dict, cache_dir):
         self.section = study["calibration"]
         self.fixed = study["fixed"]
+        self.budget = study.get("budget")
         self.settings = run_settings(study)
         self.cache = RunCache(cache_dir)
         self.reported = np.array([t["value"] for t in self.section["targets"]], float)
@@ -332,7 +333,7 @@ class CachedTargets:
             inputs = _target_inputs(target)
             key = run_id(inputs | point, self.settings)
             record, outcome = cached_run(
-                key, inputs, "vehicle_track", self.fixed, params, self.cache
+                key, inputs, "vehicle_track", self.fixed, params, self.cache, self.budget
             )
             self.counts[outcome] += 1
             values.append(

@@ -123,8 +123,9 @@ def made_from(config: dict, kind: str, name: str | None = None) -> str:
     """A hash (16 hex) of what decides a table of `kind`: the design settings for the
     design, shards and results (`name` unused); the model, fixed settings and the entry
     `name` for a history; the design settings, outputs and `allow_incomplete_sobol` for
-    the analysis tables; the whole config for the figures and the report. Every table carries it (`io.write_parquet_atomic`), and a table
-    whose hash is not the current config's is rebuilt (`results_dir.check_results_dir`)."""
+    the analysis tables; the whole config for the figures and the report. Every table
+    carries it (`io.write_parquet_atomic`), and a table whose hash is not the current
+    config's is rebuilt (`results_dir.check_results_dir`)."""
     from corrugation.simulation import MODEL_VERSION
     from corrugation.study.io import SCHEMA_VERSION
 

@@ -7,15 +7,21 @@ import os
 from corrugation import ModelParameters, Scenario, simulate
 from corrugation.study.config import MODEL_INPUTS
 from corrugation.study.io import write_parquet_atomic
+from corrugation.study.models import run_budget
 from corrugation.study.variants import as_discretisation
 
 __all__ = ["write_history"]
 
 
 def write_history(
-    entry: dict, fixed: dict, output: str | os.PathLike, made_from: str | None = None
+    entry: dict,
+    fixed: dict,
+    output: str | os.PathLike,
+    made_from: str | None = None,
+    budget: dict | None = None,
 ) -> None:
-    """`histories/<name>.parquet`: the time histories of one run of the study's model."""
+    """`histories/<name>.parquet`: the time histories of one run of the study's model,
+    within the study's `budget` (the config checks applied it to the entry)."""
     inputs = {name: float(entry[name]) for name in MODEL_INPUTS["vehicle_track"]}
     result = simulate(
         Scenario(**inputs),
@@ -23,5 +29,6 @@ def write_history(
         contact=fixed["contact"],
         params=ModelParameters.from_dict(fixed.get("params")),
         history=True,
+        budget=run_budget(budget),
     )
     write_parquet_atomic(result.history, output, "history", made_from)

@@ -33,8 +33,19 @@ def metric_dtypes(model: str) -> dict[str, str]:
     return {name: special.get(name, "float64") for name in MODEL_METRICS[model]}
 
 
-def evaluate(model: str, inputs: dict, fixed: dict, params: ModelParameters) -> dict:
-    """The metrics of one run (plain Python numbers), or an exception."""
+def run_budget(budget: dict | None) -> dict | None:
+    """The per-run part of a study's `budget` (`max_steps`, `max_memory_mb`) for
+    `simulate`, which the config checks applied to every run of the design."""
+    if budget is None:
+        return None
+    return {key: budget[key] for key in ("max_steps", "max_memory_mb") if key in budget}
+
+
+def evaluate(
+    model: str, inputs: dict, fixed: dict, params: ModelParameters, budget: dict | None = None
+) -> dict:
+    """The metrics of one run (plain Python numbers), or an exception. `budget` is the
+    study's (`run_budget`): a run the config checks let through within it is run."""
     start = time.perf_counter()
     if model == "ishigami":
         y = ishigami(inputs["x1"], inputs["x2"], inputs["x3"])
@@ -44,6 +55,7 @@ def evaluate(model: str, inputs: dict, fixed: dict, params: ModelParameters) -> 
         discretisation=as_discretisation(fixed["discretisation"]),
         contact=fixed["contact"],
         params=params,
+        budget=run_budget(budget),
     )
     return dict(result.metrics)
 

@@ -68,11 +68,13 @@ def run_shard(
     log: TextIO | None = None,
     variants: dict[str, dict] | None = None,
     made_from: str | None = None,
+    budget: dict | None = None,
 ) -> dict:
     """Run the distinct runs of one shard, reusing and filling the run cache.
 
     `variants` ({name: fixed settings}, `study.variants.variant_fixed`) replaces `fixed`
-    for the rows of a design with a `variant` column.
+    for the rows of a design with a `variant` column; `budget` is the study's (its runs
+    were checked against it, not against `simulate`'s default).
 
     Writes `runs/shard-NNNNN.parquet` (kind "shard"): `run_id`, the metrics, `status`,
     `error`, `cached`. Returns counts: runs, computed, reused, failed. A file that cannot
@@ -88,7 +90,7 @@ def run_shard(
     counts = {"runs": len(rows), "computed": 0, "reused": 0, "failed": 0}
     try:
         cache = RunCache(cache_dir, metric_dtypes(model))
-        settings = (fixed, variants or {})
+        settings = (fixed, variants or {}, budget)
         records = _run_rows(rows, model, settings, cache, faults, counts, log)
         write_parquet_atomic(_shard_frame(records, model), output, "shard", made_from)
     except OSError as error:
@@ -102,7 +104,7 @@ def run_shard(
 
 
 def _run_rows(rows, model, settings, cache, faults, counts, log) -> list[dict]:
-    study_fixed, variants = settings
+    study_fixed, variants, budget = settings
     names = list(rows.columns[1:])
     records = []
     params_of: dict[tuple, ModelParameters] = {}
@@ -116,7 +118,9 @@ def _run_rows(rows, model, settings, cache, faults, counts, log) -> list[dict]:
         if key not in params_of:
             params_of[key] = row_parameters(fixed.get("params"), overrides)
         params = params_of[key]
-        record, outcome = _one_run(run_id, inputs, model, fixed, params, cache, faults, log)
+        record, outcome = _one_run(
+            run_id, inputs, model, fixed, params, cache, faults, log, budget
+        )
         counts[outcome] += 1
         records.append(record)
         status = record["error"] if outcome == "failed" else f"{record['wall_s']:.3f} s"
@@ -125,7 +129,9 @@ def _run_rows(rows, model, settings, cache, faults, counts, log) -> list[dict]:
     return records
 
 
-def _one_run(run_id, inputs, model, fixed, params, cache, faults, log=None) -> tuple[dict, str]:
+def _one_run(
+    run_id, inputs, model, fixed, params, cache, faults, log=None, budget=None
+) -> tuple[dict, str]:
     cached, bad = cache.lookup(run_id)
     if cached is not None:
         return {"run_id": run_id, **cached, "status": "ok", "error": "", "cached": True}, "reused"
@@ -133,7 +139,7 @@ def _one_run(run_id, inputs, model, fixed, params, cache, faults, log=None) -> t
         _log(log, f"cache entry {cache.path(run_id)} is bad ({bad}): recomputing it")
     try:
         apply_faults(faults, inputs)
-        metrics = evaluate(model, inputs, fixed, params)
+        metrics = evaluate(model, inputs, fixed, params, budget)
         problem = metrics_problem(metrics, cache.schema)
         if problem is not None:
             raise ValueError(f"metric {problem}")
@@ -144,7 +150,7 @@ def _one_run(run_id, inputs, model, fixed, params, cache, faults, log=None) -> t
     return {"run_id": run_id, **metrics, "status": "ok", "error": "", "cached": False}, "computed"
 
 
-def cached_run(run_id, inputs, model, fixed, params, cache) -> tuple[dict, str]:
+def cached_run(run_id, inputs, model, fixed, params, cache, budget=None) -> tuple[dict, str]:
     """One run as a shard runs it, through `cache` (a `RunCache`): the shard-table
     record and what happened (`computed`, `reused` or `failed`)."""
-    return _one_run(run_id, inputs, model, fixed, params, cache, [])
+    return _one_run(run_id, inputs, model, fixed, params, cache, [], budget=budget)
