@@ -8,8 +8,6 @@ rule figures:
     """Every figure the study's data supports, as PNG, SVG and PDF."""
     input:
         unpack(figures_inputs),
-    params:
-        made_from=report_made_from,
     output:
         report(
             directory(f"{REPORT_STUDY}/figures"),
@@ -23,6 +21,8 @@ rule figures:
     localrule: True
     conda:
         "../envs/report.yaml"
+    params:
+        made_from=report_made_from,
     script:
         "../scripts/figures.py"
 
@@ -31,8 +31,6 @@ rule report:
     """The self-contained study report (HTML and PDF) and its tables as CSV."""
     input:
         unpack(report_inputs),
-    params:
-        made_from=report_made_from,
     output:
         html=report(
             f"{REPORT_STUDY}/report/report.html",
@@ -56,5 +54,7 @@ rule report:
     localrule: True
     conda:
         "../envs/report.yaml"
+    params:
+        made_from=report_made_from,
     script:
         "../scripts/report.py"
