@@ -10,8 +10,10 @@ the same run. The JIT compile is measured apart: this script points numba's
 cache at a fresh folder, so its first call compiles; a second process then loads
 the compiled code from that cache, as every shard process of a study does.
 
-Before and after in the same run: `benchmarks/newmark_before.py` is the fast solver as
-it was before the per-step work of issue 16 (main at a10364e). Both integrate the same
+Before and after in the same run: the fast solver as it was before the per-step work of
+issue 16 is read from git (`src/corrugation/solver/newmark.py` at `BEFORE`, main at
+a10364e) into the scratch folder and imported beside today's; without the repository's
+history the comparison is skipped with a word. Both integrate the same
 systems, interleaved, and their histories must be bit for bit the same; the table gives
 the time of `solve_fast` (setup and steps, the best of `--repeats`) and µs per step.
 """
@@ -19,12 +21,14 @@ the time of `solve_fast` (setup and steps, the best of `--repeats`) and µs per 
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import os
 import statistics
 import subprocess
 import sys
 import tempfile
 import time
+from pathlib import Path
 
 CACHE = tempfile.mkdtemp(prefix="corrugation-numba-")
 os.environ["NUMBA_CACHE_DIR"] = CACHE
@@ -32,9 +36,8 @@ os.environ["NUMBA_CACHE_DIR"] = CACHE
 import numpy as np  # noqa: E402
 
 from corrugation import ModelParameters, Scenario, simulate  # noqa: E402
-from corrugation.model.system import build_system  # noqa: E402
+from corrugation.simulation import discretised_system  # noqa: E402
 from corrugation.solver import newmark  # noqa: E402
-from corrugation.solver.discretisation import choose_discretisation  # noqa: E402
 
 CANONICAL = Scenario(depth_mm=0.5, wavelength_m=0.2, axle_load_t=14.0, speed_kmh=100.0)
 HARDEST = Scenario(depth_mm=1.0, wavelength_m=0.05, axle_load_t=14.0, speed_kmh=200.0)
@@ -64,24 +67,34 @@ CHANNELS = ("rail_mid_m", "rail_under_wheel_m", "contact_force_n", "wheel_disp_m
 def converged_system(scenario, params, contact):
     """The system and steps `simulate` integrates for `scenario` (converged rule)."""
     params = (params or ModelParameters()).as_floats()
-    scenario = scenario.as_floats()
-    choice = choose_discretisation(
-        "converged",
-        scenario.depth_m,
-        scenario.wavelength_m,
-        scenario.speed_m_per_s,
-        params.rail,
-        params.supports,
+    system, _, dt, n_steps = discretised_system(scenario.as_floats(), "converged", params, contact)
+    return system, dt, n_steps
+
+
+BEFORE = "a10364e"  # main before the kernel's per-step work (issue 16)
+
+
+def kernel_before():
+    """The fast solver's module as it was at `BEFORE`, from git, or None without history."""
+    root = Path(__file__).resolve().parents[1]
+    shown = subprocess.run(
+        ["git", "-C", str(root), "show", f"{BEFORE}:src/corrugation/solver/newmark.py"],
+        capture_output=True,
+        text=True,
     )
-    system = build_system(params, scenario, choice.elements_per_bay, contact)
-    return system, *choice.steps(system.duration_s)
+    if shown.returncode != 0:
+        return None
+    path = Path(CACHE) / "newmark_before.py"
+    path.write_text(shown.stdout)
+    spec = importlib.util.spec_from_file_location("newmark_before", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
 
 
-def before_and_after(cases, contact, repeats):
+def before_and_after(cases, contact, repeats, newmark_before):
     """Rows (label, steps, DOF, before s, after s, identical) of `solve_fast` as it was
-    (benchmarks/newmark_before.py) and as it is, interleaved on the same systems."""
-    import newmark_before
-
+    (`kernel_before`) and as it is, interleaved on the same systems."""
     rows = []
     for label, scenario, params in cases:
         system, dt, n_steps = converged_system(scenario, params, contact)
@@ -161,14 +174,18 @@ def main() -> None:
     print(f"|Δ rail_disp_max_mm| fast vs reference: {same:.2e} mm")
     if args.no_before:
         return
+    newmark_before = kernel_before()
+    if newmark_before is None:
+        print(f"no git history with {BEFORE} here: the comparison with the old kernel is skipped")
+        return
     cases = (
         ("canonical", CANONICAL, None),
         ("canonical, both options", CANONICAL, BOTH_OPTIONS),
         ("hardest corner", HARDEST, None),
     )
-    compared = before_and_after(cases, args.contact, max(3, args.repeats // 2))
+    compared = before_and_after(cases, args.contact, max(3, args.repeats // 2), newmark_before)
     print(
-        "solve_fast before (benchmarks/newmark_before.py) and after on the same systems, "
+        f"solve_fast before ({BEFORE}) and after on the same systems, "
         f"best of {max(3, args.repeats // 2)} interleaved (identical: every history bit for bit)"
     )
     print(

@@ -115,22 +115,28 @@ def test_the_budget_has_an_explicit_override(capsys, no_solve):
         main([*slow, "--max-steps", "1e6"])
 
 
-@pytest.mark.parametrize("where", ["missing-folder", "read-only-folder", "a-directory"])
-def test_an_unwritable_history_path_is_refused_before_the_run(where, tmp_path, capsys, no_solve):
+def unwritable_path(where: str, tmp_path, name: str):
+    """An output path that cannot be written: in a missing folder, a folder itself, or in
+    a read-only folder (a folder of that name where root ignores the permissions)."""
     import os
 
     if where == "missing-folder":
-        path = tmp_path / "no" / "such" / "h.parquet"
-    elif where == "a-directory":
-        path = tmp_path
-    else:
-        folder = tmp_path / "ro"
-        folder.mkdir()
-        folder.chmod(0o500)
-        path = folder / "h.parquet"
-        if os.access(folder, os.W_OK):  # root ignores permissions: make it a file instead
-            folder.chmod(0o700)
-            (folder / "h.parquet").mkdir()
+        return tmp_path / "no" / "such" / name
+    if where == "a-directory":
+        return tmp_path
+    folder = tmp_path / "ro"
+    folder.mkdir()
+    folder.chmod(0o500)
+    path = folder / name
+    if os.access(folder, os.W_OK):
+        folder.chmod(0o700)
+        path.mkdir()
+    return path
+
+
+@pytest.mark.parametrize("where", ["missing-folder", "read-only-folder", "a-directory"])
+def test_an_unwritable_history_path_is_refused_before_the_run(where, tmp_path, capsys, no_solve):
+    path = unwritable_path(where, tmp_path, "h.parquet")
     assert main([*NOMINAL, "--history", str(path)]) == 2  # no solver ran (no_solve)
     err = capsys.readouterr().err.strip()
     assert err.startswith("corrugation: error: --history") and err.count("\n") == 0
@@ -208,20 +214,7 @@ def test_bad_receptance_ranges_are_one_short_line_before_any_work(
 def test_an_unwritable_receptance_out_is_refused_before_computing(
     where, tmp_path, capsys, no_receptance
 ):
-    import os
-
-    if where == "missing-folder":
-        path = tmp_path / "no" / "such" / "r.csv"
-    elif where == "a-directory":
-        path = tmp_path
-    else:
-        folder = tmp_path / "ro"
-        folder.mkdir()
-        folder.chmod(0o500)
-        path = folder / "r.csv"
-        if os.access(folder, os.W_OK):  # root ignores permissions: make it a folder instead
-            folder.chmod(0o700)
-            path.mkdir()
+    path = unwritable_path(where, tmp_path, "r.csv")
     assert main(["receptance", "--out", str(path)]) == 2  # nothing computed (no_receptance)
     err = capsys.readouterr().err.strip()
     assert err.startswith(f"corrugation: error: --out {path}") and err.count("\n") == 0

@@ -18,26 +18,19 @@ only the few newest keys are kept.
 from __future__ import annotations
 
 import hashlib
-import importlib.metadata
 import os
 import shutil
-import tempfile
 from pathlib import Path
 
 import numba as nb
+
+from corrugation import __version__
 
 __all__ = ["cache_dir", "kernel_key", "njit"]
 
 PACKAGE = Path(__file__).resolve().parent
 KERNEL_PACKAGES = ("model", "solver")
 KEPT_KEYS = 4
-
-
-def _version() -> str:
-    try:
-        return importlib.metadata.version("corrugation")
-    except importlib.metadata.PackageNotFoundError:
-        return "0+unknown"
 
 
 def kernel_key() -> str:
@@ -51,16 +44,15 @@ def kernel_key() -> str:
     for path in files:
         digest.update(path.relative_to(PACKAGE).as_posix().encode() + b"\0")
         digest.update(path.read_bytes() + b"\0")
-    return f"{_version()}-{digest.hexdigest()[:16]}"
+    return f"{__version__}-{digest.hexdigest()[:16]}"
 
 
 def _writable(directory: Path) -> bool:
     try:
         directory.mkdir(parents=True, exist_ok=True)
-        tempfile.TemporaryFile(dir=directory).close()
     except OSError:
         return False
-    return True
+    return os.access(directory, os.W_OK)
 
 
 def _base(user_dir: str) -> tuple[Path, bool]:
@@ -94,10 +86,10 @@ def cache_dir(user_dir: str | None = None) -> Path:
     `user_dir` (default `$NUMBA_CACHE_DIR`, see the module's docstring)."""
     base, own = _base(_USER_CACHE_DIR if user_dir is None else user_dir)
     path = base / kernel_key()
-    path.mkdir(parents=True, exist_ok=True)
-    os.utime(path)
-    if own:
-        _prune(base, path)
+    if not path.is_dir():  # a new key: the only time older ones can pile up
+        path.mkdir(parents=True, exist_ok=True)
+        if own:
+            _prune(base, path)
     return path
 
 

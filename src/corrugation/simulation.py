@@ -30,6 +30,7 @@ __all__ = [
     "SimulationResult",
     "HISTORY_FLOATS_PER_STEP",
     "check_run_size",
+    "discretised_system",
     "history_memory_bytes",
     "simulate",
 ]
@@ -68,6 +69,21 @@ def static_rail_deflection_m(system: TrackSystem) -> float:
     return float(system.rail_under_wheels(y[: system.n_rail_dof], 0.0, force).max())
 
 
+def discretised_system(scenario: Scenario, discretisation, params: ModelParameters, contact: str):
+    """`(system, choice, dt, n_steps)`: what `simulate` integrates for a checked
+    `scenario` and `params` (floats) under `discretisation` and `contact`."""
+    choice = choose_discretisation(
+        discretisation,
+        scenario.depth_m,
+        scenario.wavelength_m,
+        scenario.speed_m_per_s,
+        params.rail,
+        params.supports,
+    )
+    system = build_system(params, scenario, choice.elements_per_bay, contact)
+    return (system, choice, *choice.steps(system.duration_s))
+
+
 def simulate(
     scenario: Scenario,
     discretisation: str = "converged",
@@ -94,16 +110,7 @@ def simulate(
         raise ValueError(f"solver = {solver!r} is unknown; allowed: {', '.join(SOLVERS)}")
     check_run_size(scenario, discretisation, params, budget, history=history)
     start = time.perf_counter()
-    choice = choose_discretisation(
-        discretisation,
-        scenario.depth_m,
-        scenario.wavelength_m,
-        scenario.speed_m_per_s,
-        params.rail,
-        params.supports,
-    )
-    system = build_system(params, scenario, choice.elements_per_bay, contact)
-    dt, n_steps = choice.steps(system.duration_s)
+    system, choice, dt, n_steps = discretised_system(scenario, discretisation, params, contact)
     try:
         result = SOLVERS[solver](system, dt, n_steps)
     except (DivergenceError, ConvergenceError) as error:

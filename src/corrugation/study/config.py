@@ -799,14 +799,7 @@ def _boxes(config: dict) -> list[tuple[str, dict]]:
 def _box_points(config: dict) -> list[tuple[str, list[tuple]]]:
     """(config key, [(corner, its problem or None, its parameters)]) for every box, the
     corners being those that bound every run of the box; each corner checked once."""
-    checked = {}
-
-    def check(point: dict) -> tuple[str | None, ModelParameters | None]:
-        key = tuple(point.items())
-        if key not in checked:
-            checked[key] = _corner_problem(point, config)
-        return checked[key]
-
+    check = _corner_checker(config)
     return [
         (where, [(point, *check(point)) for point in _bounding_points(box, config, check)])
         for where, box in _boxes(config)
@@ -817,6 +810,11 @@ def bounding_corners(box: dict, config: dict) -> list[dict]:
     """The corners of `box` ({input or factor: [values]}) that bound every run in it for
     the config checks (`_bounding_points`): linear, not exponential, in its numeric
     model parameters."""
+    return _bounding_points(box, config, _corner_checker(config))
+
+
+def _corner_checker(config: dict):
+    """`_corner_problem` of a corner, each distinct corner checked once."""
     checked = {}
 
     def check(point: dict) -> tuple[str | None, ModelParameters | None]:
@@ -825,7 +823,7 @@ def bounding_corners(box: dict, config: dict) -> list[dict]:
             checked[key] = _corner_problem(point, config)
         return checked[key]
 
-    return _bounding_points(box, config, check)
+    return check
 
 
 def _corners(box: dict) -> list[dict]:
