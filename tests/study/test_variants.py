@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import copy
 import hashlib
+import json
 from pathlib import Path
 
 import numpy as np
@@ -17,18 +18,23 @@ from snakemake.utils import validate
 from corrugation import Scenario, simulate
 from corrugation.solver.discretisation import Discretisation
 from corrugation.study.config import ConfigError, check_config, format_schema_error
-from corrugation.study.design import build_design
+from corrugation.study.design import _canonical, build_design, run_settings, verify_run_ids
 from corrugation.study.runner import run_shard
 from corrugation.study.shards import write_design
 from corrugation.study.variants import study_grid_factors, variant_fixed
 
 REPO = Path(__file__).resolve().parents[2]
 SCHEMA = REPO / "workflow" / "schemas" / "config.schema.yaml"
-# sha256 of the default study's run_ids, one per line in design order: adding variants
-# must not move a single hash. Pinned on the quantised design (space.SIGNIFICANT_DIGITS),
-# which does not hang on the last bit of numpy's exp/log (tests/study/test_run_identity.py),
-# so it holds on any CPU.
-DEFAULT_RUN_IDS_SHA256 = "cf69ccc6f1a7ea37ae7924e9a3303837037752a3d1ee02723774fb17c9d03236"
+# The default study's run ids, pinned so that adding variants moves no hash, in parts that
+# hold on any CPU (sha256 of one line per row, design order): the OAT and grid rows' ids
+# (the config's own numbers), the sampled rows' inputs at 8 significant digits (their
+# last bits come from numpy's exp/log, which differ between CPUs; the design rounds them
+# to 10 digits, tests/study/test_run_identity.py, but a value next to a rounding boundary
+# may still round the other way on another CPU) and the shared settings' canonical JSON.
+# `verify_run_ids` then ties every sampled row's id to its inputs and settings.
+DEFAULT_FIXED_RUN_IDS_SHA256 = "d23e1f0bc9d017e6472fa0462e4d9de1748173acc3854eb2653a0db9fe4c2ae5"
+DEFAULT_SAMPLED_INPUTS_SHA256 = "d3ba68f3de398c6e1b7fe255063ac736be15f3e65a9a93b42632388d25e7f83a"
+DEFAULT_SETTINGS_SHA256 = "a3cc151ce62522bd17c75158b9bc95aaa68620c325e1790852c6866b21c6390b"
 
 
 def load(name: str) -> dict:
@@ -57,11 +63,22 @@ def unvalidated(**variants) -> dict:
     return config
 
 
+def sha256_lines(lines) -> str:
+    return hashlib.sha256("\n".join(lines).encode()).hexdigest()
+
+
 def test_default_study_run_ids_are_unchanged():
-    ids = build_design(load("config.yaml"))["run_id"]
-    assert "variant" not in build_design(load("config.yaml"))
-    digest = hashlib.sha256("\n".join(ids).encode()).hexdigest()
-    assert digest == DEFAULT_RUN_IDS_SHA256
+    config = load("config.yaml")
+    table = build_design(config)
+    assert "variant" not in table
+    sampled = table["design"].isin(["sobol", "morris"])
+    assert sha256_lines(table.loc[~sampled, "run_id"]) == DEFAULT_FIXED_RUN_IDS_SHA256
+    inputs = table.loc[sampled, list(config["parameters"])].itertuples(index=False)
+    rows = [" ".join(f"{value:.8g}" for value in row) for row in inputs]
+    assert sha256_lines(rows) == DEFAULT_SAMPLED_INPUTS_SHA256
+    settings = json.dumps(_canonical(run_settings(config)), sort_keys=True)
+    assert sha256_lines([settings]) == DEFAULT_SETTINGS_SHA256
+    verify_run_ids(table, config)
 
 
 def test_a_variant_without_overrides_hashes_like_the_study():
