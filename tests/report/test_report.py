@@ -1,4 +1,5 @@
-"""The HTML and PDF reports from synthetic tables: complete, self-contained, readable."""
+"""The HTML report and the report's tables from synthetic tables: complete, self-contained,
+readable (the PDF: test_pdf.py)."""
 
 from __future__ import annotations
 
@@ -6,24 +7,12 @@ import re
 from importlib.metadata import version
 
 import markupsafe
-import matplotlib.image as mpimg
 import numpy as np
 import pandas as pd
 import pytest
 
 from corrugation.report import write_report
-from corrugation.report.content import TableEntry, run_statistics
-from corrugation.report.figures import PNG_DPI
-from corrugation.report.pdf import (
-    A4_IN,
-    MAX_FIGURE_HEIGHT_IN,
-    TEXT_WIDTH_IN,
-    flow,
-    layout,
-    table_block,
-    text_width_pt,
-    wrap,
-)
+from corrugation.report.content import run_statistics
 from corrugation.study.io import read_parquet_checked
 
 # One worker builds the synthetic study (session fixtures) once for all of them.
@@ -90,61 +79,6 @@ def test_html_opens_with_the_findings(built):
     topics = {f.topic for f in built["content"].findings}
     assert {"sensitivity", "critical_speed", "contact_loss", "runs"} <= topics
     assert section.count('class="warn"') == sum(f.warning for f in built["content"].findings)
-
-
-def test_pdf_is_a_pdf_with_one_page_per_layout_page(built):
-    data = (built["root"] / "report.pdf").read_bytes()
-    assert data.startswith(b"%PDF-") and data.rstrip().endswith(b"%%EOF")
-    pages = len(re.findall(rb"/Type\s*/Page\b(?!s)", data))
-    assert pages == len(layout(built["content"]))
-
-
-def test_pdf_page_one_holds_the_title_and_every_finding(built):
-    pages = layout(built["content"])
-    first = pages[0]
-    assert first.kinds()[:3] == ["title", "text", "heading"]
-    n_findings = sum(kind == "finding" for page in pages for kind in page.kinds())
-    assert n_findings == len(built["content"].findings)
-    assert first.kinds().count("finding") == n_findings
-    assert all("finding" not in page.kinds() for page in pages[1:])
-
-
-def test_pdf_figures_at_text_width_tables_typeset_and_nothing_off_the_page(built):
-    pages = layout(built["content"])
-    blocks = [(top, block) for page in pages for top, block in page.blocks]
-    figures = [block for _, block in blocks if block.kind == "figure"]
-    assert [b.name for b in figures] == [f.name for f in built["content"].figures]
-    for block, entry in zip(figures, built["content"].figures, strict=True):
-        height_px, width_px = mpimg.imread(entry.png_path).shape[:2]
-        image_height_in = block.width_in * height_px / width_px
-        assert image_height_in <= MAX_FIGURE_HEIGHT_IN + 1e-9
-        if width_px / PNG_DPI >= TEXT_WIDTH_IN and image_height_in < MAX_FIGURE_HEIGHT_IN - 1e-9:
-            assert block.width_in == pytest.approx(TEXT_WIDTH_IN)  # wide figures span the text
-        if image_height_in < MAX_FIGURE_HEIGHT_IN - 1e-9:
-            assert 0.75 * TEXT_WIDTH_IN - 1e-9 <= block.width_in <= TEXT_WIDTH_IN + 1e-9
-    assert sum(b.width_in == pytest.approx(TEXT_WIDTH_IN) for b in figures) >= len(figures) / 2
-    tables = {block.name for _, block in blocks if block.kind == "table"}
-    assert {t.key for t in built["content"].tables} | {"run_statistics", "failed_runs"} <= tables
-    for top, block in blocks:
-        assert top >= 0.5 and top + block.height_in <= A4_IN[1] - 0.8 + 1e-9, block.name
-    # more than one figure shares a page: no page holds a lone small figure
-    assert any(page.kinds().count("figure") >= 2 for page in pages)
-
-
-def test_long_tables_continue_with_their_header(synthetic_study):
-    frame = pd.DataFrame({"run": [f"r{i}" for i in range(300)], "value": ["1.5"] * 300})
-    entry = TableEntry("long", "A long table", frame)
-    pages = flow([table_block(1, entry)])
-    rows = [block for page in pages for _, block in page.blocks]
-    assert len(pages) >= 3 and all(block.name == "long" for block in rows)
-    assert sum(block.height_in for block in rows) > 300 * 7.5 / 72
-
-
-def test_wrapped_lines_fit_the_measured_width():
-    text = "Axle load Q explains 0.88 ± 0.09 of the variance of the rail deflection. " * 6
-    lines = wrap(text, 3.0, 9.0)
-    assert len(lines) > 3 and " ".join(lines) == " ".join(text.split())
-    assert all(text_width_pt(line, 9.0) <= 3.0 * 72 for line in lines)
 
 
 def test_report_tables_as_csv(built):

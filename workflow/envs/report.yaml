@@ -1,4 +1,4 @@
-# Rules figures and report: matplotlib figures, the HTML report (Jinja) and its PDF.
+# Rules figures and report: matplotlib figures, the HTML report (Jinja) and its PDF (Typst).
 # The project itself is installed by report.post-deploy.sh (see there why not here).
 # Every rule's environment carries the simulator's stack, because `import corrugation`
 # loads it; the lower bounds are pyproject.toml's.
@@ -19,3 +19,6 @@ dependencies:
   - pyyaml >=6.0
   - matplotlib-base >=3.8
   - jinja2 >=3.1
+  # The Typst compiler's Python binding, from PyPI (0.14: the first to embed PDF figures).
+  - pip:
+      - typst >=0.14
