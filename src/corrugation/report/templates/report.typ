@@ -88,6 +88,7 @@
   #text(8pt)[Figure #f.number. #f.title. #f.caption]
 ]
 
+// A finding as a bullet with a hanging indent; a warning in red behind a bar instead.
 #let finding(f) = if f.warning {
   block(stroke: (left: 2.2pt + warn), inset: (left: 8pt, y: 1pt), above: 0.7em)[
     #set text(fill: warn)
