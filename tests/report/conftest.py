@@ -17,6 +17,7 @@ from corrugation.study.critical_speed import critical_speed_table, resonance_fit
 from corrugation.study.io import write_parquet_atomic
 from corrugation.study.sensitivity import morris_table, sobol_convergence_table, sobol_table
 from corrugation.study.space import from_unit, unit_problem
+from corrugation.study.track import model_difference_table, receptance_table
 
 F_RES_HZ = 40.0
 PARAMETERS = {
@@ -167,6 +168,8 @@ def analysis_tables(config: dict, results: pd.DataFrame) -> dict[str, pd.DataFra
         ),
         "critical_speed": critical,
         "critical_speed_fit": resonance_fit_table(critical, ["depth_mm"]),
+        "track_receptance": receptance_table(results, {}, BASE["axle_load_t"]),
+        "track_models": model_difference_table(results, {}, OUTPUTS),
     }
 
 

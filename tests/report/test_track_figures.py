@@ -1,5 +1,6 @@
 """The track-model figures: a receptance figure for every vehicle-track study, one curve
-per track model the study ran, and the comparison figures when it varies them."""
+per track model the study ran, and the comparison figures when it varies them; drawn
+from the tables of rule `track` (`study.track`), which these tests compute first."""
 
 import itertools
 
@@ -8,6 +9,7 @@ import pandas as pd
 
 from corrugation.report.figures import describe_figure
 from corrugation.report.track_figures import track_figures
+from corrugation.study.track import model_difference_table, receptance_table
 
 
 def results_frame(models: bool) -> pd.DataFrame:
@@ -27,27 +29,35 @@ def results_frame(models: bool) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-CONFIG = {"model": "vehicle_track", "outputs": ["rail_disp_max_mm"], "fixed": {"params": {}}}
+OUTPUTS = ["rail_disp_max_mm"]
+
+
+def figures(results: pd.DataFrame) -> dict:
+    tables = {
+        "track_receptance": receptance_table(results, {}, 14.875),
+        "track_models": model_difference_table(results, {}, OUTPUTS),
+    }
+    return dict(track_figures("vehicle_track", results, tables))
 
 
 def test_every_vehicle_study_gets_a_receptance_figure_and_only_that():
-    figures = dict(track_figures(CONFIG, results_frame(models=False)))
-    assert set(figures) == {"track_receptance"}
-    magnitude = figures["track_receptance"].axes[0]
+    drawn = figures(results_frame(models=False))
+    assert set(drawn) == {"track_receptance"}
+    magnitude = drawn["track_receptance"].axes[0]
     assert len(magnitude.get_lines()) >= 2  # above a sleeper and at midspan
     assert describe_figure("track_receptance")[1].startswith("Vertical point receptance")
 
 
 def test_a_study_over_track_models_gets_one_curve_each_and_the_differences():
-    figures = dict(track_figures(CONFIG, results_frame(models=True)))
-    assert set(figures) == {"track_receptance", "track_models_rail_disp_max_mm"}
+    drawn = figures(results_frame(models=True))
+    assert set(drawn) == {"track_receptance", "track_models_rail_disp_max_mm"}
     curves = [
         line
-        for line in figures["track_receptance"].axes[0].get_lines()
+        for line in drawn["track_receptance"].axes[0].get_lines()
         if line.get_label().endswith("midspan")
     ]
     assert len(curves) == 4
-    comparison = figures["track_models_rail_disp_max_mm"]
+    comparison = drawn["track_models_rail_disp_max_mm"]
     panels = [ax for ax in comparison.axes if ax.get_title()]
     assert [ax.get_title() for ax in panels] == [
         "Euler-Bernoulli, two-layer", "Timoshenko, single-layer", "Timoshenko, two-layer"
@@ -58,5 +68,15 @@ def test_a_study_over_track_models_gets_one_curve_each_and_the_differences():
         assert np.allclose(values, expected)
 
 
+def test_the_difference_table_holds_each_model_against_the_default():
+    table = model_difference_table(results_frame(models=True), {}, OUTPUTS)
+    by_label = table.groupby("label", sort=False)["difference_pct"]
+    assert list(by_label.groups) == [
+        "Euler-Bernoulli, two-layer", "Timoshenko, single-layer", "Timoshenko, two-layer"
+    ]  # fmt: skip
+    assert np.allclose(by_label.mean().to_numpy(), [20.0, 10.0, 30.0])
+    assert model_difference_table(results_frame(models=False), {}, OUTPUTS).empty
+
+
 def test_ishigami_studies_get_none():
-    assert track_figures({"model": "ishigami", "outputs": ["y"]}, pd.DataFrame({"y": [1.0]})) == []
+    assert track_figures("ishigami", pd.DataFrame({"y": [1.0]}), {}) == []

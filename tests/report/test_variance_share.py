@@ -1,10 +1,13 @@
-"""The report's variance share of the model-parameter factors against the scenario."""
+"""The report's variance share of the model-parameter factors against the scenario:
+computed by rule variance_share (`study.sensitivity.variance_share_table`), shown and
+said by the report."""
 
 from __future__ import annotations
 
 import pandas as pd
 
 from corrugation.report.content import collect_content
+from corrugation.study.sensitivity import variance_share_table
 
 K_S = "supports.stiffness_n_per_m"
 
@@ -33,7 +36,8 @@ def _content(sobol: pd.DataFrame):
         {"run_id": ["a"], "design": ["sobol"], "status": ["ok"], "cached": [False],
          "wall_s": [0.1]}
     )  # fmt: skip
-    return collect_content({"study": "s", "outputs": ["y"]}, results, {"sobol": sobol}, None)
+    tables = {"sobol": sobol, "variance_share": variance_share_table(sobol)}
+    return collect_content({"study": "s", "outputs": ["y"]}, results, tables, None)
 
 
 def test_the_track_share_sums_the_factors_indices():
@@ -46,8 +50,15 @@ def test_the_track_share_sums_the_factors_indices():
     assert (row["scenario ΣS1"], row["scenario ΣST"]) == ("0.314", "0.801")
     assert "explain 44 % on their own (ΣS1) and take part in at most 44 % (ΣST)" in entry.note
     assert "the scenario inputs 31 % and 80 %." in entry.note
+    assert list(entry.frame.columns) == [
+        "output", "track ΣS1", "track ΣST", "scenario ΣS1", "scenario ΣST"
+    ]  # fmt: skip
+    (finding,) = [f for f in content.findings if f.topic == "variance share"]
+    assert finding.text in entry.note
 
 
 def test_no_track_share_without_model_parameter_factors():
-    content = _content(ishigami_sobol(["x1", "x2", "x3"]))
+    sobol = ishigami_sobol(["x1", "x2", "x3"])
+    assert variance_share_table(sobol).empty
+    content = _content(sobol)
     assert "variance_share" not in [t.key for t in content.tables]

@@ -13,14 +13,15 @@ import pytest
 import yaml
 from test_config import DELETE, validated, with_change
 
+from corrugation.report.findings.calibration import calibration_sentences
 from corrugation.scenario import ModelParameters
 from corrugation.study.calibration import (
-    calibration_findings,
     influence,
     misfit,
     relative_residuals,
     sample_box,
 )
+from corrugation.study.calibration_verdict import verdict_table
 from corrugation.study.config import ConfigError, design_settings
 from corrugation.study.design import build_design, run_id, run_settings
 from corrugation.study.factors import factor_value
@@ -339,6 +340,24 @@ def _tables(optimum: float, plausible_optimum: float, misfits: tuple[float, floa
         "calibration_targets": targets,
         "calibration_samples": samples,
     }
+
+
+def calibration_findings(tables: dict, section: dict) -> list[str]:
+    """The verdict as the pipeline makes it (rule calibration_verdict) and the report
+    says it (`report.findings.calibration`)."""
+    verdict = verdict_table(tables, len(section["targets"]), section["tolerance_pct"])
+    return calibration_sentences(verdict, tables["calibration_parameters"])
+
+
+def test_the_verdict_table_holds_the_numbers_the_sentences_give():
+    far = verdict_table(_tables(2e6, 6e6, (0.01, 0.2)), 1, 5.0).iloc[0]
+    assert far["outside_plausible"] == K_S
+    assert far["plausible_searched"] and not far["reproduces"]
+    assert far["plausible_misfit"] == pytest.approx(0.2)
+    assert (far["worst_target"], far["worst_residual_pct"]) == ("t", 5.0)
+    good = verdict_table(_tables(1.2e7, 1.2e7, (0.01, 0.01)), 1, 5.0).iloc[0]
+    assert good["outside_plausible"] == "" and good["reproduces"]
+    assert good["track_modulus_mn_per_m2"] == pytest.approx(20.0)
 
 
 def test_the_verdict_follows_the_plausible_search_and_the_tolerance():

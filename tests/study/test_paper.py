@@ -11,6 +11,7 @@ import yaml
 from snakemake.utils import validate
 from test_config import validated
 
+from corrugation.report.findings.paper import paper_sentences
 from corrugation.study.config import ConfigError
 from corrugation.study.design import build_design
 from corrugation.study.paper import (
@@ -20,7 +21,6 @@ from corrugation.study.paper import (
     SETTINGS,
     comparison_table,
     dt_sweep_table,
-    paper_sentences,
     paper_tables,
     support_sweep_table,
     verdict,
@@ -146,11 +146,14 @@ def test_the_dt_sentence_says_whether_the_step_explains_the_paper(results, confi
     sweep = dt_sweep_table(results, config)
     assert set(sweep["setting"]) == {*(n for n in config["variants"] if n.startswith("dt_")),
                                      "converged_linear"}  # fmt: skip
-    text = paper_sentences(comparison_table(results), sweep)[-1]
+    text = paper_sentences({"paper_comparison": comparison_table(results),
+                            "paper_dt_sweep": sweep})[-1]  # fmt: skip
     assert "does not explain" in text
     coarse = (results["variant"] == "dt_5ms") & (results["speed_kmh"] == 150.0)
     results.loc[coarse, "rail_disp_max_mm"] += 2.0  # now the step moves it by the gap
-    text = paper_sentences(comparison_table(results), dt_sweep_table(results, config))[-1]
+    sweep = dt_sweep_table(results, config)
+    text = paper_sentences({"paper_comparison": comparison_table(results),
+                            "paper_dt_sweep": sweep})[-1]  # fmt: skip
     assert "could account" in text and "Δt = 5 ms at 150 km/h" in text
 
 
@@ -164,7 +167,10 @@ def test_the_support_sentences_name_the_closest_value(results, config):
     paper_mm = results.loc[stiff, "speed_kmh"].map({50.0: 3.1, 100.0: 3.8, 150.0: 4.7, 200.0: 4.6})
     results.loc[stiff, "rail_disp_max_mm"] = paper_mm
     sentences = paper_sentences(
-        comparison_table(results), None, support_sweep_table(results, config)
+        {
+            "paper_comparison": comparison_table(results),
+            "paper_supports": support_sweep_table(results, config),
+        }
     )
     assert any("the closest, 5.5e6 N/m, is 0.00 mm RMS" in s for s in sentences)
     assert "supports stiffness 5.5e6 N/m brings all four speeds within 10 %" in sentences[-1]
@@ -270,8 +276,9 @@ def test_a_paper_check_the_config_check_accepts_draws_its_tables_and_figures():
     table["rail_disp_max_mm"] = table["static_rail_disp_mm"] + 0.4 * table["depth_mm"] * hump
     table["dt_s"], table["elements_per_bay"], table["status"] = 1e-4, 2, "ok"
     tables = paper_tables(table, config)
-    assert paper_sentences(*tables.values(), table)
-    assert "paper_speed" in [name for name, _ in paper_figures(config, table)]
+    assert len(paper_sentences(tables)) >= 3  # the rule, the verdicts, the headline, ...
+    drawn = [name for name, _ in paper_figures(tables, config["fixed"]["params"])]
+    assert "paper_speed" in drawn
 
 
 def test_the_paper_study_passes_its_check():

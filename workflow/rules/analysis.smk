@@ -67,3 +67,60 @@ rule critical_speed:
         made_from=made_from(config, "critical_speed"),
     script:
         "../scripts/critical_speed.py"
+
+
+rule variance_share:
+    """ΣS1 and ΣST of the model-parameter factors against the scenario inputs."""
+    input:
+        sobol=f"{ANALYSIS_DIR}/sobol.parquet",
+    output:
+        f"{ANALYSIS_DIR}/variance_share.parquet",
+    log:
+        f"{ANALYSIS_LOGS}/variance_share.log",
+    localrule: True
+    conda:
+        "../envs/study.yaml"
+    params:
+        made_from=made_from(config, "variance_share"),
+    script:
+        "../scripts/variance_share.py"
+
+
+rule track:
+    """The track's receptance per track model, and each model against the default."""
+    input:
+        results=ANALYSIS_RESULTS,
+    output:
+        receptance=f"{ANALYSIS_DIR}/track_receptance.parquet",
+        models=f"{ANALYSIS_DIR}/track_models.parquet",
+    log:
+        f"{ANALYSIS_LOGS}/track.log",
+    localrule: True
+    conda:
+        "../envs/study.yaml"
+    params:
+        fixed_params=study_fixed_params,
+        axle_load_t=base_axle_load_t,
+        outputs=config["outputs"],
+        variant=first_variant,
+        made_from=made_from(config, "track_receptance"),
+    script:
+        "../scripts/track.py"
+
+
+rule paper:
+    """A paper check's tables: the claims, the Δt and support sweeps, what its figures draw."""
+    input:
+        results=ANALYSIS_RESULTS,
+    output:
+        **{kind: f"{ANALYSIS_DIR}/{kind}.parquet" for kind in PAPER_KINDS},
+    log:
+        f"{ANALYSIS_LOGS}/paper.log",
+    localrule: True
+    conda:
+        "../envs/study.yaml"
+    params:
+        variants=config.get("variants") or {},
+        made_from=made_from(config, "paper_comparison"),
+    script:
+        "../scripts/paper.py"

@@ -22,3 +22,22 @@ rule calibrate:
         made_from=made_from(config, "calibration_samples"),
     script:
         "../scripts/calibrate.py"
+
+
+rule calibration_verdict:
+    """The calibration's verdict in numbers: misfits, plausibility, the worst target."""
+    input:
+        **{kind: f"{ANALYSIS_DIR}/{kind}.parquet" for kind in CALIBRATION_KINDS},
+    output:
+        f"{ANALYSIS_DIR}/calibration_verdict.parquet",
+    log:
+        f"{ANALYSIS_LOGS}/calibration_verdict.log",
+    localrule: True
+    conda:
+        "../envs/study.yaml"
+    params:
+        n_targets=calibration_target_count,
+        tolerance_pct=calibration_tolerance_pct,
+        made_from=made_from(config, "calibration_verdict"),
+    script:
+        "../scripts/calibration_verdict.py"

@@ -3,6 +3,8 @@
 # config checks and the results-directory scan (tests/workflow/test_report_rules.py
 # does). Kept out of the rule files, which `snakemake --lint` wants free of functions.
 from corrugation.study.config import made_from
+from corrugation.study.paper import PAPER_KINDS
+from corrugation.study.sensitivity import track_factors
 from corrugation.study.variants import study_designs, study_grid_factors
 
 ANALYSIS_RESULTS = f"results/{config['study']}/results.parquet"
@@ -15,6 +17,10 @@ CALIBRATION_KINDS = (
     "calibration_targets",
     "calibration_summary",
 )
+TRACK_KINDS = ("track_receptance", "track_models")
+# The parts of the config the figures draw from (corrugation.report.figures.FIGURE_KEYS).
+FIGURE_KEYS = ("model", "outputs", "base", "designs", "histories", "variants", "fixed",
+               "calibration")  # fmt: skip
 
 
 def report_made_from(wildcards):
@@ -35,6 +41,8 @@ def analysis_tables():
     if "sobol" in designs:
         tables["sobol"] = f"{ANALYSIS_DIR}/sobol.parquet"
         tables["sobol_convergence"] = f"{ANALYSIS_DIR}/sobol_convergence.parquet"
+        if has_variance_share():
+            tables["variance_share"] = f"{ANALYSIS_DIR}/variance_share.parquet"
     if "morris" in designs:
         tables["morris"] = f"{ANALYSIS_DIR}/morris.parquet"
     if "grid" in designs:
@@ -42,7 +50,43 @@ def analysis_tables():
         tables["critical_speed_fit"] = f"{ANALYSIS_DIR}/critical_speed_fit.parquet"
     if "calibration" in config:  # rule calibrate, workflow/rules/calibration.smk
         tables |= {kind: f"{ANALYSIS_DIR}/{kind}.parquet" for kind in CALIBRATION_KINDS}
+        tables["calibration_verdict"] = f"{ANALYSIS_DIR}/calibration_verdict.parquet"
+    if config["model"] == "vehicle_track":  # rule track
+        tables |= {kind: f"{ANALYSIS_DIR}/{kind}.parquet" for kind in TRACK_KINDS}
+    if config.get("paper_check"):  # rule paper
+        tables |= {kind: f"{ANALYSIS_DIR}/{kind}.parquet" for kind in PAPER_KINDS}
     return tables
+
+
+def has_variance_share():
+    """Whether the Sobol' study varies model parameters and scenario inputs both: then
+    rule variance_share gives each group's share of the variance."""
+    return bool(track_factors(list(config["parameters"])))
+
+
+def first_variant(wildcards):
+    """The study's first variant (what the generic figures and the track tables show),
+    or None without variants."""
+    return next(iter(config.get("variants") or {}), None)
+
+
+def study_fixed_params(wildcards):
+    return config["fixed"]["params"]
+
+
+def base_axle_load_t(wildcards):
+    return config["base"]["axle_load_t"]
+
+
+def figures_study(wildcards):
+    """The parts of the config the figures draw from (FIGURE_KEYS)."""
+    return {key: config[key] for key in FIGURE_KEYS if key in config}
+
+
+def report_study(wildcards):
+    """The config the report prints in its Configuration section and reads its seeds,
+    inputs and study name from: all of it."""
+    return config
 
 
 def sobol_second_order(wildcards):
@@ -93,3 +137,11 @@ def calibration_study(wildcards):
     run_id, so the same cache entries): the model, the fixed settings, the calibration.
     """
     return {key: config[key] for key in ("model", "fixed", "calibration")}
+
+
+def calibration_target_count(wildcards):
+    return len(config["calibration"]["targets"])
+
+
+def calibration_tolerance_pct(wildcards):
+    return config["calibration"]["tolerance_pct"]

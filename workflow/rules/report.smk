@@ -22,6 +22,7 @@ rule figures:
     conda:
         "../envs/report.yaml"
     params:
+        study=figures_study,
         made_from=report_made_from,
     script:
         "../scripts/figures.py"
@@ -55,6 +56,7 @@ rule report:
     conda:
         "../envs/report.yaml"
     params:
+        study=report_study,
         made_from=report_made_from,
     script:
         "../scripts/report.py"

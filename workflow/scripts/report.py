@@ -8,7 +8,7 @@ from corrugation.study.joblog import logged_job
 inputs = dict(snakemake.input.items())  # noqa: F821 (snakemake is injected)
 with logged_job(snakemake.log[0], "report"):  # noqa: F821 (snakemake is injected)
     content = write_report(
-        snakemake.config,  # noqa: F821
+        snakemake.params.study,  # noqa: F821
         inputs["results"],
         {k.removeprefix("table_"): v for k, v in inputs.items() if k.startswith("table_")},
         inputs["figures"],

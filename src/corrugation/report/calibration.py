@@ -2,8 +2,8 @@
 
 `calibration_figures` draws the misfit of every sample over the two parameters the
 misfit depends on most (`study.calibration.influence`); `calibration_tables` gives the
-tables (as plain frames, which `report.content` formats) with the verdict sentences of
-`study.calibration.calibration_findings` as the first table's note.
+tables (as plain frames, which `report.content` formats) with the verdict sentences
+(`report.findings.calibration`) as the first table's note.
 """
 
 from __future__ import annotations
@@ -14,7 +14,6 @@ from matplotlib.colors import LogNorm
 from matplotlib.figure import Figure
 from matplotlib.patches import Rectangle
 
-from corrugation.study.calibration import calibration_findings
 from corrugation.study.factors import factor_label
 
 __all__ = ["FIGURE_KINDS", "calibration_figures", "calibration_tables"]
@@ -94,19 +93,20 @@ def _plausible_box(ax, by_name: pd.DataFrame, x: str, y: str) -> None:
                            ls="--", lw=1.0, color="tab:orange"))  # fmt: skip
 
 
-def calibration_tables(config: dict, tables: dict[str, pd.DataFrame]) -> list[dict]:
-    """The calibration's report tables: `{key, title, frame, note}` each, the verdict
-    sentences in the first one's note. Empty without a calibration."""
-    if "calibration_summary" not in tables or "calibration" not in config:
+def calibration_tables(
+    best: int, tables: dict[str, pd.DataFrame], verdict: list[str]
+) -> list[dict]:
+    """The calibration's report tables: `{key, title, frame, note}` each, the `verdict`
+    sentences in the first one's note, the `best` samples in the last. Empty without a
+    calibration."""
+    if "calibration_summary" not in tables:
         return []
-    section = config["calibration"]
-    sentences = calibration_findings(tables, section)
     summary = tables["calibration_summary"].copy()
     for column in ("start_misfit", "misfit"):
         summary[column] = 100 * summary[column]
     summary = summary.rename(columns={"start_misfit": "start misfit %", "misfit": "misfit %"})
     targets = tables["calibration_targets"].drop(columns=["note"], errors="ignore")
-    samples = tables["calibration_samples"].nsmallest(section["best"], "misfit").copy()
+    samples = tables["calibration_samples"].nsmallest(best, "misfit").copy()
     samples["misfit"] = 100 * samples["misfit"]
     samples = samples.rename(columns={"misfit": "misfit %"})
     return [
@@ -114,7 +114,7 @@ def calibration_tables(config: dict, tables: dict[str, pd.DataFrame]) -> list[di
             "key": "calibration_summary",
             "title": "Calibration: verdict",
             "frame": summary,
-            "note": " ".join(sentences),
+            "note": " ".join(verdict),
         },
         {
             "key": "calibration_targets",

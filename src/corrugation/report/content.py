@@ -23,11 +23,10 @@ from corrugation import MODEL_VERSION
 from corrugation.report.calibration import calibration_tables
 from corrugation.report.figures import describe_figure, figure_sort_key
 from corrugation.report.findings import Finding, findings, grouped, reading_rules
-from corrugation.study.calibration import calibration_findings
-from corrugation.study.factors import is_factor
+from corrugation.report.findings.calibration import calibration_sentences
+from corrugation.report.findings.paper import VERDICT_RULE, paper_sentences
+from corrugation.report.findings.variance_share import track_share_sentences
 from corrugation.study.io import read_parquet_checked
-from corrugation.study.paper import VERDICT_RULE, paper_sentences, paper_tables
-from corrugation.study.sensitivity import group_shares
 
 __all__ = [
     "VERSIONED_PACKAGES",
@@ -233,9 +232,9 @@ def _analysis_tables(tables: dict[str, pd.DataFrame]) -> list[TableEntry]:
             entries.append(
                 TableEntry("sobol_s2", "Second-order Sobol' indices", format_table(frame))
             )
-        share = _track_share(sobol)
-        if share is not None:
-            entries.append(share)
+    share = _track_share(tables.get("variance_share"))
+    if share is not None:
+        entries.append(share)
     if "morris" in tables:
         entries.append(
             TableEntry(
@@ -268,38 +267,12 @@ def _analysis_tables(tables: dict[str, pd.DataFrame]) -> list[TableEntry]:
     return entries
 
 
-def track_share_sentences(shares: pd.DataFrame, track: list[str]) -> list[str]:
-    """One sentence per output: how much of its variance the model parameters varied
-    as factors (the track and the vehicle) explain, against the scenario inputs."""
-    names = ", ".join(track)
-
-    def pct(x: float) -> str:
-        return f"{100 * min(max(x, 0.0), 1.0):.0f} %"
-
-    return [
-        f"Of the variance of {row.output}, the track and vehicle parameters ({names}) "
-        f"explain {pct(row.group_s1)} on their own (ΣS1) and take part in at most "
-        f"{pct(row.group_st)} (ΣST); the scenario inputs {pct(row.rest_s1)} and "
-        f"{pct(row.rest_st)}."
-        for row in shares.itertuples()
-    ]
-
-
-def _track_factors(sobol: pd.DataFrame) -> list[str]:
-    """The model-parameter factors of a Sobol' study that also varies scenario inputs."""
-    parameters = list(dict.fromkeys(sobol["parameter"]))
-    track = [p for p in parameters if is_factor(p)]
-    return track if len(track) < len(parameters) else []
-
-
-def _track_share(sobol: pd.DataFrame) -> TableEntry | None:
-    """The track's share of the variance, when the Sobol' study varies both model
-    parameters and scenario inputs."""
-    track = _track_factors(sobol)
-    if not track:
+def _track_share(shares: pd.DataFrame | None) -> TableEntry | None:
+    """The track's share of the variance (rule `variance_share`), when the Sobol' study
+    varies both model parameters and scenario inputs."""
+    if shares is None or shares.empty:
         return None
-    shares = group_shares(sobol, track)
-    frame = shares.rename(
+    frame = shares.drop(columns="group").rename(
         columns={
             "group_s1": "track ΣS1",
             "group_st": "track ΣST",
@@ -316,19 +289,15 @@ def _track_share(sobol: pd.DataFrame) -> TableEntry | None:
         "variance_share",
         "Variance share: track and vehicle against the scenario",
         format_table(frame, 3),
-        note + " ".join(track_share_sentences(shares, track)),
+        note + " ".join(track_share_sentences(shares)),
     )
 
 
-def paper_check(config: dict, results: pd.DataFrame) -> tuple[list[TableEntry], list[str]]:
+def paper_check(tables: dict[str, pd.DataFrame]) -> list[TableEntry]:
     """A `paper_check` study's tables (its findings, the comparison with the paper and
-    the two sweeps) and its generated sentences; nothing for any other study."""
-    if not config.get("paper_check"):
-        return [], []
-    tables = paper_tables(results, config)
-    sentences = paper_sentences(
-        tables["paper_comparison"], tables["paper_dt_sweep"], tables["paper_supports"], results
-    )
+    the two sweeps, from rule `paper`); nothing for any other study."""
+    if "paper_comparison" not in tables:
+        return []
     titles = {
         "paper_comparison": ("The paper, checked", VERDICT_RULE),
         "paper_dt_sweep": (
@@ -341,12 +310,13 @@ def paper_check(config: dict, results: pd.DataFrame) -> tuple[list[TableEntry], 
             "Converged, linear contact; the other support parameter at MODEL.md's value.",
         ),
     }
-    findings = pd.DataFrame({"finding": sentences})
-    tables["paper_comparison"] = _comparison_cells(tables["paper_comparison"])
+    findings = pd.DataFrame({"finding": paper_sentences(tables)})
     entries = [TableEntry("paper_findings", "What the paper check found", findings)]
     for key, (title, note) in titles.items():
-        entries.append(TableEntry(key, title, format_table(tables[key]), note))
-    return entries, sentences
+        frame = tables[key]
+        cells = _comparison_cells(frame) if key == "paper_comparison" else format_table(frame)
+        entries.append(TableEntry(key, title, cells, note))
+    return entries
 
 
 def _comparison_cells(table: pd.DataFrame) -> pd.DataFrame:
@@ -377,27 +347,15 @@ def _figure_entries(figure_dir: str | os.PathLike | None) -> list[FigureEntry]:
     return entries
 
 
-def _study_findings(config: dict, tables: dict[str, pd.DataFrame]) -> list[Finding]:
-    """The calibration's verdict and the track's variance share, as findings."""
-    lines = []
-    if "calibration_summary" in tables and "calibration" in config:
-        verdict = calibration_findings(tables, config["calibration"])
-        lines += [Finding("calibration", line) for line in verdict]
-    if "sobol" in tables:
-        sobol = tables["sobol"]
-        track = _track_factors(sobol)
-        if track:
-            shares = group_shares(sobol, track)
-            lines += [
-                Finding("variance share", line) for line in track_share_sentences(shares, track)
-            ]
-    return lines
-
-
 def _calibration_entries(config: dict, tables: dict[str, pd.DataFrame]) -> list[TableEntry]:
+    if "calibration_verdict" not in tables or "calibration" not in config:
+        return []
+    verdict = calibration_sentences(
+        tables["calibration_verdict"], tables["calibration_parameters"]
+    )
     return [
         TableEntry(e["key"], e["title"], format_table(e["frame"]), e["note"])
-        for e in calibration_tables(config, tables)
+        for e in calibration_tables(config["calibration"]["best"], tables, verdict)
     ]
 
 
@@ -411,8 +369,6 @@ def collect_content(
     """Everything the report shows, from the tables in memory and the figures on disk;
     `extra_findings` follow the generated ones (`corrugation.report.findings`)."""
     failed = failed_runs_table(results, config)
-    paper_entries, paper_lines = paper_check(config, results)
-    paper_findings = [Finding("paper", line) for line in paper_lines]
     now = dt.datetime.now(dt.UTC).strftime("%Y-%m-%d %H:%M UTC")
     return ReportContent(
         study=str(config.get("study", "")),
@@ -428,15 +384,15 @@ def collect_content(
         failed_runs=TableEntry("failed_runs", "Failed runs", format_table(failed)),
         n_failed=len(failed),
         figures=_figure_entries(figure_dir),
-        tables=[*paper_entries, *_analysis_tables(tables), *_calibration_entries(config, tables)],
+        tables=[
+            *paper_check(tables),
+            *_analysis_tables(tables),
+            *_calibration_entries(config, tables),
+        ],
         seeds=TableEntry("seeds", "Seeds", format_table(study_seeds(config))),
         versions=TableEntry("versions", "Versions", format_table(package_versions())),
         config_yaml=config_yaml(config),
-        findings=[
-            *paper_findings,
-            *_study_findings(config, tables),
-            *findings(config, results, tables, extra_findings),
-        ],
+        findings=findings(config, results, tables, extra_findings),
     )
 
 

@@ -1,7 +1,8 @@
 """The paper check's figures: the speed curve and critical speeds under the three
 settings beside the paper's, and the two sweeps that ask why they differ (Δt, supports).
 
-Drawn from `results.parquet` of a `paper_check` study through `corrugation.study.paper`;
+Drawn from the tables of rule `paper` (`corrugation.study.paper`: `paper_speed_line`,
+`paper_critical_speed`, `paper_dt_sweep`, `paper_supports`);
 `report.figures.study_figures` calls `paper_figures` inside its style context.
 """
 
@@ -47,28 +48,30 @@ SETTING_LABELS = {
 SPEED_COLOURS = dict(zip(paper.FIG5_SPEEDS, ("C0", "C1", "C2", "C3"), strict=True))
 
 
-def paper_figures(config: dict, results: pd.DataFrame) -> list[tuple[str, Figure]]:
-    """The paper figures for a `paper_check` study; none for any other."""
-    if not config.get("paper_check"):
+def paper_figures(
+    tables: dict[str, pd.DataFrame], fixed_params: dict | None
+) -> list[tuple[str, Figure]]:
+    """The paper figures of a `paper_check` study (from its tables); none for any other.
+    `fixed_params` (the study's `fixed.params`) places the support sweep's default."""
+    if "paper_speed_line" not in tables:
         return []
-    tables = paper.paper_tables(results, config)
-    figures = [("paper_speed", _speed_figure(results))]
+    speed = _speed_figure(tables["paper_speed_line"], tables["paper_critical_speed"])
+    figures = [("paper_speed", speed)]
     if not tables["paper_dt_sweep"].empty:
         figures.append(("paper_dt_sweep", _dt_figure(tables["paper_dt_sweep"])))
     if not tables["paper_supports"].empty:
-        figures.append(("paper_supports", _supports_figure(tables["paper_supports"], config)))
+        supports = _supports_figure(tables["paper_supports"], fixed_params)
+        figures.append(("paper_supports", supports))
     return figures
 
 
-def _speed_figure(results: pd.DataFrame) -> Figure:
+def _speed_figure(speed_lines: pd.DataFrame, critical_lines: pd.DataFrame) -> Figure:
     fig = Figure(figsize=(8.0, 3.2), layout="constrained")
     left, right = fig.subplots(1, 2)
     for setting in paper.SETTINGS:
-        rows = paper._variant_rows(results, setting)
-        grid = paper._match(rows[rows["design"] == "grid"], {"axle_load_t": paper.FIG5_T})
-        line = paper._match(grid, {"wavelength_m": 0.2}).sort_values("speed_kmh")
+        line = speed_lines[speed_lines["setting"] == setting]
         left.plot(line["speed_kmh"], line[paper.RESPONSE], label=SETTING_LABELS[setting])
-        critical = paper._critical_line(rows)
+        critical = critical_lines[critical_lines["setting"] == setting]
         marker = right.plot(critical["wavelength_m"], critical["speed_critical_kmh"], "o-", ms=4)[
             0
         ]
@@ -106,11 +109,11 @@ def _dt_figure(sweep: pd.DataFrame) -> Figure:
     return fig
 
 
-def _supports_figure(supports: pd.DataFrame, config: dict) -> Figure:
+def _supports_figure(supports: pd.DataFrame, fixed_params: dict | None) -> Figure:
     parameters = list(dict.fromkeys(supports["parameter"]))
     fig = Figure(figsize=(4.0 * len(parameters), 3.2), layout="constrained")
     axes = np.atleast_1d(fig.subplots(1, len(parameters)))
-    params = ModelParameters.from_dict(config["fixed"].get("params"))
+    params = ModelParameters.from_dict(fixed_params)
     for ax, parameter in zip(axes, parameters, strict=True):
         group = supports[supports["parameter"] == parameter]
         for speed, line in group.groupby("speed_kmh", sort=True):

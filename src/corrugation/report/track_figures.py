@@ -1,8 +1,10 @@
 """The track-model figures of a study report: the track's receptance, and how much each
 track model changes the outputs over wavelength and speed (config/track_models.yaml).
 
-`track_figures(config, results)` returns `(name, Figure)` pairs like the other figure
-families; `report.figures` adds them to every study's figures and captions.
+`track_figures(model, results, tables)` returns `(name, Figure)` pairs like the other
+figure families, drawn from the tables of rule `track` (`study.track`:
+`track_receptance`, `track_models`); `report.figures` adds them to every study's
+figures and captions.
 """
 
 from __future__ import annotations
@@ -13,22 +15,14 @@ import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
-from corrugation.names import KMH_PER_MS
-from corrugation.scenario import ModelParameters
-from corrugation.solver.receptance import (
-    POSITIONS,
-    p2_frequency_hz,
-    pinned_pinned_frequency_hz,
-    receptance,
+from corrugation.study.track import (
+    F_MIN_HZ,
+    GRID_KEYS,
+    excitation_band_hz,
+    frequency_limit_hz,
 )
-from corrugation.study.factors import row_parameters
 
-__all__ = ["TRACK_FIGURE_KINDS", "TRACK_MODEL_FACTORS", "track_figures"]
-
-TRACK_MODEL_FACTORS = ("rail.theory", "supports.model")
-F_MIN_HZ, F_MAX_HZ, N_FREQUENCIES = 5.0, 2000.0, 300
-PEAK_HALF_WIDTH = 0.03  # the sharp pinned-pinned peak gets a fine grid of ±3 %
-DEFAULT_MODEL = {"rail.theory": "euler_bernoulli", "supports.model": "single"}
+__all__ = ["TRACK_FIGURE_KINDS", "track_figures"]
 
 TRACK_FIGURE_KINDS = {
     "track_receptance": (
@@ -51,68 +45,29 @@ TRACK_FIGURE_KINDS = {
 }
 
 
-def _track_models(config: dict, results: pd.DataFrame) -> list[dict]:
-    """The track-model factor values the study ran ({} when it varies none)."""
-    present = [f for f in TRACK_MODEL_FACTORS if f in results.columns]
-    if not present:
-        return [{}]
-    combos = results[present].drop_duplicates().sort_values(present)
-    return [dict(zip(present, row, strict=True)) for row in combos.itertuples(index=False)]
-
-
-def _params(config: dict, model: dict) -> ModelParameters:
-    overrides: dict = {}
-    for name, value in model.items():
-        group, _, field = name.partition(".")
-        overrides.setdefault(group, {})[field] = value
-    return row_parameters(config.get("fixed", {}).get("params"), overrides)
-
-
-def _label(params: ModelParameters) -> str:
-    rail = "Timoshenko" if params.rail.is_timoshenko else "Euler-Bernoulli"
-    support = "two-layer" if params.supports.is_two_layer else "single-layer"
-    return f"{rail}, {support}"
-
-
-def _excitation_band_hz(results: pd.DataFrame) -> tuple[float, float] | None:
-    if not {"speed_kmh", "wavelength_m"} <= set(results.columns):
-        return None
-    rows = results[results["depth_mm"] > 0] if "depth_mm" in results else results
-    if rows.empty:
-        return None
-    f = rows["speed_kmh"].astype(float) / KMH_PER_MS / rows["wavelength_m"].astype(float)
-    return float(f.min()), float(f.max())
-
-
-def _frequencies(f_max_hz: float, peaks_hz: list[float]) -> np.ndarray:
-    fine = [np.linspace(1 - PEAK_HALF_WIDTH, 1 + PEAK_HALF_WIDTH, 61) * p for p in peaks_hz]
-    grid = np.concatenate([np.geomspace(F_MIN_HZ, f_max_hz, N_FREQUENCIES), *fine])
-    return np.unique(grid[grid <= f_max_hz])
-
-
-def receptance_figure(config: dict, results: pd.DataFrame) -> list[tuple[str, Figure]]:
+def receptance_figure(receptance: pd.DataFrame, results: pd.DataFrame) -> list:
     """Magnitude and phase above a sleeper and at midspan, P2 and pinned-pinned marked."""
-    band = _excitation_band_hz(results)
-    f_max = max(F_MAX_HZ, 1.2 * band[1]) if band else F_MAX_HZ
+    band = excitation_band_hz(results)
+    f_max = frequency_limit_hz(band)
     fig = Figure(figsize=(7.0, 5.6), layout="constrained")
     ax_mag, ax_phase = fig.subplots(2, 1, sharex=True)
     colours = itertools.cycle(f"C{i}" for i in range(10))
-    for index, model in enumerate(_track_models(config, results)):
-        params = _params(config, model)
+    for index, (_, model) in enumerate(receptance.groupby("model", sort=False)):
         colour = next(colours)
-        pinned = pinned_pinned_frequency_hz(params.rail)
-        p2 = p2_frequency_hz(params, float((config.get("base") or {}).get("axle_load_t", 14.875)))
-        freqs = _frequencies(f_max, [pinned])
-        for at, style in zip(POSITIONS, ("--", "-"), strict=True):
-            h = receptance(freqs, at, params)
-            label = f"{_label(params)}, {at}"
-            ax_mag.loglog(freqs, np.abs(h), style, color=colour, linewidth=1.0, label=label)
-            ax_phase.semilogx(freqs, np.degrees(np.angle(h)), style, color=colour, linewidth=1.0)
+        label = model["label"].iloc[0]
+        pinned, p2 = float(model["pinned_pinned_hz"].iloc[0]), float(model["p2_hz"].iloc[0])
+        for at, style in (("midspan", "--"), ("sleeper", "-")):
+            line = model[model["position"] == at]
+            freqs = line["frequency_hz"].to_numpy(float)
+            ax_mag.loglog(freqs, line["magnitude_m_per_n"].to_numpy(float), style,
+                          color=colour, linewidth=1.0, label=f"{label}, {at}")  # fmt: skip
+            ax_phase.semilogx(freqs, line["phase_deg"].to_numpy(float), style, color=colour,
+                              linewidth=1.0)  # fmt: skip
         for ax in (ax_mag, ax_phase):
             ax.axvline(pinned, color=colour, linestyle=":", linewidth=1.0)
             ax.axvline(p2, color=colour, linestyle="-.", linewidth=1.0)
         ax_mag.annotate(
-            f"{_label(params)}: pinned-pinned {pinned:.0f} Hz, P2 {p2:.0f} Hz",
+            f"{label}: pinned-pinned {pinned:.0f} Hz, P2 {p2:.0f} Hz",
             xy=(0.99, 0.98 - 0.06 * index),
             xycoords="axes fraction",
             fontsize=6,
@@ -130,27 +85,15 @@ def receptance_figure(config: dict, results: pd.DataFrame) -> list[tuple[str, Fi
     return [("track_receptance", fig)]
 
 
-def _relative_difference_figures(config: dict, results: pd.DataFrame) -> list:
-    present = [f for f in TRACK_MODEL_FACTORS if f in results.columns]
-    rows = results[(results["design"] == "grid") & (results["status"] == "ok")]
-    if not present or rows.empty or not {"wavelength_m", "speed_kmh"} <= set(rows.columns):
-        return []
-    default = pd.Series({f: DEFAULT_MODEL[f] for f in present})
-    is_default = (rows[present] == default).all(axis=1)
-    if not is_default.any():
-        return []
-    keys = ["wavelength_m", "speed_kmh"]
-    reference = rows[is_default].groupby(keys)[list(config["outputs"])].mean()
-    others = [m for m in _track_models(config, rows) if any(m[f] != DEFAULT_MODEL[f] for f in m)]
+def _relative_difference_figures(differences: pd.DataFrame) -> list:
+    """One figure per output: a heat map of the difference per non-default track model."""
     figures = []
-    for output in config["outputs"]:
-        fig = Figure(figsize=(3.6 * max(len(others), 1), 3.2), layout="constrained")
-        axes = fig.subplots(1, max(len(others), 1), squeeze=False).ravel()
-        for ax, model in zip(axes, others, strict=False):
-            mask = (rows[present] == pd.Series(model)).all(axis=1)
-            values = rows[mask].groupby(keys)[output].mean()
-            diff = 100.0 * (values - reference[output]) / reference[output].abs()
-            table = diff.unstack("speed_kmh")
+    for output, rows in differences.groupby("output", sort=False):
+        models = list(rows.groupby("model", sort=False))
+        fig = Figure(figsize=(3.6 * max(len(models), 1), 3.2), layout="constrained")
+        axes = fig.subplots(1, max(len(models), 1), squeeze=False).ravel()
+        for ax, (_, model) in zip(axes, models, strict=False):
+            table = model.set_index(GRID_KEYS)["difference_pct"].unstack("speed_kmh")
             limit = max(float(np.nanmax(np.abs(table.to_numpy()))), 1.0)
             mesh = ax.pcolormesh(
                 np.arange(table.shape[1] + 1),
@@ -165,7 +108,7 @@ def _relative_difference_figures(config: dict, results: pd.DataFrame) -> list:
             ax.set(
                 xlabel="train speed v (km/h)",
                 ylabel="wavelength λ (m)",
-                title=_label(_params(config, model)),
+                title=model["label"].iloc[0],
             )
             ax.grid(False)
             fig.colorbar(mesh, ax=ax, label=f"Δ {output} (%)")
@@ -173,12 +116,16 @@ def _relative_difference_figures(config: dict, results: pd.DataFrame) -> list:
     return figures
 
 
-def track_figures(config: dict, results: pd.DataFrame) -> list[tuple[str, Figure]]:
+def track_figures(
+    model: str, results: pd.DataFrame, tables: dict[str, pd.DataFrame]
+) -> list[tuple[str, Figure]]:
     """The receptance figure of every vehicle-track study, and the track-model
     comparison when the study varies `rail.theory` or `supports.model`."""
-    if config.get("model", "vehicle_track") != "vehicle_track" or "speed_kmh" not in results:
+    receptance = tables.get("track_receptance")
+    if model != "vehicle_track" or receptance is None or "speed_kmh" not in results:
         return []
-    return [
-        *receptance_figure(config, results),
-        *_relative_difference_figures(config, results),
-    ]
+    differences = tables.get("track_models")
+    figures = receptance_figure(receptance, results)
+    if differences is not None:
+        figures += _relative_difference_figures(differences)
+    return figures

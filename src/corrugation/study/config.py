@@ -101,7 +101,10 @@ def design_settings(config: dict) -> dict:
 
 
 # Which config parts decide each kind of table (besides the model and schema versions).
-ANALYSIS_KINDS = ("sobol", "sobol_convergence", "morris", "critical_speed", "critical_speed_fit")
+ANALYSIS_KINDS = ("sobol", "sobol_convergence", "morris", "critical_speed", "critical_speed_fit",
+                  "variance_share", "track_receptance", "track_models", "paper_comparison",
+                  "paper_dt_sweep", "paper_supports", "paper_speed_line",
+                  "paper_critical_speed", "paper_aliasing")  # fmt: skip
 
 
 def _canonical_json(value) -> str:

@@ -14,15 +14,39 @@ import pyarrow.parquet as pq
 
 __all__ = [
     "SCHEMA_VERSION",
+    "TABLE_KINDS",
     "SchemaVersionError",
     "atomic_path",
     "read_footer",
     "read_parquet_checked",
+    "schema_version",
     "write_parquet_atomic",
 ]
 
 # Bump when the layout of any table the pipeline writes changes incompatibly.
 SCHEMA_VERSION = "1"
+# Every kind of table the pipeline writes (docs/pipeline.md, "Data flow") and the schema
+# version its footer carries; a kind's layout that changes gets its own version here.
+TABLE_KINDS = {
+    kind: SCHEMA_VERSION
+    for kind in (
+        "design", "shard", "results", "history",
+        "sobol", "sobol_convergence", "variance_share", "morris",
+        "critical_speed", "critical_speed_fit",
+        "calibration_samples", "calibration_evaluations", "calibration_parameters",
+        "calibration_targets", "calibration_summary", "calibration_verdict",
+        "track_receptance", "track_models",
+        "paper_comparison", "paper_dt_sweep", "paper_supports", "paper_speed_line",
+        "paper_critical_speed", "paper_aliasing",
+    )
+}  # fmt: skip
+
+
+def schema_version(kind: str) -> str:
+    """The schema version a table of `kind` carries (`SCHEMA_VERSION` for one not listed)."""
+    return TABLE_KINDS.get(kind, SCHEMA_VERSION)
+
+
 _KEY = b"corrugation_schema_version"
 _KIND = b"corrugation_kind"
 # What made the table: `config.made_from(config, kind)`, a hash of the config parts that
@@ -69,7 +93,7 @@ def write_parquet_atomic(
     `made_from` (a config hash) and any `extra` string tags (`corrugation_<key>`)."""
     table = pa.Table.from_pandas(frame, preserve_index=False)
     meta = dict(table.schema.metadata or {})
-    meta[_KEY] = SCHEMA_VERSION.encode()
+    meta[_KEY] = schema_version(kind).encode()
     meta[_KIND] = kind.encode()
     if made_from is not None:
         meta[_MADE_FROM] = made_from.encode()
@@ -109,10 +133,10 @@ def read_parquet_checked(
         raise SchemaVersionError(f"{path}: unreadable Parquet file ({error})") from error
     meta = table.schema.metadata or {}
     found = meta.get(_KEY, b"").decode() or "none"
-    if found != SCHEMA_VERSION:
+    if found != schema_version(kind):
         raise SchemaVersionError(
             f"{path}: written with schema version {found}, this version reads "
-            f"{SCHEMA_VERSION}; delete the results directory or use a matching version"
+            f"{schema_version(kind)}; delete the results directory or use a matching version"
         )
     found_kind = meta.get(_KIND, b"").decode()
     if found_kind != kind:

@@ -1,5 +1,6 @@
 """The paper's claims set beside a study's runs: the comparison table, the Δt and
-support sweeps, and sentences that say what they show.
+support sweeps, and what the paper figures draw (rule `paper`, docs/pipeline.md); the
+sentences that say what they show are `report.findings.paper`.
 
 Everything here is a function of `results.parquet` of a study with `paper_check: true`
 (`config/paper.yaml`): the three settings are the variants `paper_discretisation`,
@@ -10,29 +11,36 @@ vary a `supports.*` factor on their grid. The paper's values are MODEL.md's last
 
 from __future__ import annotations
 
+import logging
 import math
+import os
 from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
 
-from corrugation.study.critical_speed import KMH_PER_MS, critical_speed_table
-from corrugation.study.factors import factor_label
+from corrugation.study.critical_speed import critical_speed_table
+from corrugation.study.io import read_parquet_checked, write_parquet_atomic
 from corrugation.study.variants import VARIANT
 
 __all__ = [
     "CLAIMS",
     "COMPARISON_COLUMNS",
     "GRID_NEEDS",
+    "PAPER_KINDS",
     "SETTINGS",
-    "VERDICT_RULE",
+    "aliasing_table",
     "comparison_table",
+    "critical_speed_lines",
     "dt_sweep_table",
-    "paper_sentences",
     "paper_tables",
+    "speed_line_table",
     "support_sweep_table",
     "verdict",
+    "write_paper_tables",
 ]
+
+log = logging.getLogger(__name__)
 
 RESPONSE = "rail_disp_max_mm"
 SETTINGS = ("paper_discretisation", "converged_linear", "converged_hertz")
@@ -50,15 +58,6 @@ PAPER_SMOOTH_MM = 2.0
 # base): Fig. 5's four speeds at 14 t, λ 0.2 m, d 0.5 mm; the critical-speed line.
 GRID_NEEDS = {"axle_load_t": (FIG5_T,), "depth_mm": (0.5,), "wavelength_m": (0.2,),
               "speed_kmh": FIG5_SPEEDS}  # fmt: skip
-
-VERDICT_RULE = (
-    "A claim is reproduced when the converged model with linear contact (the paper's "
-    f"model, solved to convergence) comes within {TOLERANCE * 100:.0f} % of the paper's value; "
-    "trend only when it does not, but its change from the claim before it (smooth rail "
-    "to 0.5 mm to 1 mm, 10 t to 22 t, one speed to the next; for a change or a "
-    "correlation, the value itself) has the paper's sign and at least a tenth of the "
-    "paper's size; not reproduced otherwise."
-)
 
 
 @dataclass(frozen=True)
@@ -182,7 +181,8 @@ def claim_value(rows: pd.DataFrame, claim: Claim) -> float:
 
 
 def verdict(paper: float, ours: float, paper_change: float, our_change: float) -> str:
-    """`VERDICT_RULE` for one claim; the changes are NaN for a claim with no reference."""
+    """The verdict rule (`report.findings.paper.VERDICT_RULE`) for one claim; the
+    changes are NaN for a claim with no reference."""
     if not math.isfinite(ours):
         return "no result"
     if abs(ours - paper) <= TOLERANCE * abs(paper):
@@ -208,7 +208,7 @@ def _change(values: dict[str, float], claim: Claim, value: float) -> float:
 
 def comparison_table(results: pd.DataFrame) -> pd.DataFrame:
     """One row per claim: the paper's value, ours under each setting, the verdict (on
-    `converged_linear`, by `VERDICT_RULE`) and the claim's scenario (NaN where a row
+    `converged_linear`, by `verdict`) and the claim's scenario (NaN where a row
     combines several runs)."""
     ours = {
         setting: {c.claim: claim_value(_variant_rows(results, setting), c) for c in CLAIMS}
@@ -291,213 +291,79 @@ def support_sweep_table(results: pd.DataFrame, config: dict) -> pd.DataFrame:
     return frame.reset_index(drop=True)
 
 
-def paper_tables(results: pd.DataFrame, config: dict) -> dict[str, pd.DataFrame]:
-    """The report's paper tables by key: comparison, Δt sweep, support sweep."""
-    return {
-        "paper_comparison": comparison_table(results),
-        "paper_dt_sweep": dt_sweep_table(results, config),
-        "paper_supports": support_sweep_table(results, config),
-    }
+# ---------------------------------------------------------------- what the figures draw
 
 
-# ---------------------------------------------------------------- sentences
+def speed_line_table(results: pd.DataFrame) -> pd.DataFrame:
+    """Fig. 5's speed curve (14 t, λ 0.2 m on the grid) under each setting, by speed."""
+    parts = []
+    for setting in SETTINGS:
+        rows = _variant_rows(results, setting)
+        grid = _match(rows[rows["design"] == "grid"], {"axle_load_t": FIG5_T})
+        line = _match(grid, {"wavelength_m": 0.2}).sort_values("speed_kmh")
+        parts.append(pd.DataFrame({"setting": setting, "speed_kmh": line["speed_kmh"],
+                                   RESPONSE: line[RESPONSE]}))  # fmt: skip
+    return pd.concat(parts, ignore_index=True)
 
 
-def _mm(x: float) -> str:
-    return f"{x:.2f} mm"
+def critical_speed_lines(results: pd.DataFrame) -> pd.DataFrame:
+    """The critical speed per wavelength at the paper's 14 t under each setting (Fig. 6)."""
+    parts = [_critical_line(_variant_rows(results, s)).assign(setting=s) for s in SETTINGS]
+    frame = pd.concat(parts, ignore_index=True)
+    return frame[["setting", *(c for c in frame.columns if c != "setting")]]
 
 
-def _num(x: float) -> str:
-    return f"{x:.3g}"
-
-
-def _verdict_sentence(comparison: pd.DataFrame) -> str:
-    counts = comparison["verdict"].value_counts()
-    parts = [
-        f"{counts.get(v, 0)} {v}"
-        for v in ("reproduced", "trend only", "not reproduced", "no result")
-        if counts.get(v, 0) or v != "no result"
-    ]
-    return (
-        f"Of the paper's {len(comparison)} claims, the converged model with linear contact "
-        f"gives {', '.join(parts)}."
-    )
-
-
-def _headline_sentence(comparison: pd.DataFrame) -> str:
-    row = comparison.set_index("claim").loc["depth_0.5_rail_disp"]
-    smooth = comparison.set_index("claim").loc["smooth_rail_disp"]
-    return (
-        "At 0.5 mm, λ 0.2 m, 100 km/h the rail deflects "
-        f"{_mm(row['paper_discretisation'])} with the paper's discretisation, "
-        f"{_mm(row['converged_linear'])} converged with linear contact and "
-        f"{_mm(row['converged_hertz'])} with Hertz contact, against the paper's "
-        f"{row['paper']:g} mm; over the smooth rail ({_mm(smooth['converged_linear'])} "
-        f"against {smooth['paper']:g} mm) the corrugation adds "
-        f"{_mm(row['converged_linear'] - smooth['converged_linear'])}, the paper "
-        f"{row['paper'] - smooth['paper']:g} mm."
-    )
-
-
-def _dt_sentences(dt_sweep: pd.DataFrame) -> list[str]:
-    """How far any time step of the sweep moves a Fig. 5 value from its converged one,
-    against how far the paper's values lie from the converged ones."""
-    if dt_sweep.empty:
-        return []
-    converged = dt_sweep[dt_sweep["setting"] == "converged_linear"].set_index("speed_kmh")
-    steps = dt_sweep[dt_sweep["setting"] != "converged_linear"]
-    if converged.empty or steps.empty:
-        return []
-    end = converged.loc[steps["speed_kmh"], RESPONSE].to_numpy()
-    moved = (steps[RESPONSE] - end).abs()
-    worst = steps.loc[moved.idxmax()]
-    gaps = converged["paper_mm"] - converged[RESPONSE]
-    explains = moved.max() >= 0.5 * gaps.abs().min()
-    conclusion = (
-        "so the step could account for a good part of the difference"
-        if explains
-        else "so the paper's time step does not explain its larger numbers"
-    )
-    return [
-        f"From Δt = {steps['dt_s'].max() * 1e3:.3g} ms down to the converged step "
-        f"({converged['dt_s'].max() * 1e3:.2g}–{converged['dt_s'].min() * 1e3:.2g} ms), "
-        f"no step moves a Fig. 5 rail deflection more than {_mm(moved.max())} from its "
-        f"converged value (the most: Δt = {worst['dt_s'] * 1e3:.3g} ms at "
-        f"{worst['speed_kmh']:g} km/h, {_mm(worst[RESPONSE])} against "
-        f"{_mm(converged.loc[worst['speed_kmh'], RESPONSE])}), while the paper's four "
-        f"values lie {gaps.min():.2f}–{gaps.max():.2f} mm above the converged ones, "
-        f"{conclusion}."
-    ]
-
-
-def _aliasing_sentence(results: pd.DataFrame) -> list[str]:
-    """The paper's discretisation against the converged one over the whole speed grid."""
+def aliasing_table(results: pd.DataFrame) -> pd.DataFrame:
+    """The paper's discretisation beside the converged one at every grid point of
+    14 t and 0.5 mm that both ran: `wavelength_m`, `speed_kmh`, the two responses."""
     lines = {}
     for setting in ("paper_discretisation", "converged_linear"):
         rows = _variant_rows(results, setting)
         grid = _match(rows[rows["design"] == "grid"], {"axle_load_t": FIG5_T, "depth_mm": 0.5})
         lines[setting] = grid.drop_duplicates("run_id").set_index(["wavelength_m", "speed_kmh"])
-    converged = lines["converged_linear"][[RESPONSE]].add_suffix("_converged")
-    both = lines["paper_discretisation"][[RESPONSE]].join(converged, how="inner")
-    if both.empty:
-        return []
-    difference = both[RESPONSE] - both[f"{RESPONSE}_converged"]
-    wavelength, speed = difference.abs().idxmax()
-    spread = both[f"{RESPONSE}_converged"]
-    both_ways = difference.max() > 0.05 and difference.min() < -0.05  # mm
-    shape = (
-        "in both directions: its speed curves have peaks and dips that the converged "
-        f"ones, within {spread.min():.2f}–{spread.max():.2f} mm, do not"
-        if both_ways
-        else f"one way only (the converged runs span {spread.min():.2f}–{spread.max():.2f} mm)"
+    converged = lines["converged_linear"][[RESPONSE]].rename(
+        columns={RESPONSE: "converged_linear_mm"}
     )
-    return [
-        f"Over the whole speed x wavelength grid the paper's Δt and mesh differ from the "
-        f"converged runs by up to {_mm(difference.abs().max())} (at λ {wavelength:g} m, "
-        f"{speed:g} km/h: {_mm(both.loc[(wavelength, speed), RESPONSE])} against "
-        f"{_mm(spread.loc[(wavelength, speed)])}), {shape}."
-    ]
-
-
-def _resonance_sentence(results: pd.DataFrame) -> list[str]:
-    """The frequency our critical speeds follow (`v_cr / λ`, median over the interior
-    maxima) against the one the paper's 150 km/h at λ 0.2 m implies."""
-    line = _critical_line(_variant_rows(results, JUDGED))
-    line = line[~line["on_edge"].astype(bool)] if "on_edge" in line else line
-    if line.empty:
-        return []
-    f_hz = line["speed_critical_kmh"] / KMH_PER_MS / line["wavelength_m"]
-    ours = float(np.median(f_hz))
-    implied = 150.0 / KMH_PER_MS / 0.2
-    return [
-        f"Our critical speeds (converged, linear) sit where v/λ ≈ {ours:.0f} Hz (median "
-        f"over {len(line)} wavelengths), which puts λ 0.2 m's at "
-        f"{ours * 0.2 * KMH_PER_MS:.0f} km/h; the paper's 150 km/h at λ 0.2 m would need "
-        f"a resonance near {implied:.0f} Hz, {implied / ours:.1f} times higher."
-    ]
-
-
-def _sci(x: float) -> str:
-    """3 significant figures, exponent without '+' or leading zero: 5e3, 2.75e6."""
-    text = f"{x:.3g}"
-    if "e" not in text:
-        return text
-    mantissa, exponent = text.split("e")
-    return f"{mantissa}e{int(exponent)}"
-
-
-def _support_sentences(supports: pd.DataFrame) -> list[str]:
-    sentences = []
-    for parameter, group in supports.groupby("parameter", sort=False):
-        label, unit = factor_label(parameter)
-        scores = []
-        for value, line in group.groupby("value", sort=True):
-            error = line[RESPONSE] - line["paper_mm"]
-            peak = float(line.loc[line[RESPONSE].idxmax(), "speed_kmh"])
-            rms = float(np.sqrt(np.mean(error**2)))
-            static = float(line["static_rail_disp_mm"].iloc[0])
-            scores.append((rms, value, peak, static))
-        rms, value, peak, static = min(scores)
-        values = group["value"]
-        sentences.append(
-            f"Over {label} from {_sci(values.min())} to {_sci(values.max())} {unit} the "
-            f"Fig. 5 deflections range over {group[RESPONSE].min():.2f}–"
-            f"{group[RESPONSE].max():.2f} mm (the paper: {min(FIG5_PAPER_MM):g}–"
-            f"{max(FIG5_PAPER_MM):g} mm); the closest, {_sci(value)} {unit}, is {rms:.2f} mm "
-            f"RMS from the paper's four values, peaks at {peak:g} km/h (the paper: 150 km/h) "
-            f"and deflects {static:.2f} mm statically (the paper's smooth rail: 2 mm)."
-        )
-    if not supports.empty:
-        sentences.append(_support_conclusion(supports))
-    return sentences
-
-
-def _support_conclusion(supports: pd.DataFrame) -> str:
-    """Which support value, if any, matches the paper's four speeds; and the dynamic part
-    (maximum less static deflection) the sweep reaches against the paper's."""
-    matches = []
-    for (parameter, value), line in supports.groupby(["parameter", "value"], sort=True):
-        error = (line[RESPONSE] - line["paper_mm"]).abs()
-        if (error <= TOLERANCE * line["paper_mm"]).all():
-            label, unit = factor_label(parameter)
-            matches.append(f"{label} {_sci(value)} {unit}")
-    dynamic = supports[RESPONSE] - supports["static_rail_disp_mm"]
-    top = supports.loc[dynamic.idxmax()]
-    label, unit = factor_label(top["parameter"])
-    paper_dynamic = np.asarray(FIG5_PAPER_MM) - PAPER_SMOOTH_MM
-    reach = (
-        f"The dynamic part of the deflection (maximum less static) reaches at most "
-        f"{_mm(dynamic.max())} in the sweep ({label} {_sci(top['value'])} {unit}, "
-        f"{top['speed_kmh']:g} km/h), against {paper_dynamic.min():.1f}–"
-        f"{paper_dynamic.max():.1f} mm in the paper's Fig. 5 over its {PAPER_SMOOTH_MM:g} mm "
-        "smooth-rail deflection"
+    paper_mm = lines["paper_discretisation"][[RESPONSE]].rename(
+        columns={RESPONSE: "paper_discretisation_mm"}
     )
-    if matches:
-        return (
-            f"{reach}; {', '.join(matches)} brings all four speeds within "
-            f"{TOLERANCE * 100:.0f} % of the paper, so an unstated support could explain "
-            "its numbers there (check its static deflection above)."
-        )
-    return (
-        f"{reach}; no support value swept brings all four speeds within "
-        f"{TOLERANCE * 100:.0f} % of the paper, so neither unstated support parameter "
-        "explains the paper's numbers on its own."
-    )
+    return paper_mm.join(converged, how="inner").reset_index()
 
 
-def paper_sentences(
-    comparison: pd.DataFrame,
-    dt_sweep: pd.DataFrame | None = None,
-    supports: pd.DataFrame | None = None,
-    results: pd.DataFrame | None = None,
-) -> list[str]:
-    """The findings of a paper check, in sentences generated from its tables (and, with
-    `results`, from the paper's discretisation against the converged one on the grid)."""
-    sentences = [VERDICT_RULE, _verdict_sentence(comparison), _headline_sentence(comparison)]
-    if dt_sweep is not None:
-        sentences += _dt_sentences(dt_sweep)
-    if results is not None:
-        sentences += _resonance_sentence(results) + _aliasing_sentence(results)
-    if supports is not None:
-        sentences += _support_sentences(supports)
-    return sentences
+PAPER_KINDS = (
+    "paper_comparison",
+    "paper_dt_sweep",
+    "paper_supports",
+    "paper_speed_line",
+    "paper_critical_speed",
+    "paper_aliasing",
+)
+
+
+def paper_tables(results: pd.DataFrame, config: dict) -> dict[str, pd.DataFrame]:
+    """Every paper table by kind (`PAPER_KINDS`): the comparison, the Δt and support
+    sweeps the report shows, and the speed curve, critical speeds and the paper's
+    discretisation against the converged one that the figures and findings read."""
+    return {
+        "paper_comparison": comparison_table(results),
+        "paper_dt_sweep": dt_sweep_table(results, config),
+        "paper_supports": support_sweep_table(results, config),
+        "paper_speed_line": speed_line_table(results),
+        "paper_critical_speed": critical_speed_lines(results),
+        "paper_aliasing": aliasing_table(results),
+    }
+
+
+def write_paper_tables(
+    results_path: str | os.PathLike,
+    paths: dict[str, str | os.PathLike],
+    *,
+    variants: dict,
+    made_from: str | None = None,
+) -> None:
+    """Read the results table, write every paper table to `paths[kind]`."""
+    results = read_parquet_checked(results_path, "results")
+    tables = paper_tables(results, {"variants": variants})
+    for kind in PAPER_KINDS:
+        write_parquet_atomic(tables[kind], paths[kind], kind, made_from)
+    log.info("the paper, checked:\n%s", tables["paper_comparison"].to_string(index=False))

@@ -18,6 +18,7 @@ import pandas as pd
 from SALib.analyze import morris as salib_morris
 from SALib.analyze import sobol as salib_sobol
 
+from corrugation.study.factors import is_factor
 from corrugation.study.io import read_parquet_checked, write_parquet_atomic
 from corrugation.study.space import parameter_names, to_unit, unit_problem
 
@@ -34,8 +35,11 @@ __all__ = [
     "sobol_block_size",
     "sobol_convergence_table",
     "sobol_table",
+    "track_factors",
+    "variance_share_table",
     "write_morris_table",
     "write_sobol_tables",
+    "write_variance_share_table",
 ]
 
 log = logging.getLogger(__name__)
@@ -406,3 +410,35 @@ def group_shares(sobol: pd.DataFrame, group: list[str]) -> pd.DataFrame:
             totals[f"rest_{index.lower()}"] = float(values.loc[~inside, "value"].sum())
         rows.append({"output": output, **totals})
     return pd.DataFrame(rows, columns=["output", "group_s1", "group_st", "rest_s1", "rest_st"])
+
+
+VARIANCE_SHARE_COLUMNS = ["output", "group_s1", "group_st", "rest_s1", "rest_st", "group"]
+
+
+def track_factors(parameters: list[str]) -> list[str]:
+    """The model-parameter factors (the track and the vehicle) among a Sobol' study's
+    parameters, when it also varies scenario inputs ([] otherwise: no share to give)."""
+    track = [p for p in dict.fromkeys(parameters) if is_factor(p)]
+    return track if len(track) < len(dict.fromkeys(parameters)) else []
+
+
+def variance_share_table(sobol: pd.DataFrame) -> pd.DataFrame:
+    """`group_shares` of the model-parameter factors against the scenario inputs, with
+    the group's members in `group` (comma-separated); empty when the Sobol' study does
+    not vary both."""
+    track = track_factors(list(sobol["parameter"]))
+    if not track:
+        return pd.DataFrame(columns=VARIANCE_SHARE_COLUMNS)
+    return group_shares(sobol, track).assign(group=", ".join(track))
+
+
+def write_variance_share_table(
+    sobol_path: str | os.PathLike,
+    share_path: str | os.PathLike,
+    *,
+    made_from: str | None = None,
+) -> None:
+    """Read `sobol.parquet`, write `variance_share.parquet` (tagged `made_from`)."""
+    table = variance_share_table(read_parquet_checked(sobol_path, "sobol"))
+    write_parquet_atomic(table, share_path, "variance_share", made_from)
+    log.info("variance share of the model-parameter factors:\n%s", table.to_string(index=False))

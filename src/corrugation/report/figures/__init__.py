@@ -47,6 +47,7 @@ from corrugation.study.variants import primary_variant
 
 __all__ = [
     "FIGURE_FORMATS",
+    "FIGURE_KEYS",
     "FIGURE_KINDS",
     "PNG_DPI",
     "QUANTITIES",
@@ -132,6 +133,10 @@ FIGURE_KINDS = {
 }
 FIGURE_KINDS.update(CALIBRATION_FIGURE_KINDS)
 
+# The parts of a study's config the figures read (workflow/rules/report.smk passes them).
+FIGURE_KEYS = ("model", "outputs", "base", "designs", "histories", "variants", "fixed",
+               "calibration")  # fmt: skip
+
 FIGURE_ORDER = [
     "history_rail_under_wheel",
     "history_rail_mid",
@@ -179,9 +184,10 @@ def study_figures(
     histories: dict[str, pd.DataFrame],
 ) -> list[tuple[str, Figure]]:
     """Every figure the study's data supports; `tables` is keyed by kind (`sobol`, ...).
-    A study with variants draws its first variant here, and all of them in the paper
-    figures (`report.paper_figures`) when it is a `paper_check` study."""
-    every_variant = results
+    `config` holds the parts of the study the figures draw from (`FIGURE_KEYS`). A study
+    with variants draws its first variant here, and all of them in the paper figures
+    (`report.paper_figures`) when it is a `paper_check` study."""
+    every_tables = tables
     results, tables = primary_variant(config, results, tables)
     outputs = list(config["outputs"])
     factors = list(config.get("designs", {}).get("grid", {}).get("factors", {}))
@@ -197,8 +203,8 @@ def study_figures(
             *sobol_figures(tables.get("sobol"), tables.get("sobol_convergence")),
             *morris_figure(tables.get("morris")),
             *calibration_figures(config, tables),
-            *paper_figures(config, every_variant),
-            *track_figures(config, results),
+            *paper_figures(every_tables, (config.get("fixed") or {}).get("params")),
+            *track_figures(config["model"], results, tables),
         ]
 
 

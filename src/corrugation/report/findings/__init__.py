@@ -6,8 +6,10 @@ order. Each finder says nothing when its table or metric is absent, so a study w
 a design says nothing about it. A study kind adds its own sentences by appending a
 finder (same signature, returning `[]` when its tables are absent) to `FINDERS`, or by
 passing ready sentences to `findings(..., extra=[...])` (`write_report`'s
-`extra_findings`). One module per topic: `sensitivity`, `critical_speed`, `runs`
-(contact loss and failed runs); `words` names quantities with their units.
+`extra_findings`). One module per topic: `paper` (a paper check), `calibration` (its
+verdict), `variance_share`, `sensitivity`, `critical_speed`, `runs` (contact loss and
+failed runs); `words` names quantities with their units. Every sentence the report
+generates is written here: the notes of the report's tables quote these modules.
 
 The rules the sentences apply, each stated where it is used:
 
@@ -29,7 +31,9 @@ from collections.abc import Iterable
 import pandas as pd
 
 from corrugation.report.findings.base import Finder, Finding
+from corrugation.report.findings.calibration import calibration_findings
 from corrugation.report.findings.critical_speed import POOR_FIT_SHARE, critical_speed_findings
+from corrugation.report.findings.paper import paper_findings
 from corrugation.report.findings.runs import CLEAR_SPLIT, contact_loss_findings, run_findings
 from corrugation.report.findings.sensitivity import (
     INTERACTION_MIN,
@@ -40,6 +44,7 @@ from corrugation.report.findings.sensitivity import (
     sobol_findings,
     suggested_n,
 )
+from corrugation.report.findings.variance_share import variance_share_findings
 
 __all__ = [
     "FINDERS",
@@ -49,16 +54,19 @@ __all__ = [
     "TOPIC_TITLES",
     "Finder",
     "Finding",
+    "calibration_findings",
     "contact_loss_findings",
     "critical_speed_findings",
     "findings",
     "grouped",
     "morris_findings",
     "overlapping_neighbours",
+    "paper_findings",
     "reading_rules",
     "run_findings",
     "sobol_findings",
     "suggested_n",
+    "variance_share_findings",
 ]
 
 TOPIC_TITLES = {
@@ -71,6 +79,9 @@ TOPIC_TITLES = {
 
 
 FINDERS: list[Finder] = [
+    paper_findings,
+    calibration_findings,
+    variance_share_findings,
     sobol_findings,
     morris_findings,
     critical_speed_findings,

@@ -1,0 +1,35 @@
+"""Findings on the variance share of the model-parameter factors (the track and the
+vehicle) against the scenario inputs, from `variance_share` (rule `variance_share`,
+`study.sensitivity.variance_share_table`)."""
+
+from __future__ import annotations
+
+import pandas as pd
+
+from corrugation.report.findings.base import Finding
+
+__all__ = ["track_share_sentences", "variance_share_findings"]
+
+
+def _pct(x: float) -> str:
+    return f"{100 * min(max(x, 0.0), 1.0):.0f} %"
+
+
+def track_share_sentences(shares: pd.DataFrame) -> list[str]:
+    """One sentence per output: how much of its variance the model parameters varied
+    as factors (the `group`) explain, against the scenario inputs."""
+    return [
+        f"Of the variance of {row.output}, the track and vehicle parameters ({row.group}) "
+        f"explain {_pct(row.group_s1)} on their own (ΣS1) and take part in at most "
+        f"{_pct(row.group_st)} (ΣST); the scenario inputs {_pct(row.rest_s1)} and "
+        f"{_pct(row.rest_st)}."
+        for row in shares.itertuples()
+    ]
+
+
+def variance_share_findings(config: dict, results: pd.DataFrame, tables: dict) -> list[Finding]:
+    """The share sentences under "variance share" (nothing without the table)."""
+    shares = tables.get("variance_share")
+    if shares is None or shares.empty:
+        return []
+    return [Finding("variance share", s) for s in track_share_sentences(shares)]
