@@ -275,7 +275,7 @@ def test_critical_speeds_per_wavelength_and_the_fit():
     tables = {"critical_speed": critical, "critical_speed_fit": fit}
     (text,) = texts(findings(config, ok_results(), tables), "critical_speed")
     assert "29 km/h at λ = 0.2 m (40.0 Hz) and 72 km/h at λ = 0.5 m" in text
-    assert "at λ = 1 m the largest response sits at the grid's top speed (200 km/h)" in text
+    assert "At λ = 1 m the largest response sits at the grid's top speed (200 km/h)" in text
     assert "critical speed lies above the grid" in text
     assert "f_res = 40.0 Hz" in text
 
@@ -318,3 +318,19 @@ def test_extra_sentences_follow_the_generated_ones():
     found = findings({}, ok_results(), {}, extra)
     assert [f.topic for f in found] == ["runs", "study", "paper"]
     assert found[-1].text == "Its speed curve is."
+
+
+def test_critical_speeds_name_only_the_factor_that_differs():
+    """Two depths, one shared axle load: the sentence names the depths, not the load."""
+    rows = []
+    for depth in (0.5, 1.0):
+        for lam, v in ((0.2, 28.8), (0.5, 72.0)):
+            rows.append({"output": "rail_disp_max_mm", "wavelength_m": lam, "depth_mm": depth,
+                         "axle_load_t": 14.0, "speed_critical_kmh": v * depth,
+                         "response_critical": 2.0, "resonance_frequency_hz": 40.0 * depth,
+                         "on_edge": False, "n_speeds": 7})  # fmt: skip
+    config = {"designs": {"grid": {"factors": {"speed_kmh": [10.0, 200.0]}}}}
+    items = findings(config, ok_results(), {"critical_speed": pd.DataFrame(rows)})
+    found = texts(items, "critical_speed")
+    assert len(found) == 2
+    assert all("corrugation depth d" in text and "axle load" not in text for text in found)

@@ -112,10 +112,10 @@ def reading_rules(items: list[Finding]) -> str:
         rules.append(
             "ST is the share of an output's variance a parameter accounts for, alone and "
             "through interactions; parameters are ranked by ST, those below "
-            f"{NEGLIGIBLE_ST} are not ranked; two neighbours in the ranking are told apart "
-            "when their 95 % intervals do not overlap, and the n suggested otherwise is "
+            f"{NEGLIGIBLE_ST} are not ranked. Two neighbours in the ranking are told apart "
+            "when their 95 % intervals do not overlap; the n suggested otherwise is "
             "n·((c_i + c_j)/(ST_i − ST_j))², from the 1/√n shrinking of the intervals, "
-            f"rounded up to a power of two; ST − S1 ≥ {INTERACTION_MIN}, beyond its "
+            f"rounded up to a power of two. An ST − S1 ≥ {INTERACTION_MIN}, beyond its "
             "uncertainty, counts as an interaction."
         )
     elif "sensitivity" in topics:

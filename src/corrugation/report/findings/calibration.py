@@ -48,12 +48,11 @@ def _fit_sentences(verdict: pd.Series, params: pd.DataFrame) -> list[str]:
 def _plausibility_sentences(verdict: pd.Series, params: pd.DataFrame) -> list[str]:
     """The plausible ranges, where the optimum lies against them, and the verdict."""
     plausible = params[np.isfinite(params["plausible_min"].astype(float))]
-    ranges = "; ".join(
-        f"{r.parameter} {_value(r.parameter, r.plausible_min)} to "
-        f"{_value(r.parameter, r.plausible_max)}" + (f" ({r.source})" if r.source else "")
+    sentences = [
+        f"Physically plausible here: {r.parameter} {_value(r.parameter, r.plausible_min)} to "
+        f"{_value(r.parameter, r.plausible_max)}" + (f" ({r.source})" if r.source else "") + "."
         for r in plausible.itertuples()
-    )
-    sentences = [f"Physically plausible here means: {ranges}."]
+    ]
     outside = [n for n in str(verdict["outside_plausible"]).split(", ") if n]
     if outside:
         optimum = params.set_index("parameter")["optimum"]

@@ -5,11 +5,20 @@ from __future__ import annotations
 import pandas as pd
 
 from corrugation.report.findings import words as w
-from corrugation.report.findings.base import Finding
+from corrugation.report.findings.base import MAX_SENTENCE_WORDS, Finding, longest_sentence_words
 
-__all__ = ["POOR_FIT_SHARE", "critical_speed_findings"]
+__all__ = [
+    "MAX_GROUPS_IN_WORDS",
+    "MAX_MAXIMA_IN_WORDS",
+    "POOR_FIT_SHARE",
+    "critical_speed_findings",
+]
 
 POOR_FIT_SHARE = 0.2  # RMS residual of the f_res fit, as a share of the mean v_cr
+# More speed lines than this, or more interior maxima on one, and the critical speeds
+# go into a compact table (one sentence on what it shows) instead of sentences.
+MAX_GROUPS_IN_WORDS = 3
+MAX_MAXIMA_IN_WORDS = 4
 
 
 def _grid_speeds(config: dict, results: pd.DataFrame) -> tuple[float, float]:
@@ -19,12 +28,9 @@ def _grid_speeds(config: dict, results: pd.DataFrame) -> tuple[float, float]:
     return float(min(speeds)), float(max(speeds))
 
 
-def _combo_text(values: dict, other: list[str]) -> str:
-    return w.join([f"{w.name(f)} = {w.with_unit(w.fmt(values[f]), f)}" for f in other])
-
-
 def _critical_body(line: pd.DataFrame, fit: pd.DataFrame | None, span: tuple[float, float]):
-    """The critical speeds of one speed line per wavelength, and its f_res fit."""
+    """The critical speeds of one speed line per wavelength, and its f_res fit: the
+    interior maxima in one clause, then a sentence per grid edge, then the fit."""
     interior = line[~line["on_edge"].astype(bool)]
     edge = line[line["on_edge"].astype(bool)]
     parts = [
@@ -32,21 +38,21 @@ def _critical_body(line: pd.DataFrame, fit: pd.DataFrame | None, span: tuple[flo
         f"({row.resonance_frequency_hz:.1f} Hz)"
         for row in interior.itertuples()
     ]
-    clauses = [w.join(parts)] if parts else []
+    sentences = [w.join(parts)] if parts else []
     for top in (False, True):
         rows = edge[(edge["speed_critical_kmh"] >= span[1]) == top]
         if rows.empty:
             continue
         speed = rows["speed_critical_kmh"].iloc[0]
-        clauses.append(
-            f"at λ = {w.join([w.fmt(x) for x in rows['wavelength_m']])} m the largest response "
+        at = w.join([w.fmt(x) for x in rows["wavelength_m"]])
+        sentences.append(
+            f"{'At' if sentences else 'at'} λ = {at} m the largest response "
             f"sits at the grid's {'top' if top else 'bottom'} speed ({speed:.0f} km/h), so the "
             f"critical speed lies {'above' if top else 'below'} the grid"
         )
-    text = "; ".join(clauses)
     if fit is not None and len(fit) and fit["n_points"].iloc[0] > 0:
-        text += ". " + _fit_sentence(fit.iloc[0], interior["speed_critical_kmh"].mean())
-    return text
+        sentences.append(_fit_sentence(fit.iloc[0], interior["speed_critical_kmh"].mean()))
+    return ". ".join(sentences)
 
 
 def _fit_sentence(fit: pd.Series, mean_speed_kmh: float) -> str:
@@ -75,40 +81,149 @@ def _fit_rows(fits: pd.DataFrame | None, output: str, values: dict) -> pd.DataFr
     return fits[mask]
 
 
+def _lines(critical: pd.DataFrame, other: list[str], fits: pd.DataFrame | None):
+    """(output, group values, speed line, its fit) per output and combination of the
+    other grid factors, in the table's output order."""
+    for output in dict.fromkeys(critical["output"]):
+        rows = critical[critical["output"] == output]
+        groups = rows.groupby(other, sort=True) if other else [((), rows)]
+        for key, line in groups:
+            values = dict(zip(other, key if isinstance(key, tuple) else (key,), strict=True))
+            yield output, values, line.sort_values("wavelength_m"), _fit_rows(fits, output, values)
+
+
+def _line_span(config: dict, results: pd.DataFrame, values: dict) -> tuple[float, float]:
+    """The speeds a speed line's grid spans: its own rows' (a variant may have its own
+    grid), or the study's grid where the results hold none of its rows."""
+    rows = results[results["design"] == "grid"] if "design" in results else results.iloc[:0]
+    for factor, value in values.items():
+        if factor in rows:
+            rows = rows[rows[factor] == value]
+    if rows.empty or "speed_kmh" not in rows:
+        return _grid_speeds(config, results)
+    return float(rows["speed_kmh"].min()), float(rows["speed_kmh"].max())
+
+
+def _varying(critical: pd.DataFrame, other: list[str]) -> list[str]:
+    """The other factors whose value differs between the table's speed lines: the only
+    ones a finding names (a factor every line shares says nothing about the difference)."""
+    return [f for f in other if critical[f].astype(str).nunique() > 1]
+
+
+def _level(values: dict, names: list[str]) -> str:
+    return w.join([f"{w.name(f)} = {w.with_unit(w.fmt(values[f]), f)}" for f in names])
+
+
+def _in_words(lines: list, varying: list[str], spans: list) -> list[Finding]:
+    """One finding per distinct speed line; lines with the same numbers share one."""
+    bodies: dict[str, list[tuple[str, dict]]] = {}
+    for (output, values, line, fit), span in zip(lines, spans, strict=True):
+        bodies.setdefault(_critical_body(line, fit, span), []).append((output, values))
+    out = []
+    for body, subjects in bodies.items():
+        by_output: dict[str, list[dict]] = {}
+        for output, values in subjects:
+            by_output.setdefault(output, []).append(values)
+        level_texts = {output: _levels(levels, varying) for output, levels in by_output.items()}
+        if len(set(level_texts.values())) == 1:  # every output at the same levels
+            names = [w.join([f"the {w.name(o)}" for o in by_output])]
+            names[0] += next(iter(level_texts.values()))
+        else:
+            names = [f"the {w.name(o)}{level_texts[o]}" for o in by_output]
+        text = f"Critical speeds of {w.join(names)}: {body}."
+        out.append(Finding("critical_speed", text, next(iter(by_output))))
+    return out
+
+
+def _levels(levels: list[dict], varying: list[str]) -> str:
+    """` at <factor> = <levels>`: where a speed line sits among those that differ."""
+    if len(varying) == 1:
+        factor = varying[0]
+        values = w.join([w.fmt(v[factor]) for v in levels])
+        return f" at {w.name(factor)} = {w.with_unit(values, factor)}"
+    if varying:
+        return " at " + "; ".join(_level(v, varying) for v in levels)
+    return ""
+
+
+def _cell(row: pd.Series, span: tuple[float, float]) -> str:
+    """A critical speed in the compact table: beyond the grid's edge as ≤ or ≥ the edge."""
+    speed = f"{row['speed_critical_kmh']:.0f}"
+    if not bool(row["on_edge"]):
+        return speed
+    return ("≥ " if row["speed_critical_kmh"] >= span[1] else "≤ ") + speed
+
+
+def _compact_table(lines: list, varying: list[str], spans: list) -> pd.DataFrame:
+    """One row per speed line: the factors that differ, the critical speed (km/h) per
+    wavelength, and the constant-frequency fit's f_res."""
+    rows = []
+    for (_output, values, line, fit), span in zip(lines, spans, strict=True):
+        row = {_header(f): w.fmt(values[f]) for f in varying}
+        for _, point in line.iterrows():
+            row[f"λ = {w.fmt(point['wavelength_m'])} m"] = _cell(point, span)
+        has_fit = fit is not None and len(fit) and fit["n_points"].iloc[0] > 0
+        row["f_res (Hz)"] = f"{fit['f_res_hz'].iloc[0]:.1f}" if has_fit else "–"
+        rows.append(row)
+    frame = pd.DataFrame(rows)
+    speeds = [c for c in frame.columns if c.startswith("λ = ")]
+    order = sorted(speeds, key=lambda c: float(c.removeprefix("λ = ").removesuffix(" m")))
+    columns = [c for c in frame.columns if c not in speeds and c != "f_res (Hz)"]
+    return frame[[*columns, *order, "f_res (Hz)"]].fillna("–")
+
+
+def _header(factor: str) -> str:
+    symbol = w.unit(factor)
+    return f"{w.name(factor)} ({symbol})" if symbol else w.name(factor)
+
+
+def _table_sentence(names: list[str], frame: pd.DataFrame, varying: list[str]) -> str:
+    """What a compact table shows: whose critical speeds, over which factors, f_res."""
+    f_res = pd.to_numeric(frame["f_res (Hz)"], errors="coerce").dropna()
+    edge = frame.apply(lambda r: r.astype(str).str.startswith(("≤", "≥")).any(), axis=1)
+    text = (
+        f"The table gives the critical speed (km/h) of {w.join(names)} per wavelength for "
+        f"{len(frame)} combinations of {w.join([w.name(f) for f in varying])}"
+    )
+    if len(f_res):
+        text += f"; f_res runs from {f_res.min():.1f} to {f_res.max():.1f} Hz"
+    if edge.any():
+        text += f"; in {int(edge.sum())} the largest response sits at the grid's edge (≤, ≥)"
+    return text + "."
+
+
+def _in_tables(lines: list, varying: list[str], spans: list) -> list[Finding]:
+    """One compact table per output (outputs with the same table share one)."""
+    by_table: dict[str, tuple[list[str], pd.DataFrame]] = {}
+    for output in dict.fromkeys(line[0] for line in lines):
+        mine = [i for i, x in enumerate(lines) if x[0] == output]
+        frame = _compact_table([lines[i] for i in mine], varying, [spans[i] for i in mine])
+        names, _ = by_table.setdefault(frame.to_json(), ([], frame))
+        names.append(output)
+    out = []
+    for names, frame in by_table.values():
+        text = _table_sentence([f"the {w.name(o)}" for o in names], frame, varying)
+        out.append(Finding("critical_speed", text, names[0], table=frame))
+    return out
+
+
 def critical_speed_findings(config: dict, results: pd.DataFrame, tables: dict) -> list[Finding]:
     """The critical speed per wavelength and f_res, per output and level of any further
-    grid factor; outputs (and levels) with the same numbers share one sentence."""
+    grid factor: in sentences for a few short speed lines (outputs and levels with the
+    same numbers share one), as one compact table per output for many."""
     critical = tables.get("critical_speed")
     if critical is None or critical.empty:
         return []
     fixed = {"output", "wavelength_m", "speed_critical_kmh", "response_critical"}
     fixed |= {"resonance_frequency_hz", "on_edge", "n_speeds"}
     other = [c for c in critical.columns if c not in fixed]
-    span = _grid_speeds(config, results)
-    bodies: dict[str, list[tuple[str, dict]]] = {}
-    for output in dict.fromkeys(critical["output"]):
-        rows = critical[critical["output"] == output]
-        groups = rows.groupby(other, sort=True) if other else [((), rows)]
-        for key, line in groups:
-            values = dict(zip(other, key if isinstance(key, tuple) else (key,), strict=True))
-            fit = _fit_rows(tables.get("critical_speed_fit"), output, values)
-            body = _critical_body(line.sort_values("wavelength_m"), fit, span)
-            bodies.setdefault(body, []).append((output, values))
-    out = []
-    for body, subjects in bodies.items():
-        by_output: dict[str, list[dict]] = {}
-        for output, values in subjects:
-            by_output.setdefault(output, []).append(values)
-        names = []
-        for output, levels in by_output.items():
-            name = f"the {w.name(output)}"
-            if len(other) == 1:
-                factor = other[0]
-                levels_text = w.join([w.fmt(v[factor]) for v in levels])
-                name += f" at {w.name(factor)} = {w.with_unit(levels_text, factor)}"
-            elif other:
-                name += " at " + w.join([_combo_text(v, other) for v in levels])
-            names.append(name)
-        text = f"Critical speeds of {w.join(names)}: {body}."
-        out.append(Finding("critical_speed", text, next(iter(by_output))))
-    return out
+    lines = list(_lines(critical, other, tables.get("critical_speed_fit")))
+    spans = [_line_span(config, results, values) for _, values, _, _ in lines]
+    varying = _varying(critical, other)
+    n_groups = len({tuple(str(v[f]) for f in varying) for _, v, _, _ in lines})
+    longest = max(int((~line["on_edge"].astype(bool)).sum()) for _, _, line, _ in lines)
+    if n_groups <= MAX_GROUPS_IN_WORDS and longest <= MAX_MAXIMA_IN_WORDS:
+        said = _in_words(lines, varying, spans)
+        if all(longest_sentence_words(f.text) <= MAX_SENTENCE_WORDS for f in said):
+            return said
+    return _in_tables(lines, varying, spans)

@@ -22,11 +22,11 @@ __all__ = ["VERDICT_RULE", "paper_findings", "paper_sentences"]
 
 VERDICT_RULE = (
     "A claim is reproduced when the converged model with linear contact (the paper's "
-    f"model, solved to convergence) comes within {TOLERANCE * 100:.0f} % of the paper's value; "
-    "trend only when it does not, but its change from the claim before it (smooth rail "
-    "to 0.5 mm to 1 mm, 10 t to 22 t, one speed to the next; for a change or a "
-    "correlation, the value itself) has the paper's sign and at least a tenth of the "
-    "paper's size; not reproduced otherwise."
+    f"model, solved to convergence) comes within {TOLERANCE * 100:.0f} % of the paper's "
+    "value. It is trend only when it does not, but its change from the claim before it "
+    "has the paper's sign and at least a tenth of the paper's size; not reproduced "
+    "otherwise. The change is from smooth rail to 0.5 mm to 1 mm, 10 t to 22 t, one speed "
+    "to the next; for a change or a correlation, the value itself."
 )
 
 
@@ -87,9 +87,8 @@ def _dt_sentences(dt_sweep: pd.DataFrame) -> list[str]:
         f"no step moves a Fig. 5 rail deflection more than {_mm(moved.max())} from its "
         f"converged value (the most: Δt = {worst['dt_s'] * 1e3:.3g} ms at "
         f"{worst['speed_kmh']:g} km/h, {_mm(worst[RESPONSE])} against "
-        f"{_mm(converged.loc[worst['speed_kmh'], RESPONSE])}), while the paper's four "
-        f"values lie {gaps.min():.2f}–{gaps.max():.2f} mm above the converged ones, "
-        f"{conclusion}."
+        f"{_mm(converged.loc[worst['speed_kmh'], RESPONSE])}). The paper's four values "
+        f"lie {gaps.min():.2f}–{gaps.max():.2f} mm above the converged ones, {conclusion}."
     ]
 
 
@@ -191,12 +190,12 @@ def _support_conclusion(supports: pd.DataFrame) -> str:
     )
     if matches:
         return (
-            f"{reach}; {', '.join(matches)} brings all four speeds within "
+            f"{reach}. Of the values swept, {', '.join(matches)} brings all four speeds within "
             f"{TOLERANCE * 100:.0f} % of the paper, so an unstated support could explain "
             "its numbers there (check its static deflection above)."
         )
     return (
-        f"{reach}; no support value swept brings all four speeds within "
+        f"{reach}. No support value swept brings all four speeds within "
         f"{TOLERANCE * 100:.0f} % of the paper, so neither unstated support parameter "
         "explains the paper's numbers on its own."
     )
