@@ -8,7 +8,8 @@ import pytest
 import yaml
 from workflow_helpers import REPO
 
-from corrugation.study.paper import COMPARISON_COLUMNS, VERDICT_RULE
+from corrugation.report.findings.paper import VERDICT_RULE
+from corrugation.study.paper import COMPARISON_COLUMNS
 
 
 def reduced_paper_config() -> dict:
