@@ -90,6 +90,11 @@ def test_html_opens_with_the_findings(built):
     topics = {f.topic for f in built["content"].findings}
     assert {"sensitivity", "critical_speed", "contact_loss", "runs"} <= topics
     assert section.count('class="warn"') == sum(f.warning for f in built["content"].findings)
+    tabled = [f for f in built["content"].findings if f.table is not None]
+    assert section.count('class="finding-table"') == len(tabled)
+    for finding in tabled:  # a compact table's cells are in the findings, under its sentence
+        cell = str(markupsafe.escape(finding.table.iloc[0, -2]))
+        assert f"<td>{cell}</td>" in section
 
 
 def test_pdf_is_a_pdf_with_one_page_per_layout_page(built):
