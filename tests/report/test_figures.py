@@ -57,7 +57,8 @@ def test_only_figures_whose_data_exists(synthetic_study, tmp_path):
     results = read_parquet_checked(synthetic_study["results"], "results")
     sobol_only = tmp_path / "results.parquet"
     write_parquet_atomic(results[results["design"] == "sobol"], sobol_only, "results")
-    tables = {k: v for k, v in synthetic_study["tables"].items() if k.startswith("sobol")}
+    kept = ("sobol", "track")  # rule track's tables: every vehicle study has them
+    tables = {k: v for k, v in synthetic_study["tables"].items() if k.startswith(kept)}
     written = make_figures(config, sobol_only, tables, {}, tmp_path / "figures")
     names = {p.stem for p in written}
     assert names == {

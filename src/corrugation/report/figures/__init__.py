@@ -204,7 +204,7 @@ def study_figures(
             *morris_figure(tables.get("morris")),
             *calibration_figures(config, tables),
             *paper_figures(every_tables, (config.get("fixed") or {}).get("params")),
-            *track_figures(config["model"], results, tables),
+            *track_figures(config.get("model"), results, tables),
         ]
 
 
