@@ -6,8 +6,10 @@ order. Each finder says nothing when its table or metric is absent, so a study w
 a design says nothing about it. A study kind adds its own sentences by appending a
 finder (same signature, returning `[]` when its tables are absent) to `FINDERS`, or by
 passing ready sentences to `findings(..., extra=[...])` (`write_report`'s
-`extra_findings`). One module per topic: `sensitivity`, `critical_speed`, `runs`
-(contact loss and failed runs); `words` names quantities with their units.
+`extra_findings`). One module per topic: `paper` (a paper check), `calibration` (its
+verdict), `variance_share`, `sensitivity`, `critical_speed`, `runs` (contact loss and
+failed runs); `words` names quantities with their units. Every sentence the report
+generates is written here: the notes of the report's tables quote these modules.
 
 The rules the sentences apply, each stated where it is used:
 
@@ -29,7 +31,9 @@ from collections.abc import Iterable
 import pandas as pd
 
 from corrugation.report.findings.base import Finder, Finding
+from corrugation.report.findings.calibration import calibration_findings
 from corrugation.report.findings.critical_speed import POOR_FIT_SHARE, critical_speed_findings
+from corrugation.report.findings.paper import paper_findings
 from corrugation.report.findings.runs import CLEAR_SPLIT, contact_loss_findings, run_findings
 from corrugation.report.findings.sensitivity import (
     INTERACTION_MIN,
@@ -40,6 +44,7 @@ from corrugation.report.findings.sensitivity import (
     sobol_findings,
     suggested_n,
 )
+from corrugation.report.findings.variance_share import variance_share_findings
 
 __all__ = [
     "FINDERS",
@@ -49,16 +54,19 @@ __all__ = [
     "TOPIC_TITLES",
     "Finder",
     "Finding",
+    "calibration_findings",
     "contact_loss_findings",
     "critical_speed_findings",
     "findings",
     "grouped",
     "morris_findings",
     "overlapping_neighbours",
+    "paper_findings",
     "reading_rules",
     "run_findings",
     "sobol_findings",
     "suggested_n",
+    "variance_share_findings",
 ]
 
 TOPIC_TITLES = {
@@ -71,6 +79,9 @@ TOPIC_TITLES = {
 
 
 FINDERS: list[Finder] = [
+    paper_findings,
+    calibration_findings,
+    variance_share_findings,
     sobol_findings,
     morris_findings,
     critical_speed_findings,
@@ -101,10 +112,10 @@ def reading_rules(items: list[Finding]) -> str:
         rules.append(
             "ST is the share of an output's variance a parameter accounts for, alone and "
             "through interactions; parameters are ranked by ST, those below "
-            f"{NEGLIGIBLE_ST} are not ranked; two neighbours in the ranking are told apart "
-            "when their 95 % intervals do not overlap, and the n suggested otherwise is "
+            f"{NEGLIGIBLE_ST} are not ranked. Two neighbours in the ranking are told apart "
+            "when their 95 % intervals do not overlap; the n suggested otherwise is "
             "n·((c_i + c_j)/(ST_i − ST_j))², from the 1/√n shrinking of the intervals, "
-            f"rounded up to a power of two; ST − S1 ≥ {INTERACTION_MIN}, beyond its "
+            f"rounded up to a power of two. An ST − S1 ≥ {INTERACTION_MIN}, beyond its "
             "uncertainty, counts as an interaction."
         )
     elif "sensitivity" in topics:
