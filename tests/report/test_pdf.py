@@ -14,6 +14,7 @@ import pypdf
 import pytest
 
 from corrugation.report.content import TableEntry, read_content
+from corrugation.report.findings import Finding
 from corrugation.report.pdf import (
     MAX_CELL_CHARS,
     MAX_FIGURE_HEIGHT_IN,
@@ -187,3 +188,16 @@ def test_table_cells_cut_and_number_columns_found():
     assert (data["number"], data["header"], data["note"]) == (4, ["name", "value", "n"], "a note")
     empty = table_data(1, TableEntry("e", "E", frame.iloc[:0]))
     assert empty["rows"] == [] and empty["numeric"] == [False, False, False]
+
+
+def test_a_findings_compact_table_sits_under_its_sentence(content):
+    table = pd.DataFrame({"variant": ["soft", "stiff"], "critical speed (km/h)": ["118", "143"]})
+    compact = Finding("critical_speed", "The critical speed rises with the support.", table=table)
+    short = dataclasses.replace(
+        content, findings=[compact], figures=[], tables=[], seeds=None, versions=None
+    )
+    page = squash(pypdf.PdfReader(io.BytesIO(render_pdf(short))).pages[0].extract_text())
+    sentence = squash(compact.text)
+    assert sentence in page
+    after = page[page.index(sentence) + len(sentence) :]
+    assert after.startswith("variantcriticalspeed(km/h)soft118stiff143")

@@ -53,6 +53,7 @@ VERSIONED_PACKAGES = (
     "snakemake",
     "jinja2",
     "pyyaml",
+    "typst",
 )
 KNOWN_INPUTS = ("depth_mm", "wavelength_m", "axle_load_t", "speed_kmh", "x1", "x2", "x3")
 

@@ -116,6 +116,21 @@ def _figure_data(number: int, entry: FigureEntry) -> dict:
     }
 
 
+def _finding_data(finding) -> dict:
+    """A finding's sentence, whether it warns, and its compact table (or None)."""
+    table = None
+    if finding.table is not None:
+        frame = finding.table.astype(str)
+        rows = [[_cut(cell) for cell in row] for row in frame.itertuples(index=False)]
+        columns = list(zip(*rows, strict=True)) if rows else [()] * frame.shape[1]
+        table = {
+            "header": [str(c) for c in frame.columns],
+            "rows": rows,
+            "numeric": [bool(col) and all(map(_is_number, col)) for col in columns],
+        }
+    return {"text": finding.text, "warning": finding.warning, "table": table}
+
+
 def _meta(content: ReportContent) -> str:
     runs = content.summary.frame
     unique = runs[runs["design"] == "all (unique runs)"]
@@ -150,7 +165,7 @@ def report_data(content: ReportContent) -> dict:
         "meta": _meta(content),
         "footer": f"{title} · {content.generated_utc}",
         "findings": [
-            {"title": topic, "items": [{"text": f.text, "warning": f.warning} for f in items]}
+            {"title": topic, "items": [_finding_data(f) for f in items]}
             for topic, items in content.findings_by_topic()
         ],
         "rules": content.findings_rules(),

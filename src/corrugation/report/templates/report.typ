@@ -88,14 +88,30 @@
   #text(8pt)[Figure #f.number. #f.title. #f.caption]
 ]
 
-// A finding as a bullet with a hanging indent; a warning in red behind a bar instead.
-#let finding(f) = if f.warning {
-  block(stroke: (left: 2.2pt + warn), inset: (left: 8pt, y: 1pt), above: 0.7em)[
-    #set text(fill: warn)
-    Warning: #f.text
-  ]
-} else {
-  block(above: 0.7em, inset: (left: 8pt))[#place(dx: -8pt)[•]#f.text]
+// A finding's compact table (many groups compared at once), small, under its sentence.
+#let finding-table(t) = block(above: 0.4em, inset: (left: 8pt), table(
+  columns: t.header.len(),
+  align: (x, y) => if t.numeric.at(x) { right } else { left },
+  stroke: none,
+  inset: (x: 4pt, y: 1.6pt),
+  table.hline(stroke: 0.6pt + rule),
+  table.header(..t.header.map(c => text(7pt, weight: "bold", c)), table.hline(stroke: 0.4pt + rule)),
+  ..t.rows.flatten().map(c => text(7pt, c)),
+  table.hline(stroke: 0.6pt + rule),
+))
+
+// A finding as a bullet with a hanging indent; a warning in red behind a bar instead;
+// its compact table, if it has one, below it.
+#let finding(f) = {
+  if f.warning {
+    block(stroke: (left: 2.2pt + warn), inset: (left: 8pt, y: 1pt), above: 0.7em)[
+      #set text(fill: warn)
+      Warning: #f.text
+    ]
+  } else {
+    block(above: 0.7em, inset: (left: 8pt))[#place(dx: -8pt)[•]#f.text]
+  }
+  if f.table != none { finding-table(f.table) }
 }
 
 = #data.title
