@@ -8,7 +8,8 @@ min_version("9.0")
 # A study named with --configfile stands alone: it is not merged into the default study.
 # The default config is checked before it loads (a YTE-templated one would run code).
 if not workflow.overwrite_configfiles:
-    from corrugation.study.config import ConfigError, check_yaml_file
+    from corrugation.study.errors import ConfigError
+    from corrugation.study.strict_yaml import check_yaml_file
 
     try:
         check_yaml_file("config/config.yaml")

@@ -87,8 +87,8 @@ def run_study(config: dict, cores: int, target: str) -> dict:
 
 def sample_runs(config: dict, n: int) -> dict:
     """Time `n` runs of the study's design, evenly spaced, in this process."""
-    from corrugation.study.config import MODEL_INPUTS, model_parameters
     from corrugation.study.models import evaluate
+    from corrugation.study.settings import MODEL_INPUTS, model_parameters
     from corrugation.study.shards import sharded_design
 
     design = sharded_design(config).drop_duplicates("run_id")

@@ -10,7 +10,7 @@ from snakemake.utils import validate
 
 from corrugation import MODEL_VERSION, Scenario, simulate
 from corrugation.study.config import check_config
-from corrugation.study.design import run_id, run_settings
+from corrugation.study.identity import run_id, run_settings
 
 ROOT = Path(__file__).resolve().parents[1]
 CANONICAL = Scenario(depth_mm=0.5, wavelength_m=0.2, axle_load_t=14.0, speed_kmh=100.0)

@@ -301,7 +301,7 @@ def test_the_memory_estimate_bounds_the_measured_peak():
 
 
 def test_minus_zero_and_zero_give_the_same_run_id():
-    from corrugation.study.design import run_id
+    from corrugation.study.identity import run_id
 
     settings = {"model": "vehicle_track"}
     assert run_id(NOMINAL | {"depth_mm": -0.0}, settings) == run_id(

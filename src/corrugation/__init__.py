@@ -3,17 +3,9 @@
 The public API is `Scenario`, `simulate` and the track's `receptance`; see README.md.
 """
 
-from importlib.metadata import PackageNotFoundError, version
-
-# First: the compiled kernels' cache key (`corrugation.jit`) reads it while the imports
-# below decorate them.
-try:
-    __version__ = version("corrugation")
-except PackageNotFoundError:  # running from a source tree that is not installed
-    __version__ = "0+unknown"
-
-from corrugation.scenario import ModelParameters, Scenario  # noqa: E402
-from corrugation.simulation import (  # noqa: E402
+from corrugation._version import __version__
+from corrugation.scenario import ModelParameters, Scenario
+from corrugation.simulation import (
     MODEL_VERSION,
     SimulationError,
     SimulationResult,

@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numba as nb
 
-from corrugation import __version__
+from corrugation._version import __version__
 
 __all__ = ["cache_dir", "kernel_key", "njit"]
 

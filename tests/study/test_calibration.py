@@ -13,17 +13,14 @@ import pytest
 import yaml
 from test_config import DELETE, validated, with_change
 
+from corrugation.report.findings.calibration import calibration_findings
 from corrugation.scenario import ModelParameters
-from corrugation.study.calibration import (
-    calibration_findings,
-    influence,
-    misfit,
-    relative_residuals,
-    sample_box,
-)
-from corrugation.study.config import ConfigError, design_settings
-from corrugation.study.design import build_design, run_id, run_settings
+from corrugation.study.calibration.design import sample_box
+from corrugation.study.calibration.misfit import influence, misfit, relative_residuals
+from corrugation.study.design import build_design
+from corrugation.study.errors import ConfigError
 from corrugation.study.factors import factor_value
+from corrugation.study.identity import design_settings, run_id, run_settings
 from corrugation.study.sensitivity import group_shares
 
 K_S = "supports.stiffness_n_per_m"
@@ -196,7 +193,7 @@ def test_a_box_that_leaves_no_travel_names_the_box_not_fixed_params():
 @pytest.mark.filterwarnings("ignore:overflow encountered")
 def test_a_misfit_that_is_not_finite_is_not_called_a_failed_run():
     """A calibrate job whose runs all succeeded says so, whatever the misfit does."""
-    from corrugation.study.calibration import calibrate
+    from corrugation.study.calibration.tables import calibrate
 
     section = validated(calibration())["calibration"]
     rows = [
@@ -389,7 +386,7 @@ def test_a_calibration_box_of_20_parameters_checks_a_linear_number_of_corners(mo
             config["calibration"]["parameters"][name] = {"min": 0.9 * value, "max": 1.1 * value}
         return config
 
-    import corrugation.study.calibration as calibration_module
+    import corrugation.study.calibration.checks as calibration_module
 
     travels = []
     travel = calibration_module.corner_travel_m

@@ -19,18 +19,14 @@ from snakemake.utils import validate
 
 from corrugation import ModelParameters
 from corrugation.scenario import PLAUSIBLE_RANGES
-from corrugation.study import config as config_module
-from corrugation.study.config import (
-    ConfigError,
-    check_config,
-    check_yaml_file,
-    design_settings,
-    format_schema_error,
-    over_budget,
-    travel_m,
-    with_yaml12_numbers,
-)
+from corrugation.study import corners as corners_module
+from corrugation.study.budget import over_budget, travel_m
+from corrugation.study.config import check_config
+from corrugation.study.errors import ConfigError
 from corrugation.study.factors import factor_value
+from corrugation.study.identity import design_settings
+from corrugation.study.schema import format_schema_error, with_yaml12_numbers
+from corrugation.study.strict_yaml import check_yaml_file
 
 SCHEMA = str(Path(__file__).resolve().parents[2] / "workflow" / "schemas" / "config.schema.yaml")
 
@@ -623,14 +619,14 @@ def screening(n_params: int) -> dict:
 def count_point_checks(monkeypatch, config: dict, most: int) -> int:
     """How many corners `check_config` checks; fails at once beyond `most` (2^n would)."""
     calls = []
-    checked = config_module._corner_problem
+    checked = corners_module.corner_problem
 
     def counted(point, whole_config):
         calls.append(point)
         assert len(calls) <= most, f"over {most} corners checked: exponential in the factors"
         return checked(point, whole_config)
 
-    monkeypatch.setattr(config_module, "_corner_problem", counted)
+    monkeypatch.setattr(corners_module, "corner_problem", counted)
     validated(config)
     return len(calls)
 

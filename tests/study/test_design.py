@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 from test_config import ishigami, validated, vehicle, with_change
 
-from corrugation.study.design import build_design, run_id, run_settings
+from corrugation.study.design import build_design
+from corrugation.study.identity import run_id, run_settings
 from corrugation.study.space import to_unit
 
 
@@ -93,7 +94,7 @@ def test_an_override_that_restates_a_default_changes_nothing():
 
 
 def test_run_id_includes_the_model_version(monkeypatch):
-    import corrugation.study.design as design
+    import corrugation.study.identity as design
 
     config = validated(vehicle())
     before = build_design(config)["run_id"]

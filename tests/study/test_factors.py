@@ -7,10 +7,12 @@ import pytest
 from test_config import DELETE, validated, vehicle, with_change
 
 from corrugation import ModelParameters, Scenario, simulate
-from corrugation.study.config import ConfigError, design_base, study_inputs
-from corrugation.study.design import build_design, run_id, run_settings
+from corrugation.study.design import build_design
+from corrugation.study.errors import ConfigError
 from corrugation.study.factors import factor_label, row_parameters, split_row
+from corrugation.study.identity import run_id, run_settings
 from corrugation.study.runner import run_shard
+from corrugation.study.settings import design_base, study_inputs
 from corrugation.study.shards import write_design
 
 K_S = "supports.stiffness_n_per_m"

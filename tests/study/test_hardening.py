@@ -15,17 +15,15 @@ import pytest
 from test_config import ishigami as ishigami_config
 from test_config import validated, vehicle, with_change
 
+from corrugation.study.budget import design_row_count
 from corrugation.study.cache import RunCache, checksum
-from corrugation.study.config import (
-    ConfigError,
-    check_yaml_file,
-    design_row_count,
-    made_from,
-)
 from corrugation.study.design import build_design
+from corrugation.study.errors import ConfigError
+from corrugation.study.identity import made_from
 from corrugation.study.io import SchemaVersionError, read_footer
 from corrugation.study.runner import check_results_dir, gather, metric_dtypes, run_shard
 from corrugation.study.shards import count_distinct_runs, shard_count, shard_name, write_design
+from corrugation.study.strict_yaml import check_yaml_file
 
 ISHIGAMI_METRICS = {"y": 1.5, "wall_s": 1e-6}
 

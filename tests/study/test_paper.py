@@ -11,8 +11,8 @@ import yaml
 from snakemake.utils import validate
 from test_config import validated
 
-from corrugation.study.config import ConfigError
 from corrugation.study.design import build_design
+from corrugation.study.errors import ConfigError
 from corrugation.study.paper import (
     CLAIMS,
     COMPARISON_COLUMNS,

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import copy
 import hashlib
-import json
 from pathlib import Path
 
 import numpy as np
@@ -17,9 +16,12 @@ from snakemake.utils import validate
 
 from corrugation import Scenario, simulate
 from corrugation.solver.discretisation import Discretisation
-from corrugation.study.config import ConfigError, check_config, format_schema_error
-from corrugation.study.design import _canonical, build_design, run_settings, verify_run_ids
+from corrugation.study.config import check_config
+from corrugation.study.design import build_design, verify_run_ids
+from corrugation.study.errors import ConfigError
+from corrugation.study.identity import canonical_json, run_settings
 from corrugation.study.runner import run_shard
+from corrugation.study.schema import format_schema_error
 from corrugation.study.shards import write_design
 from corrugation.study.variants import study_grid_factors, variant_fixed
 
@@ -76,7 +78,7 @@ def test_default_study_run_ids_are_unchanged():
     inputs = table.loc[sampled, list(config["parameters"])].itertuples(index=False)
     rows = [" ".join(f"{value:.8g}" for value in row) for row in inputs]
     assert sha256_lines(rows) == DEFAULT_SAMPLED_INPUTS_SHA256
-    settings = json.dumps(_canonical(run_settings(config)), sort_keys=True)
+    settings = canonical_json(run_settings(config))
     assert sha256_lines([settings]) == DEFAULT_SETTINGS_SHA256
     verify_run_ids(table, config)
 

@@ -9,16 +9,12 @@ import jsonschema
 from snakemake.exceptions import WorkflowError
 from snakemake.utils import validate
 
-from corrugation.study.config import (
-    ConfigError,
-    check_config,
-    check_yaml_file,
-    design_settings,
-    format_schema_error,
-    history_memory_mb,
-    made_from,
-    with_yaml12_numbers,
-)
+from corrugation.study.budget import history_memory_mb
+from corrugation.study.config import check_config
+from corrugation.study.errors import ConfigError
+from corrugation.study.identity import design_settings, made_from
+from corrugation.study.schema import format_schema_error, with_yaml12_numbers
+from corrugation.study.strict_yaml import check_yaml_file
 from corrugation.study.cache import CacheFormatError, check_format
 from corrugation.study.design import verify_run_ids
 from corrugation.study.io import SchemaVersionError, read_parquet_checked
@@ -148,7 +144,7 @@ def history_mem_mb(wildcards):
 
 
 def history_made_from(wildcards):
-    """The config hash a history table carries (`config.made_from`)."""
+    """The config hash a history table carries (`identity.made_from`)."""
     return made_from(config, "history", wildcards.name)
 
 

@@ -2,7 +2,7 @@
 # config, apart from common.smk so that those two stages can be included without the
 # config checks and the results-directory scan (tests/workflow/test_report_rules.py
 # does). Kept out of the rule files, which `snakemake --lint` wants free of functions.
-from corrugation.study.config import made_from
+from corrugation.study.identity import made_from
 from corrugation.study.variants import study_designs, study_grid_factors
 
 ANALYSIS_RESULTS = f"results/{config['study']}/results.parquet"
@@ -18,7 +18,7 @@ CALIBRATION_KINDS = (
 
 
 def report_made_from(wildcards):
-    """The config hash of the figures and the report (`config.made_from`): a params
+    """The config hash of the figures and the report (`identity.made_from`): a params
     value, so that Snakemake remakes them when any key of the config changes."""
     return made_from(config, "report")
 

@@ -1,6 +1,6 @@
 """rule calibrate: the calibration's tables from results.parquet and the run cache."""
 
-from corrugation.study.calibration import write_calibration_tables
+from corrugation.study.calibration.tables import write_calibration_tables
 from corrugation.study.joblog import logged_job
 
 with logged_job(snakemake.log[0], "calibrate"):  # noqa: F821 (snakemake is injected)

@@ -1,9 +1,9 @@
 """The calibration's part of the report: the misfit map and the tables with the verdict.
 
 `calibration_figures` draws the misfit of every sample over the two parameters the
-misfit depends on most (`study.calibration.influence`); `calibration_tables` gives the
-tables (as plain frames, which `report.content` formats) with the verdict sentences of
-`study.calibration.calibration_findings` as the first table's note.
+misfit depends on most (`study.calibration.misfit.influence`); `calibration_tables`
+gives the tables (as plain frames, which `report.content` formats) with the verdict
+sentences (`report.findings.calibration`) as the first table's note.
 """
 
 from __future__ import annotations
@@ -14,7 +14,6 @@ from matplotlib.colors import LogNorm
 from matplotlib.figure import Figure
 from matplotlib.patches import Rectangle
 
-from corrugation.study.calibration import calibration_findings
 from corrugation.study.factors import factor_label
 
 __all__ = ["FIGURE_KINDS", "calibration_figures", "calibration_tables"]
@@ -94,13 +93,15 @@ def _plausible_box(ax, by_name: pd.DataFrame, x: str, y: str) -> None:
                            ls="--", lw=1.0, color="tab:orange"))  # fmt: skip
 
 
-def calibration_tables(config: dict, tables: dict[str, pd.DataFrame]) -> list[dict]:
+def calibration_tables(
+    config: dict, tables: dict[str, pd.DataFrame], verdict: list[str]
+) -> list[dict]:
     """The calibration's report tables: `{key, title, frame, note}` each, the verdict
-    sentences in the first one's note. Empty without a calibration."""
+    sentences (`report.findings.calibration.calibration_findings`) in the first one's
+    note. Empty without a calibration."""
     if "calibration_summary" not in tables or "calibration" not in config:
         return []
     section = config["calibration"]
-    sentences = calibration_findings(tables, section)
     summary = tables["calibration_summary"].copy()
     for column in ("start_misfit", "misfit"):
         summary[column] = 100 * summary[column]
@@ -114,7 +115,7 @@ def calibration_tables(config: dict, tables: dict[str, pd.DataFrame]) -> list[di
             "key": "calibration_summary",
             "title": "Calibration: verdict",
             "frame": summary,
-            "note": " ".join(sentences),
+            "note": " ".join(verdict),
         },
         {
             "key": "calibration_targets",

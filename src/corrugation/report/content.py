@@ -23,7 +23,7 @@ from corrugation import MODEL_VERSION
 from corrugation.report.calibration import calibration_tables
 from corrugation.report.figures import describe_figure, figure_sort_key
 from corrugation.report.findings import Finding, findings, grouped, reading_rules
-from corrugation.study.calibration import calibration_findings
+from corrugation.report.findings.calibration import calibration_findings
 from corrugation.study.factors import is_factor
 from corrugation.study.io import read_parquet_checked
 from corrugation.study.paper import VERDICT_RULE, paper_sentences, paper_tables
@@ -394,10 +394,16 @@ def _study_findings(config: dict, tables: dict[str, pd.DataFrame]) -> list[Findi
     return lines
 
 
+def _verdict(config: dict, tables: dict[str, pd.DataFrame]) -> list[str]:
+    if "calibration_summary" not in tables or "calibration" not in config:
+        return []
+    return calibration_findings(tables, config["calibration"])
+
+
 def _calibration_entries(config: dict, tables: dict[str, pd.DataFrame]) -> list[TableEntry]:
     return [
         TableEntry(e["key"], e["title"], format_table(e["frame"]), e["note"])
-        for e in calibration_tables(config, tables)
+        for e in calibration_tables(config, tables, _verdict(config, tables))
     ]
 
 

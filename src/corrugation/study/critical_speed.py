@@ -149,7 +149,7 @@ def write_critical_speed_tables(
     made_from: str | None = None,
 ) -> None:
     """Read the results table, write `critical_speed.parquet` and `critical_speed_fit.parquet`
-    (tagged `made_from`, the config hash of `config.made_from`)."""
+    (tagged `made_from`, the config hash of `identity.made_from`)."""
     results = read_parquet_checked(results_path, "results")
     rows = results[results["design"] == "grid"]
     if rows.empty:

@@ -8,24 +8,21 @@ SALib samples the unit cube (`space.unit_problem`); `space.from_unit` maps the s
 
 from __future__ import annotations
 
-import hashlib
 import itertools
-import json
 
 import numpy as np
 import pandas as pd
 
-from corrugation import MODEL_VERSION
-from corrugation.scenario import ModelParameters
-from corrugation.study.config import MODEL_INPUTS, design_base, model_parameters, study_inputs
+from corrugation.names import MODEL_INPUTS
+from corrugation.study.calibration.design import calibration_rows
 from corrugation.study.factors import (
     STRING,
     factor_kind,
     factor_value,
     is_factor,
-    merged_overrides,
-    split_row,
 )
+from corrugation.study.identity import run_ids, run_settings
+from corrugation.study.settings import design_base, model_parameters, study_inputs
 from corrugation.study.space import from_unit, unit_problem
 from corrugation.study.variants import VARIANT, variant_configs
 
@@ -35,82 +32,11 @@ __all__ = [
     "grid_design",
     "morris_design",
     "oat_design",
-    "run_id",
-    "run_settings",
     "sobol_design",
     "verify_run_ids",
 ]
 
 DESIGNS = ("oat", "grid", "sobol", "morris")
-RUN_ID_CHARS = 16
-
-
-def _canonical(value):
-    """Floats as `repr(float(x) + 0.0)`, so 0.5, 0.50, 1/2 and numpy's 0.5 hash alike
-    (and -0.0 as 0.0); dict keys sorted."""
-    if isinstance(value, bool) or value is None or isinstance(value, str):
-        return value
-    if isinstance(value, int | float | np.floating | np.integer):
-        return repr(float(value) + 0.0)
-    if isinstance(value, dict):
-        return {str(k): _canonical(v) for k, v in sorted(value.items())}
-    if isinstance(value, list | tuple):
-        return [_canonical(v) for v in value]
-    raise TypeError(f"cannot hash {value!r} of type {type(value).__name__}")
-
-
-def run_settings(config: dict) -> dict:
-    """What every run of the study shares and its result depends on.
-
-    The model parameters enter in full (defaults included), so an override that
-    restates a default hashes like no override at all.
-    """
-    if config["model"] == "ishigami":
-        return {"model": "ishigami"}
-    params = model_parameters(config).identity()
-    return {
-        "model": config["model"],
-        "model_version": MODEL_VERSION,
-        "discretisation": config["fixed"]["discretisation"],
-        "contact": config["fixed"]["contact"],
-        "params": params,
-    }
-
-
-def run_id(inputs: dict, settings: dict) -> str:
-    """sha256 (hex, 16 chars) of the inputs and the shared settings, canonically:
-    the JSON of `{"inputs": {name: repr(float(value))}, "settings": ...}`, keys sorted.
-
-    Model-parameter factors among `inputs` (`group.field`) are not hashed as inputs:
-    they are applied to `settings["params"]`, so the hash covers the run's full model
-    parameters whichever way a value was set."""
-    return _run_ids([inputs], settings)[0]
-
-
-def _settings_text(settings: dict, overrides: dict) -> str:
-    """The settings' canonical JSON, with a row's parameter overrides applied."""
-    if overrides:
-        params = ModelParameters.from_dict(merged_overrides(settings["params"], overrides))
-        settings = settings | {"params": params.identity()}
-    return json.dumps(_canonical(settings), sort_keys=True)
-
-
-def _run_ids(rows: list[dict], settings: dict) -> list[str]:
-    # The settings' JSON is shared by every row with the same overrides: build it once
-    # per distinct set, splice in the inputs.
-    texts: dict[tuple, str] = {}
-    ids = []
-    for row in rows:
-        inputs, overrides = split_row(row)
-        key = tuple(sorted((g, tuple(sorted(v.items()))) for g, v in overrides.items()))
-        if key not in texts:
-            texts[key] = _settings_text(settings, overrides)
-        # What json.dumps would write: a float's repr never needs escaping.
-        pairs = ", ".join(f'"{k}": "{float(v) + 0.0!r}"' for k, v in sorted(inputs.items()))
-        inputs_text = f"{{{pairs}}}"
-        text = f'{{"inputs": {inputs_text}, "settings": {texts[key]}}}'
-        ids.append(hashlib.sha256(text.encode()).hexdigest()[:RUN_ID_CHARS])
-    return ids
 
 
 def _frame(rows: pd.DataFrame, base: dict, names: tuple) -> pd.DataFrame:
@@ -187,8 +113,6 @@ def _design_frames(config: dict) -> dict[str, pd.DataFrame]:
 def calibration_design(section: dict, base: dict, names: tuple) -> pd.DataFrame:
     """Every target scenario at every sample of the box (`study.calibration`):
     `design_index` the sample, `sweep` the target."""
-    from corrugation.study.calibration import calibration_rows  # it builds on this module
-
     rows = calibration_rows(section)
     frame = _frame(rows, base, names)
     frame.insert(0, "sweep", rows["sweep"].astype(str))
@@ -230,7 +154,7 @@ def _one_design(config: dict) -> pd.DataFrame:
         parts.append(frame)
     table = pd.concat(parts, ignore_index=True)
     rows = table[list(names)].to_dict("records")
-    ids = _run_ids(rows, settings)
+    ids = run_ids(rows, settings)
     table.insert(0, "run_id", ids)
     return table.astype({"run_id": str, "design": str, "sweep": str})
 
@@ -254,9 +178,9 @@ def verify_run_ids(
             at = np.flatnonzero(labels == name)
             one = {"model": config["model"], "fixed": variants.get(name, config["fixed"])}
             rows = table.iloc[at][names].to_dict("records")
-            expected[at] = _run_ids(rows, run_settings(one))
+            expected[at] = run_ids(rows, run_settings(one))
     else:
-        expected[:] = _run_ids(table[names].to_dict("records"), run_settings(config))
+        expected[:] = run_ids(table[names].to_dict("records"), run_settings(config))
     found = table["run_id"].to_numpy(dtype=object)
     bad = np.flatnonzero(expected != found)
     if bad.size:

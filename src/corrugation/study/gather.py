@@ -10,7 +10,6 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from corrugation.study.config import MODEL_METRICS
 from corrugation.study.design import verify_run_ids
 from corrugation.study.io import (
     SCHEMA_VERSION,
@@ -18,6 +17,7 @@ from corrugation.study.io import (
     read_parquet_checked,
     write_parquet_atomic,
 )
+from corrugation.study.models import MODEL_METRICS
 from corrugation.study.shard_run import DESIGN_COLUMNS, STATUS_COLUMNS, _log
 
 __all__ = ["ShardFileError", "footer_version", "gather", "read_shard"]

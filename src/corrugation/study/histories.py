@@ -5,7 +5,7 @@ from __future__ import annotations
 import os
 
 from corrugation import ModelParameters, Scenario, simulate
-from corrugation.study.config import MODEL_INPUTS
+from corrugation.names import MODEL_INPUTS
 from corrugation.study.io import write_parquet_atomic
 from corrugation.study.models import run_budget
 from corrugation.study.variants import as_discretisation

@@ -25,7 +25,7 @@ __all__ = [
 SCHEMA_VERSION = "1"
 _KEY = b"corrugation_schema_version"
 _KIND = b"corrugation_kind"
-# What made the table: `config.made_from(config, kind)`, a hash of the config parts that
+# What made the table: `identity.made_from(config, kind)`, a hash of the config parts that
 # decide its content, so that a table left from an edited config is noticed.
 _MADE_FROM = b"corrugation_made_from"
 

@@ -12,11 +12,26 @@ import time
 import pandas as pd
 
 from corrugation import ModelParameters, Scenario, simulate
-from corrugation.study.config import MODEL_INPUTS, MODEL_METRICS
+from corrugation.names import MODEL_INPUTS
+from corrugation.solver.metrics import METRIC_NAMES
 from corrugation.study.factors import is_factor
 from corrugation.study.variants import as_discretisation
 
-__all__ = ["ISHIGAMI_A", "ISHIGAMI_B", "design_inputs", "evaluate", "ishigami", "metric_dtypes"]
+__all__ = [
+    "ISHIGAMI_A",
+    "ISHIGAMI_B",
+    "MODEL_METRICS",
+    "NOT_OUTPUTS",
+    "design_inputs",
+    "evaluate",
+    "ishigami",
+    "metric_dtypes",
+]
+
+# What one run returns: every metric of the simulator, or the Ishigami function's `y`.
+MODEL_METRICS = {"vehicle_track": METRIC_NAMES, "ishigami": ("y", "wall_s")}
+# Timing is not a result: it changes from run to run.
+NOT_OUTPUTS = ("wall_s",)
 
 ISHIGAMI_A = 7.0
 ISHIGAMI_B = 0.1

@@ -353,7 +353,7 @@ def write_sobol_tables(
     made_from: str | None = None,
 ) -> None:
     """Read the results table, write `sobol.parquet` and `sobol_convergence.parquet`
-    (tagged `made_from`, the config hash of `config.made_from`)."""
+    (tagged `made_from`, the config hash of `identity.made_from`)."""
     results = read_parquet_checked(results_path, "results")
     log_failures(results, "sobol", outputs)
     options = {

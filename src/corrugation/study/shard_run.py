@@ -13,13 +13,13 @@ from typing import TextIO
 import pandas as pd
 
 from corrugation import ModelParameters
+from corrugation.names import MODEL_INPUTS
 from corrugation.study.cache import RunCache, metrics_problem
-from corrugation.study.config import MODEL_INPUTS, MODEL_METRICS
 from corrugation.study.design import verify_run_ids
 from corrugation.study.factors import is_factor, row_parameters, split_row
 from corrugation.study.faults import FAULT_ENV, apply_faults, parse_faults
 from corrugation.study.io import read_parquet_checked, write_parquet_atomic
-from corrugation.study.models import design_inputs, evaluate, metric_dtypes
+from corrugation.study.models import MODEL_METRICS, design_inputs, evaluate, metric_dtypes
 from corrugation.study.variants import VARIANT
 
 __all__ = ["DESIGN_COLUMNS", "STATUS_COLUMNS", "StorageError", "cached_run", "run_shard"]

@@ -10,7 +10,6 @@ else counted from the sampled inputs without hashing them (`count_shards`).
 
 from __future__ import annotations
 
-import json
 import math
 from pathlib import Path
 
@@ -18,9 +17,9 @@ import numpy as np
 import pandas as pd
 
 from corrugation.scenario import OPTION_FIELDS
-from corrugation.study.config import made_from
-from corrugation.study.design import _canonical, _design_frames, build_design
+from corrugation.study.design import _design_frames, build_design
 from corrugation.study.factors import is_factor, row_parameters, split_row
+from corrugation.study.identity import canonical_json, made_from
 from corrugation.study.io import read_footer, write_parquet_atomic
 
 __all__ = [
@@ -90,7 +89,7 @@ def _parameters_as_run_sees_them(inputs: pd.DataFrame, config: dict) -> pd.DataF
     keys = {}
     for row in inputs[factors].drop_duplicates().to_dict("records"):
         params = row_parameters(config["fixed"]["params"], split_row(row)[1])
-        keys[tuple(row.values())] = json.dumps(_canonical(params.identity()), sort_keys=True)
+        keys[tuple(row.values())] = canonical_json(params.identity())
     identity = [keys[row] for row in inputs[factors].itertuples(index=False, name=None)]
     return inputs.drop(columns=factors).assign(_identity=identity)
 

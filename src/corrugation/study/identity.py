@@ -1,0 +1,160 @@
+"""Run identity and table provenance: the one canonical JSON that both hash.
+
+`run_id` hashes a run's inputs and the settings every run of its study shares;
+`made_from` hashes the config parts that decide a table. Both write numbers as
+`repr(float(x) + 0.0)` (0.5, 0.50, 1/2 and numpy's 0.5 alike, -0.0 as 0.0) and sort
+keys, so that the same study gives the same bytes on every machine.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+
+import numpy as np
+
+from corrugation.scenario import ModelParameters
+from corrugation.simulation import MODEL_VERSION
+from corrugation.study.calibration.design import design_part
+from corrugation.study.factors import merged_overrides, split_row
+from corrugation.study.io import SCHEMA_VERSION
+from corrugation.study.settings import model_parameters
+
+__all__ = [
+    "RUN_ID_CHARS",
+    "canonical",
+    "canonical_json",
+    "design_settings",
+    "made_from",
+    "run_id",
+    "run_ids",
+    "run_settings",
+]
+
+
+def canonical(value, unknown=None):
+    """`value` with every number as `repr(float(x) + 0.0)` and dict keys as sorted
+    strings; a value of any other type is `unknown(value)`, or a `TypeError` if
+    `unknown` is None (a run's settings hold nothing else)."""
+    if isinstance(value, bool) or value is None or isinstance(value, str):
+        return value
+    if isinstance(value, int | float | np.floating | np.integer):
+        return repr(float(value) + 0.0)
+    if isinstance(value, dict):
+        return {str(k): canonical(v, unknown) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [canonical(v, unknown) for v in value]
+    if unknown is not None:
+        return unknown(value)
+    raise TypeError(f"cannot hash {value!r} of type {type(value).__name__}")
+
+
+def canonical_json(value, unknown=None) -> str:
+    """The JSON of `canonical(value, unknown)`, keys sorted at every level."""
+    return json.dumps(canonical(value, unknown), sort_keys=True)
+
+
+RUN_ID_CHARS = 16
+
+
+def run_settings(config: dict) -> dict:
+    """What every run of the study shares and its result depends on.
+
+    The model parameters enter in full (defaults included), so an override that
+    restates a default hashes like no override at all.
+    """
+    if config["model"] == "ishigami":
+        return {"model": "ishigami"}
+    params = model_parameters(config).identity()
+    return {
+        "model": config["model"],
+        "model_version": MODEL_VERSION,
+        "discretisation": config["fixed"]["discretisation"],
+        "contact": config["fixed"]["contact"],
+        "params": params,
+    }
+
+
+def run_id(inputs: dict, settings: dict) -> str:
+    """sha256 (hex, 16 chars) of the inputs and the shared settings, canonically:
+    the JSON of `{"inputs": {name: repr(float(value))}, "settings": ...}`, keys sorted.
+
+    Model-parameter factors among `inputs` (`group.field`) are not hashed as inputs:
+    they are applied to `settings["params"]`, so the hash covers the run's full model
+    parameters whichever way a value was set."""
+    return run_ids([inputs], settings)[0]
+
+
+def _settings_text(settings: dict, overrides: dict) -> str:
+    """The settings' canonical JSON, with a row's parameter overrides applied."""
+    if overrides:
+        params = ModelParameters.from_dict(merged_overrides(settings["params"], overrides))
+        settings = settings | {"params": params.identity()}
+    return canonical_json(settings)
+
+
+def run_ids(rows: list[dict], settings: dict) -> list[str]:
+    # The settings' JSON is shared by every row with the same overrides: build it once
+    # per distinct set, splice in the inputs.
+    texts: dict[tuple, str] = {}
+    ids = []
+    for row in rows:
+        inputs, overrides = split_row(row)
+        key = tuple(sorted((g, tuple(sorted(v.items()))) for g, v in overrides.items()))
+        if key not in texts:
+            texts[key] = _settings_text(settings, overrides)
+        # What json.dumps would write: a float's repr never needs escaping.
+        pairs = ", ".join(f'"{k}": "{float(v) + 0.0!r}"' for k, v in sorted(inputs.items()))
+        inputs_text = f"{{{pairs}}}"
+        text = f'{{"inputs": {inputs_text}, "settings": {texts[key]}}}'
+        ids.append(hashlib.sha256(text.encode()).hexdigest()[:RUN_ID_CHARS])
+    return ids
+
+
+DESIGN_KEYS = ("model", "fixed", "parameters", "base", "designs", "shard_size", "variants")
+
+
+def design_settings(config: dict) -> dict:
+    """The part of the config that decides the design table (and so every shard)."""
+    settings = {key: config[key] for key in DESIGN_KEYS if key in config}
+    if "calibration" in config:
+        settings["calibration"] = design_part(config["calibration"])
+    return settings
+
+
+# Which config parts decide each kind of table (besides the model and schema versions).
+ANALYSIS_KINDS = ("sobol", "sobol_convergence", "morris", "critical_speed", "critical_speed_fit")
+
+
+def made_from(config: dict, kind: str, name: str | None = None) -> str:
+    """A hash (16 hex) of what decides a table of `kind`: the design settings for the
+    design, shards and results (`name` unused); the model, fixed settings and the entry
+    `name` for a history; the design settings, outputs and `allow_incomplete_sobol` for
+    the analysis tables; the whole config for the figures and the report. Every table
+    carries it (`io.write_parquet_atomic`), and a table whose hash is not the current
+    config's is rebuilt (`results_dir.check_results_dir`)."""
+    if kind in ("design", "shard", "results"):
+        parts = {"design": design_settings(config)}
+    elif kind == "history":
+        entry = next(e for e in config["histories"] if e["name"] == name)
+        parts = {"model": config["model"], "fixed": config["fixed"], "entry": entry}
+    elif kind in ANALYSIS_KINDS:
+        parts = {
+            "design": design_settings(config),
+            "outputs": config["outputs"],
+            "allow_incomplete_sobol": config.get("allow_incomplete_sobol", False),
+        }
+    elif kind == "report":
+        # figures and report: they draw and print from the whole config (its
+        # Configuration section, paper_check, the histories' names), so any change
+        # remakes them (Snakemake's params trigger, workflow/rules/report.smk)
+        parts = {"config": config}
+    elif kind.startswith("calibration_"):
+        # rule calibrate: the sample runs, and every setting of the refinement
+        parts = {"design": design_settings(config), "calibration": config.get("calibration"),
+                 "fixed": config["fixed"]}  # fmt: skip
+    else:
+        raise ValueError(f"no table kind {kind!r}")
+    parts |= {"kind": "history" if kind == "history" else "study", "model_version":
+              MODEL_VERSION, "schema_version": SCHEMA_VERSION}  # fmt: skip
+    return hashlib.sha256(canonical_json(parts, unknown=repr).encode()).hexdigest()[:16]

@@ -1,0 +1,127 @@
+"""The schema stage of a config (`workflow/schemas/config.schema.yaml`): numbers read
+as YAML 1.2 reads them, and each validation error worded as one line naming the key,
+its value and what is allowed."""
+
+from __future__ import annotations
+
+from corrugation.names import MODEL_INPUTS
+from corrugation.study.errors import short
+from corrugation.study.strict_yaml import check_config_size, looks_numeric, yaml12_float
+
+__all__ = ["format_schema_error", "with_yaml12_numbers"]
+
+
+def with_yaml12_numbers(config: dict, schema) -> dict:
+    """`config` (changed in place) with every string where `schema` (a dict, or the path
+    of workflow/schemas/config.schema.yaml) wants a number and
+    YAML 1.2 reads a float (`5.0e6`, `1e-3`) made that float, as YAML 1.2 would have
+    read it; anything else is left for the schema to refuse. Inside the free-form
+    `fixed.params` groups every such string is converted (their string fields hold
+    names). Refuses an alias bomb first (`check_config_size`)."""
+    check_config_size(config)
+    if not isinstance(schema, dict):
+        import yaml
+
+        with open(schema) as handle:
+            schema = yaml.safe_load(handle)
+    return _numbers(config, schema, schema)
+
+
+def _resolved(schema: dict, root: dict) -> list[dict]:
+    """`schema` and its `anyOf`/`oneOf` alternatives, `$ref`s followed."""
+    if "$ref" in schema:
+        node = root
+        for part in schema["$ref"].removeprefix("#/").split("/"):
+            node = node[part]
+        schema = {**node, **{k: v for k, v in schema.items() if k != "$ref"}}
+    found = [schema]
+    for key in ("anyOf", "oneOf"):
+        for alternative in schema.get(key, []):
+            found += _resolved(alternative, root)
+    return found
+
+
+def _types(schema: dict) -> list:
+    kind = schema.get("type", [])
+    return kind if isinstance(kind, list) else [kind]
+
+
+def _numbers(value, schema: dict, root: dict):
+    schemas = _resolved(schema, root)
+    if isinstance(value, str):
+        if any("number" in _types(s) for s in schemas):
+            number = yaml12_float(value)
+            return value if number is None else number
+        return value
+    if isinstance(value, dict):
+        for key, item in value.items():
+            for s in schemas:
+                sub = _property_schema(s, key)
+                if sub is not None:
+                    value[key] = _numbers(item, sub, root)
+                    break
+    elif isinstance(value, list):
+        for s in schemas:
+            if isinstance(s.get("items"), dict):
+                value[:] = [_numbers(item, s["items"], root) for item in value]
+                break
+    return value
+
+
+# A mapping the schema leaves open (a `fixed.params` group): any YAML 1.2 float converts.
+_FREE_NUMBER = {"type": ["number", "string"]}
+
+
+def _property_schema(schema: dict, key) -> dict | None:
+    if "object" not in _types(schema) and "properties" not in schema:
+        return None
+    if key in schema.get("properties", {}):
+        return schema["properties"][key]
+    extra = schema.get("additionalProperties")
+    if isinstance(extra, dict):
+        return extra
+    if extra is None and not schema.get("properties"):
+        return _FREE_NUMBER
+    return None
+
+
+def format_schema_error(error) -> str:
+    """One line for a `jsonschema.ValidationError`: the key, its value, what is allowed."""
+    path = ".".join(str(p) for p in error.absolute_path)
+    where = f" {path}" if path else ""
+    value = error.instance
+    if error.validator == "additionalProperties":
+        allowed = ", ".join(error.schema.get("properties", {})) or "none"
+        known = set(error.schema.get("properties", {}))
+        extra = ", ".join(repr(k) for k in value if k not in known)
+        return f"config{where}: unknown key {extra}; allowed keys: {allowed}"
+    if error.validator == "required":
+        return f"config{where}: {error.message}"
+    if error.validator in ("maxProperties", "maxItems"):
+        limit = error.validator_value
+        return f"config{where}: {len(value)} entries; at most {limit} allowed (the schema)"
+    if error.validator == "type" and isinstance(value, str) and looks_numeric(value):
+        if "integer" in error.validator_value:
+            return (
+                f"config{where} = {value!r} was read as a string, not a number: an integer "
+                "is wanted here; write its digits (e.g. 1000000000 for 1e9), unquoted"
+            )
+        return f"config{where} = {value!r} was read as a string, not a number; unquote it"
+    if error.validator == "enum":
+        allowed = ", ".join(map(str, error.schema["enum"]))
+        if "propertyNames" in error.schema_path:
+            return f"config{where}: unknown name {value!r}; allowed: {allowed}"
+        return f"config{where} = {value!r} is not allowed; allowed: {allowed}"
+    if error.validator == "anyOf" and path.endswith("discretisation"):
+        return (
+            f"config{where} = {short(value)} is not allowed; allowed: converged, paper, or "
+            "an explicit step {dt_s: seconds > 0 and <= 0.05, elements_per_bay: 1 to 64}"
+        )
+    if error.validator == "anyOf" and "propertyNames" in error.schema_path:
+        names = dict.fromkeys(n for inputs in MODEL_INPUTS.values() for n in inputs)
+        return (
+            f"config{where}: unknown name {value!r}; allowed: {', '.join(names)}, "
+            "or a model parameter written group.field (e.g. supports.stiffness_n_per_m)"
+        )
+    message = error.message if len(error.message) <= 160 else error.message[:157] + "..."
+    return f"config{where} = {short(value)}: {message}"

@@ -1,0 +1,159 @@
+"""The import graph of `src/corrugation`, read from the source (`ast`, function-local
+imports included): no cycles, and no layer importing one above it.
+
+Layers, lowest first: `model` (the physics), `solver`, `study`, `report`, `cli`. An
+import of `a.b.c` runs the package `a.b` first, so it counts as importing its
+`__init__` too, unless the importer lies in `a.b` itself (then `a.b` is already
+running) or `a.b` is the root: `corrugation/__init__.py`, the public API, runs before
+any submodule, whoever asks for it.
+"""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import pytest
+
+SRC = Path(__file__).resolve().parents[1] / "src"
+ROOT = "corrugation"
+
+
+def _modules() -> dict[str, Path]:
+    modules = {}
+    for path in sorted((SRC / ROOT).rglob("*.py")):
+        parts = path.relative_to(SRC).with_suffix("").parts
+        modules[".".join(parts[:-1] if parts[-1] == "__init__" else parts)] = path
+    return modules
+
+
+MODULES = _modules()
+
+
+def _owner(name: str) -> str | None:
+    """The module of ours that a dotted name is, or lies in (`a.b.func` -> `a.b`)."""
+    while name and name not in MODULES:
+        name = name.rpartition(".")[0]
+    return name or None
+
+
+def _packages(module: str, importer: str) -> set[str]:
+    """The packages an import of `module` by `importer` runs first: not the root, not
+    those `importer` lies in."""
+    parts = module.split(".")
+    packages = {".".join(parts[:i]) for i in range(2, len(parts))}
+    return {p for p in packages if not importer.startswith(f"{p}.")}
+
+
+def _imported(module: str) -> set[str]:
+    """Every module of ours that `module` imports, anywhere in its body."""
+    path = MODULES[module]
+    package = module if path.name == "__init__.py" else module.rpartition(".")[0]
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text(), str(path))):
+        if isinstance(node, ast.Import):
+            names = [alias.name for alias in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            base = node.module or ""
+            if node.level:
+                stem = package.split(".")[: len(package.split(".")) - node.level + 1]
+                base = ".".join([*stem, base] if base else stem)
+            names = [f"{base}.{alias.name}" for alias in node.names] or [base]
+        else:
+            continue
+        for name in names:
+            owner = _owner(name) if name.split(".")[0] == ROOT else None
+            if owner is not None:
+                found |= {owner, *_packages(owner, module)}
+    return found - {module}
+
+
+GRAPH = {module: _imported(module) for module in MODULES}
+
+
+def _cycles(graph: dict[str, set[str]]) -> list[list[str]]:
+    """The strongly connected components of more than one module (Tarjan)."""
+    index, low, stack, on_stack, components = {}, {}, [], set(), []
+
+    def visit(v: str) -> None:
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        on_stack.add(v)
+        for w in sorted(graph[v]):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in on_stack:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            component = []
+            while True:
+                w = stack.pop()
+                on_stack.discard(w)
+                component.append(w)
+                if w == v:
+                    break
+            if len(component) > 1:
+                components.append(sorted(component))
+
+    for v in sorted(graph):
+        if v not in index:
+            visit(v)
+    return components
+
+
+def _layer(module: str) -> str | None:
+    parts = module.split(".")
+    return parts[1] if len(parts) > 1 else None
+
+
+def _reaching(layer: str, forbidden: tuple[str, ...]) -> list[str]:
+    return sorted(
+        f"{module} imports {target}"
+        for module, targets in GRAPH.items()
+        if _layer(module) == layer
+        for target in targets
+        if _layer(target) in forbidden
+    )
+
+
+def test_the_reader_sees_every_module_and_its_imports():
+    assert {"corrugation.study.config", "corrugation.model.rail", "corrugation.cli"} <= set(
+        MODULES
+    )
+    assert "corrugation.model.rail" in GRAPH["corrugation.model.supports"]
+    assert "corrugation.study.calibration" in GRAPH["corrugation.study.design"]  # runs first
+
+
+def test_a_cycle_is_found():
+    assert _cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [["a", "b", "c"]]
+
+
+def test_the_import_graph_has_no_cycles():
+    assert _cycles(GRAPH) == []
+
+
+@pytest.mark.parametrize(
+    ("layer", "forbidden"),
+    [
+        ("model", ("solver", "study", "report", "cli", "simulation")),
+        ("solver", ("study", "report", "cli")),
+        ("study", ("report", "cli")),
+    ],
+)
+def test_no_layer_imports_one_above_it(layer, forbidden):
+    assert _reaching(layer, forbidden) == []
+
+
+def test_report_imports_no_solver_but_the_track_figures():
+    # the report draws tables; it does not run the physics
+    assert [r for r in _reaching("report", ("solver",)) if "track_figures" not in r] == []
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="report/track_figures.py computes receptances itself; the report-split branch "
+    "moves that into a pipeline rule (issue 15, item 2): then this passes and the xfail goes",
+)
+def test_report_imports_no_solver():
+    assert _reaching("report", ("solver",)) == []
