@@ -1,8 +1,7 @@
 """Bad input is refused before any work, with one line naming the key, value and allowed.
 
-`validated` does what workflow/rules/common.smk does: YAML 1.2's floats read as numbers
-(`with_yaml12_numbers`), the schema through
-`snakemake.utils.validate` (filling defaults), then `check_config`.
+`validated` does what workflow/rules/common.smk does: `load_study` (YAML 1.2's floats
+read as numbers, the schema with its defaults filled in, then `check_config`).
 """
 
 from __future__ import annotations
@@ -12,10 +11,7 @@ import math
 import re
 from pathlib import Path
 
-import jsonschema
 import pytest
-from snakemake.exceptions import WorkflowError
-from snakemake.utils import validate
 
 from corrugation import ModelParameters
 from corrugation.scenario import PLAUSIBLE_RANGES
@@ -25,21 +21,16 @@ from corrugation.study.config import check_config
 from corrugation.study.errors import ConfigError
 from corrugation.study.factors import factor_value
 from corrugation.study.identity import design_settings
-from corrugation.study.schema import format_schema_error, with_yaml12_numbers
+from corrugation.study.schema import with_yaml12_numbers
+from corrugation.study.spec import load_study
 from corrugation.study.strict_yaml import check_yaml_file
 
 SCHEMA = str(Path(__file__).resolve().parents[2] / "workflow" / "schemas" / "config.schema.yaml")
 
 
 def validated(config: dict) -> dict:
-    config = with_yaml12_numbers(config, SCHEMA)
-    try:
-        validate(config, SCHEMA, set_default=True)
-    except WorkflowError as error:
-        assert isinstance(error.__context__, jsonschema.ValidationError)
-        raise ConfigError(format_schema_error(error.__context__)) from None
-    check_config(config)
-    return config
+    """`config` (in place) through `load_study`: the schema, its defaults and the checks."""
+    return load_study(config).raw
 
 
 def vehicle() -> dict:

@@ -5,15 +5,10 @@
 import os
 import sys
 
-import jsonschema
-from snakemake.exceptions import WorkflowError
-from snakemake.utils import validate
-
 from corrugation.study.budget import history_memory_mb
-from corrugation.study.config import check_config
 from corrugation.study.errors import ConfigError
 from corrugation.study.identity import design_settings, made_from
-from corrugation.study.schema import format_schema_error, with_yaml12_numbers
+from corrugation.study.spec import load_study
 from corrugation.study.strict_yaml import check_yaml_file
 from corrugation.study.cache import CacheFormatError, check_format
 from corrugation.study.design import verify_run_ids
@@ -21,22 +16,6 @@ from corrugation.study.io import SchemaVersionError, read_parquet_checked
 from corrugation.study.results_dir import check_results_dir
 from corrugation.study.shards import shard_count, shard_paths
 from corrugation.study.variants import variant_fixed
-
-
-def validated(config):
-    """The config with YAML 1.2's floats read as numbers (`5.0e6`) and the schema's
-    defaults filled in, or one line saying what is wrong."""
-    schema = "../schemas/config.schema.yaml"
-    config = with_yaml12_numbers(config, workflow.source_path(schema))
-    try:
-        validate(config, schema, set_default=True)
-    except WorkflowError as error:
-        cause = error.__context__
-        if isinstance(cause, jsonschema.ValidationError):
-            raise ConfigError(format_schema_error(cause)) from None
-        raise
-    check_config(config)
-    return config
 
 
 def is_dry_run():
@@ -108,9 +87,11 @@ def checked_config_files(paths):
 if workflow.is_main_process:
     checked_config_files(workflow.configfiles)
 try:
-    config = validated(config)
+    # the schema (its defaults filled into `config` in place), the checks, the spec
+    SPEC = load_study(config, workflow.source_path("../schemas/config.schema.yaml"))
 except ConfigError as error:
     raise ConfigError(str(error)) from None  # one line, without the checks' traceback
+config = SPEC.raw
 STUDY = config["study"]
 RESULTS = f"results/{STUDY}"
 CACHE = "results/cache"

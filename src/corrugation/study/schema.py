@@ -4,11 +4,16 @@ its value and what is allowed."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
+import yaml
+from jsonschema import Draft202012Validator, validators
+
 from corrugation.names import MODEL_INPUTS
-from corrugation.study.errors import short
+from corrugation.study.errors import ConfigError, short
 from corrugation.study.strict_yaml import check_config_size, looks_numeric, yaml12_float
 
-__all__ = ["format_schema_error", "with_yaml12_numbers"]
+__all__ = ["SCHEMA_PATH", "format_schema_error", "validate_schema", "with_yaml12_numbers"]
 
 
 def with_yaml12_numbers(config: dict, schema) -> dict:
@@ -19,11 +24,7 @@ def with_yaml12_numbers(config: dict, schema) -> dict:
     `fixed.params` groups every such string is converted (their string fields hold
     names). Refuses an alias bomb first (`check_config_size`)."""
     check_config_size(config)
-    if not isinstance(schema, dict):
-        import yaml
-
-        with open(schema) as handle:
-            schema = yaml.safe_load(handle)
+    schema = _loaded(schema)
     return _numbers(config, schema, schema)
 
 
@@ -125,3 +126,42 @@ def format_schema_error(error) -> str:
         )
     message = error.message if len(error.message) <= 160 else error.message[:157] + "..."
     return f"config{where} = {short(value)}: {message}"
+
+
+# The schema beside the workflow's rules; a study is validated against it once.
+SCHEMA_PATH = Path(__file__).resolve().parents[3] / "workflow" / "schemas" / "config.schema.yaml"
+
+
+def validate_schema(config: dict, schema=SCHEMA_PATH) -> dict:
+    """`config` (changed in place, as Snakemake's `validate` changes it) with YAML 1.2's
+    floats read as numbers and the schema's defaults filled in, or `ConfigError` with
+    one line for the first error: what `workflow/rules/common.smk` did with
+    `snakemake.utils.validate`, the same validator (draft 2020-12, defaults set as
+    the properties are visited)."""
+    schema = _loaded(schema)
+    with_yaml12_numbers(config, schema)
+    validator = _with_defaults(Draft202012Validator)(schema)
+    for error in validator.iter_errors(config):
+        raise ConfigError(format_schema_error(error))
+    return config
+
+
+def _loaded(schema) -> dict:
+    if isinstance(schema, dict):
+        return schema
+    with open(schema) as handle:
+        return yaml.safe_load(handle)
+
+
+def _with_defaults(validator_class):
+    """jsonschema's validator, filling each property's `default` before checking it
+    (jsonschema's FAQ; Snakemake's `validate(..., set_default=True)`)."""
+    check_properties = validator_class.VALIDATORS["properties"]
+
+    def set_defaults(validator, properties, instance, schema):
+        for name, subschema in properties.items():
+            if "default" in subschema:
+                instance.setdefault(name, subschema["default"])
+        yield from check_properties(validator, properties, instance, schema)
+
+    return validators.extend(validator_class, {"properties": set_defaults})
