@@ -6,7 +6,8 @@ import copy
 
 import pytest
 
-from corrugation.study.spec import StudySpec, load_study
+from corrugation.study.load import load_study
+from corrugation.study.spec import StudySpec
 
 
 @pytest.fixture

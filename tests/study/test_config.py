@@ -21,8 +21,8 @@ from corrugation.study.config import check_config
 from corrugation.study.errors import ConfigError
 from corrugation.study.factors import factor_value
 from corrugation.study.identity import design_settings
+from corrugation.study.load import load_study
 from corrugation.study.schema import with_yaml12_numbers
-from corrugation.study.spec import load_study
 from corrugation.study.strict_yaml import check_yaml_file
 
 SCHEMA = str(Path(__file__).resolve().parents[2] / "workflow" / "schemas" / "config.schema.yaml")

@@ -16,8 +16,9 @@ from corrugation.scenario import ModelParameters
 from corrugation.study.config import check_config
 from corrugation.study.errors import ConfigError
 from corrugation.study.identity import made_from
+from corrugation.study.load import load_study
 from corrugation.study.schema import SCHEMA_PATH, with_yaml12_numbers
-from corrugation.study.spec import StudySpec, load_study
+from corrugation.study.spec import StudySpec
 
 CONFIGS = Path(__file__).resolve().parents[2] / "config"
 

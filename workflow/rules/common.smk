@@ -8,7 +8,7 @@ import sys
 from corrugation.study.budget import history_memory_mb
 from corrugation.study.errors import ConfigError
 from corrugation.study.identity import design_settings, made_from
-from corrugation.study.spec import load_study
+from corrugation.study.load import load_study
 from corrugation.study.strict_yaml import check_yaml_file
 from corrugation.study.cache import CacheFormatError, check_format
 from corrugation.study.design import verify_run_ids
@@ -92,15 +92,15 @@ try:
 except ConfigError as error:
     raise ConfigError(str(error)) from None  # one line, without the checks' traceback
 config = SPEC.raw
-STUDY = config["study"]
+STUDY = SPEC.study
 RESULTS = f"results/{STUDY}"
 CACHE = "results/cache"
 N_SHARDS = shard_count(config, f"{RESULTS}/design.parquet")
 SHARDS = shard_paths(RESULTS, N_SHARDS)
 HISTORIES = {entry["name"]: entry for entry in config["histories"]}
 # A shard job needs its biggest run's memory plus the interpreter and the tables.
-SIMULATE_MEM_MB = int(config["budget"]["max_memory_mb"]) + 1000
-SIMULATE_RUNTIME_MIN = max(10, config["shard_size"])
+SIMULATE_MEM_MB = int(SPEC.budget.max_memory_mb) + 1000
+SIMULATE_RUNTIME_MIN = max(10, SPEC.shard_size)
 
 
 wildcard_constraints:
@@ -121,7 +121,7 @@ def history_entry(wildcards):
 def history_mem_mb(wildcards):
     """A history job's memory: its run with the time histories kept, plus the
     interpreter and the tables (as SIMULATE_MEM_MB)."""
-    return int(history_memory_mb(config, HISTORIES[wildcards.name])) + 1000
+    return int(history_memory_mb(SPEC.fixed, HISTORIES[wildcards.name])) + 1000
 
 
 def history_made_from(wildcards):

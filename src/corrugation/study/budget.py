@@ -4,6 +4,7 @@ many runs a design holds, and the line that says what would fit when a run does 
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 
 from corrugation.model.system import run_path_m
 from corrugation.names import KMH_PER_MS, MODEL_INPUTS
@@ -13,7 +14,8 @@ from corrugation.solver.discretisation import run_size
 from corrugation.study.errors import ConfigError
 from corrugation.study.factors import factor_value, is_factor, row_parameters, split_row
 from corrugation.study.settings import model_parameters
-from corrugation.study.variants import as_discretisation, variant_configs
+from corrugation.study.spec import Fixed
+from corrugation.study.variants import variant_configs
 
 __all__ = [
     "corner_travel_m",
@@ -88,12 +90,13 @@ def run_cost(
     return {"n_steps": size["n_steps"], "memory_mb": memory / 2**20}
 
 
-def history_memory_mb(config: dict, entry: dict) -> float:
-    """The working memory (MiB) of one `histories:` entry's run, its histories kept."""
-    params = model_parameters(config)
+def history_memory_mb(fixed: Fixed, entry: Mapping) -> float:
+    """The working memory (MiB) of one `histories:` entry's run under the study's
+    `fixed` settings, its histories kept."""
     values = {name: float(entry[name]) for name in MODEL_INPUTS["vehicle_track"]}
-    discretisation = as_discretisation(config["fixed"]["discretisation"])
-    return run_cost(values, discretisation, params, travel_m(params), history=True)["memory_mb"]
+    params = fixed.params
+    cost = run_cost(values, fixed.discretisation, params, travel_m(params), history=True)
+    return cost["memory_mb"]
 
 
 def _fits(values, discretisation, params, budget, travel, history=False) -> bool:

@@ -1,23 +1,19 @@
-"""A study's config, read once into typed, frozen parts: `load_study(raw) -> StudySpec`.
+"""A study's config as typed, frozen parts: `StudySpec` and what it is made of.
 
-`load_study` runs the three stages every study passes before any job: the schema
-(`study.schema.validate_schema`: YAML 1.2 numbers, defaults, one-line errors), the
-checks a schema cannot make (`study.config.check_config`), and construction. The
-validated dict stays as `StudySpec.raw`: `run_id` and `made_from` hash it exactly as
-before, so a study's run ids and table hashes do not depend on this module.
+`study.load.load_study(raw) -> StudySpec` builds one (schema, checks, then
+`study_spec` here). The validated dict stays as `StudySpec.raw`: `run_id` and
+`made_from` hash it exactly as before, so a study's run ids and table hashes do not
+depend on this module.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from types import MappingProxyType
 
 from corrugation.names import MODEL_INPUTS
 from corrugation.scenario import ModelParameters
 from corrugation.solver.discretisation import Discretisation
-from corrugation.study.config import check_config
-from corrugation.study.schema import SCHEMA_PATH, validate_schema
 from corrugation.study.settings import design_base, model_parameters, study_inputs
 from corrugation.study.variants import as_discretisation, variant_configs
 
@@ -32,13 +28,14 @@ __all__ = [
     "Range",
     "SobolDesign",
     "StudySpec",
-    "load_study",
     "study_spec",
 ]
 
 
-def _frozen(mapping: Mapping) -> Mapping:
-    return MappingProxyType(dict(mapping))
+def _frozen(mapping: Mapping) -> dict:
+    # A plain dict (a read-only proxy cannot be pickled into a Snakemake job's params);
+    # the dataclasses are frozen, their mappings are not to be changed either.
+    return dict(mapping)
 
 
 @dataclass(frozen=True)
@@ -136,16 +133,6 @@ class StudySpec:
     paper_check: bool
     budget: Budget
     raw: Mapping = field(repr=False, compare=False)
-
-
-def load_study(raw_config: dict, schema=SCHEMA_PATH) -> StudySpec:
-    """The study of a config as read from YAML: validated against `schema` (in place:
-    the dict gains the schema's defaults, as Snakemake's own config does), checked
-    (`check_config`), and built into a `StudySpec`; `ConfigError` (one line naming the
-    key, its value and what is allowed) at the first problem."""
-    config = validate_schema(raw_config, schema)
-    check_config(config)
-    return study_spec(config)
 
 
 def study_spec(config: dict) -> StudySpec:
