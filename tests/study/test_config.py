@@ -1,8 +1,7 @@
 """Bad input is refused before any work, with one line naming the key, value and allowed.
 
-`validated` does what workflow/rules/common.smk does: YAML 1.2's floats read as numbers
-(`with_yaml12_numbers`), the schema through
-`snakemake.utils.validate` (filling defaults), then `check_config`.
+`validated` does what workflow/rules/common.smk does: `load_study` (YAML 1.2's floats
+read as numbers, the schema with its defaults filled in, then `check_config`).
 """
 
 from __future__ import annotations
@@ -12,38 +11,26 @@ import math
 import re
 from pathlib import Path
 
-import jsonschema
 import pytest
-from snakemake.exceptions import WorkflowError
-from snakemake.utils import validate
 
 from corrugation import ModelParameters
 from corrugation.scenario import PLAUSIBLE_RANGES
-from corrugation.study import config as config_module
-from corrugation.study.config import (
-    ConfigError,
-    check_config,
-    check_yaml_file,
-    design_settings,
-    format_schema_error,
-    over_budget,
-    travel_m,
-    with_yaml12_numbers,
-)
+from corrugation.study import corners as corners_module
+from corrugation.study.budget import over_budget, travel_m
+from corrugation.study.config import check_config
+from corrugation.study.errors import ConfigError
 from corrugation.study.factors import factor_value
+from corrugation.study.identity import design_settings
+from corrugation.study.load import load_study
+from corrugation.study.schema import with_yaml12_numbers
+from corrugation.study.strict_yaml import check_yaml_file
 
 SCHEMA = str(Path(__file__).resolve().parents[2] / "workflow" / "schemas" / "config.schema.yaml")
 
 
 def validated(config: dict) -> dict:
-    config = with_yaml12_numbers(config, SCHEMA)
-    try:
-        validate(config, SCHEMA, set_default=True)
-    except WorkflowError as error:
-        assert isinstance(error.__context__, jsonschema.ValidationError)
-        raise ConfigError(format_schema_error(error.__context__)) from None
-    check_config(config)
-    return config
+    """`config` (in place) through `load_study`: the schema, its defaults and the checks."""
+    return load_study(config).raw
 
 
 def vehicle() -> dict:
@@ -623,14 +610,14 @@ def screening(n_params: int) -> dict:
 def count_point_checks(monkeypatch, config: dict, most: int) -> int:
     """How many corners `check_config` checks; fails at once beyond `most` (2^n would)."""
     calls = []
-    checked = config_module._corner_problem
+    checked = corners_module.corner_problem
 
     def counted(point, whole_config):
         calls.append(point)
         assert len(calls) <= most, f"over {most} corners checked: exponential in the factors"
         return checked(point, whole_config)
 
-    monkeypatch.setattr(config_module, "_corner_problem", counted)
+    monkeypatch.setattr(corners_module, "corner_problem", counted)
     validated(config)
     return len(calls)
 

@@ -12,8 +12,8 @@ from snakemake.utils import validate
 from test_config import validated
 
 from corrugation.report.findings.paper import paper_sentences
-from corrugation.study.config import ConfigError
 from corrugation.study.design import build_design
+from corrugation.study.errors import ConfigError
 from corrugation.study.paper import (
     CLAIMS,
     COMPARISON_COLUMNS,

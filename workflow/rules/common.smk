@@ -5,42 +5,17 @@
 import os
 import sys
 
-import jsonschema
-from snakemake.exceptions import WorkflowError
-from snakemake.utils import validate
-
-from corrugation.study.config import (
-    ConfigError,
-    check_config,
-    check_yaml_file,
-    design_settings,
-    format_schema_error,
-    history_memory_mb,
-    made_from,
-    with_yaml12_numbers,
-)
+from corrugation.study.budget import history_memory_mb
+from corrugation.study.errors import ConfigError
+from corrugation.study.identity import design_settings, made_from
+from corrugation.study.load import load_study
+from corrugation.study.strict_yaml import check_yaml_file
 from corrugation.study.cache import CacheFormatError, check_format
 from corrugation.study.design import verify_run_ids
 from corrugation.study.io import SchemaVersionError, read_parquet_checked
 from corrugation.study.results_dir import check_results_dir
 from corrugation.study.shards import shard_count, shard_paths
 from corrugation.study.variants import variant_fixed
-
-
-def validated(config):
-    """The config with YAML 1.2's floats read as numbers (`5.0e6`) and the schema's
-    defaults filled in, or one line saying what is wrong."""
-    schema = "../schemas/config.schema.yaml"
-    config = with_yaml12_numbers(config, workflow.source_path(schema))
-    try:
-        validate(config, schema, set_default=True)
-    except WorkflowError as error:
-        cause = error.__context__
-        if isinstance(cause, jsonschema.ValidationError):
-            raise ConfigError(format_schema_error(cause)) from None
-        raise
-    check_config(config)
-    return config
 
 
 def is_dry_run():
@@ -112,18 +87,20 @@ def checked_config_files(paths):
 if workflow.is_main_process:
     checked_config_files(workflow.configfiles)
 try:
-    config = validated(config)
+    # the schema (its defaults filled into `config` in place), the checks, the spec
+    SPEC = load_study(config, workflow.source_path("../schemas/config.schema.yaml"))
 except ConfigError as error:
     raise ConfigError(str(error)) from None  # one line, without the checks' traceback
-STUDY = config["study"]
+config = SPEC.raw
+STUDY = SPEC.study
 RESULTS = f"results/{STUDY}"
 CACHE = "results/cache"
 N_SHARDS = shard_count(config, f"{RESULTS}/design.parquet")
 SHARDS = shard_paths(RESULTS, N_SHARDS)
 HISTORIES = {entry["name"]: entry for entry in config["histories"]}
 # A shard job needs its biggest run's memory plus the interpreter and the tables.
-SIMULATE_MEM_MB = int(config["budget"]["max_memory_mb"]) + 1000
-SIMULATE_RUNTIME_MIN = max(10, config["shard_size"])
+SIMULATE_MEM_MB = int(SPEC.budget.max_memory_mb) + 1000
+SIMULATE_RUNTIME_MIN = max(10, SPEC.shard_size)
 
 
 wildcard_constraints:
@@ -144,11 +121,11 @@ def history_entry(wildcards):
 def history_mem_mb(wildcards):
     """A history job's memory: its run with the time histories kept, plus the
     interpreter and the tables (as SIMULATE_MEM_MB)."""
-    return int(history_memory_mb(config, HISTORIES[wildcards.name])) + 1000
+    return int(history_memory_mb(SPEC.fixed, HISTORIES[wildcards.name])) + 1000
 
 
 def history_made_from(wildcards):
-    """The config hash a history table carries (`config.made_from`)."""
+    """The config hash a history table carries (`identity.made_from`)."""
     return made_from(config, "history", wildcards.name)
 
 

@@ -2,7 +2,7 @@
 # config, apart from common.smk so that those two stages can be included without the
 # config checks and the results-directory scan (tests/workflow/test_report_rules.py
 # does). Kept out of the rule files, which `snakemake --lint` wants free of functions.
-from corrugation.study.config import made_from
+from corrugation.study.identity import made_from
 from corrugation.study.paper import PAPER_KINDS
 from corrugation.study.sensitivity import track_factors
 from corrugation.study.variants import study_designs, study_grid_factors
@@ -24,7 +24,7 @@ FIGURE_KEYS = ("model", "outputs", "base", "designs", "histories", "variants", "
 
 
 def report_made_from(wildcards):
-    """The config hash of the figures and the report (`config.made_from`): a params
+    """The config hash of the figures and the report (`identity.made_from`): a params
     value, so that Snakemake remakes them when any key of the config changes."""
     return made_from(config, "report")
 
