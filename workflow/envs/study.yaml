@@ -1,4 +1,5 @@
-# Rules design, simulate, gather, history, sobol, morris and critical_speed: the simulator,
+# Rules design, simulate, gather, history, sobol, morris, robust, surrogate and
+# critical_speed: the simulator,
 # the study tables and SALib. The project itself is installed by study.post-deploy.sh
 # (see there why not here).
 # Every rule's environment carries the simulator's stack, because `import corrugation`
@@ -17,4 +18,5 @@ dependencies:
   - pandas >=2.1
   - pyarrow >=14
   - salib >=1.5
+  - openturns >=1.24
   - pyyaml >=6.0

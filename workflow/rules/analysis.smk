@@ -49,6 +49,46 @@ rule morris:
         "../scripts/morris.py"
 
 
+rule robust:
+    """Moment-independent indices (delta, PAWN) on the Sobol' and surrogate runs."""
+    input:
+        results=ANALYSIS_RESULTS,
+    output:
+        f"{ANALYSIS_DIR}/robust.parquet",
+    log:
+        f"{ANALYSIS_LOGS}/robust.log",
+    localrule: True
+    conda:
+        "../envs/study.yaml"
+    params:
+        parameters=config["parameters"],
+        outputs=config["outputs"],
+        seed=robust_seed,
+        made_from=made_from(config, "robust"),
+    script:
+        "../scripts/robust.py"
+
+
+rule surrogate:
+    """Sobol' indices of a sparse PCE fitted on the surrogate design, with LOO Q²."""
+    input:
+        results=ANALYSIS_RESULTS,
+    output:
+        f"{ANALYSIS_DIR}/surrogate.parquet",
+    log:
+        f"{ANALYSIS_LOGS}/surrogate.log",
+    localrule: True
+    conda:
+        "../envs/study.yaml"
+    params:
+        parameters=config["parameters"],
+        outputs=config["outputs"],
+        design=surrogate_design,
+        made_from=made_from(config, "surrogate"),
+    script:
+        "../scripts/surrogate.py"
+
+
 rule critical_speed:
     """Critical speed per wavelength on the grid, and the constant-frequency fit."""
     input:

@@ -37,6 +37,10 @@ def analysis_tables():
         tables["sobol_convergence"] = f"{ANALYSIS_DIR}/sobol_convergence.parquet"
     if "morris" in designs:
         tables["morris"] = f"{ANALYSIS_DIR}/morris.parquet"
+    if config.get("robust_indices") and {"sobol", "surrogate"} & set(designs):
+        tables["robust"] = f"{ANALYSIS_DIR}/robust.parquet"
+    if "surrogate" in designs:
+        tables["surrogate"] = f"{ANALYSIS_DIR}/surrogate.parquet"
     if "grid" in designs:
         tables["critical_speed"] = f"{ANALYSIS_DIR}/critical_speed.parquet"
         tables["critical_speed_fit"] = f"{ANALYSIS_DIR}/critical_speed_fit.parquet"
@@ -51,6 +55,14 @@ def sobol_second_order(wildcards):
 
 def sobol_seed(wildcards):
     return analysis_design("sobol").get("seed")
+
+
+def robust_seed(wildcards):
+    return (analysis_design("sobol") or analysis_design("surrogate")).get("seed")
+
+
+def surrogate_design(wildcards):
+    return analysis_design("surrogate")
 
 
 def morris_levels(wildcards):

@@ -143,6 +143,16 @@ properties:
           trajectories: {type: integer, minimum: 2}
           levels: {type: integer, minimum: 2, default: 4}
           seed: {$ref: "#/$defs/seed", default: 20261214}
+      surrogate:
+        description: a sparse PCE on a space-filling sample of its own (study/surrogate.py)
+        type: object
+        additionalProperties: false
+        required: [n]
+        properties:
+          method: {type: string, default: pce}
+          n: {type: integer, minimum: 1}
+          seed: {$ref: "#/$defs/seed", default: 20261214}
+          degree: {type: integer, default: 6}
   calibration:
     description: >
       Calibration against reported responses (corrugation.study.calibration): every
@@ -258,6 +268,10 @@ properties:
     type: integer
     minimum: 1
     default: 40
+  robust_indices:
+    description: delta and PAWN indices on the Sobol' and surrogate runs (study/robust.py)
+    type: boolean
+    default: false
   allow_incomplete_sobol:
     description: compute Sobol indices even if some Sobol runs failed
     type: boolean

@@ -101,7 +101,8 @@ def design_settings(config: dict) -> dict:
 
 
 # Which config parts decide each kind of table (besides the model and schema versions).
-ANALYSIS_KINDS = ("sobol", "sobol_convergence", "morris", "critical_speed", "critical_speed_fit")
+ANALYSIS_KINDS = ("sobol", "sobol_convergence", "morris", "critical_speed", "critical_speed_fit",
+                  "robust", "surrogate")  # fmt: skip
 
 
 def _canonical_json(value) -> str:
@@ -524,6 +525,7 @@ def design_row_count(config: dict) -> int:
         rows += sobol["n"] * ((2 * d + 2) if sobol.get("second_order") else (d + 2))
     if "morris" in designs:
         rows += designs["morris"]["trajectories"] * (d + 1)
+    rows += designs.get("surrogate", {}).get("n", 0)
     if "calibration" in config:
         section = config["calibration"]
         rows += section["samples"] * len(section["targets"])
@@ -720,6 +722,10 @@ def _check_designs(config: dict) -> None:
                 f"config designs.sobol.n = {n} must be a power of two >= 2 "
                 f"(Sobol' sequences balance only then); e.g. {lower} or {2 * lower}"
             )
+    if "surrogate" in designs:
+        from corrugation.study.surrogate import check_surrogate  # it builds on this module
+
+        check_surrogate(designs["surrogate"], config["parameters"])
     if "morris" in designs:
         levels = designs["morris"]["levels"]
         if levels < 2 or levels % 2:
@@ -787,7 +793,7 @@ def _boxes(config: dict) -> list[tuple[str, dict]]:
     factors = designs.get("grid", {}).get("factors", {})
     if factors:
         boxes.append(("designs.grid.factors", base | factors))
-    if {"sobol", "morris"} & set(designs):
+    if {"sobol", "morris", "surrogate"} & set(designs):
         ranges = {n: [s["min"], s["max"]] for n, s in config["parameters"].items()}
         boxes.append(("parameters", base | ranges))
     for i, entry in enumerate(config["histories"]):

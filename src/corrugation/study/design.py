@@ -27,6 +27,7 @@ from corrugation.study.factors import (
     split_row,
 )
 from corrugation.study.space import from_unit, unit_problem
+from corrugation.study.surrogate import surrogate_design
 from corrugation.study.variants import VARIANT, variant_configs
 
 __all__ = [
@@ -41,7 +42,7 @@ __all__ = [
     "verify_run_ids",
 ]
 
-DESIGNS = ("oat", "grid", "sobol", "morris")
+DESIGNS = ("oat", "grid", "sobol", "morris", "surrogate")
 RUN_ID_CHARS = 16
 
 
@@ -176,6 +177,9 @@ def _design_frames(config: dict) -> dict[str, pd.DataFrame]:
         ),
         "morris": lambda d: morris_design(
             parameters, base, names, d["trajectories"], d["levels"], d["seed"]
+        ),
+        "surrogate": lambda d: surrogate_design(
+            parameters, base, names, d["n"], d["seed"], _frame
         ),
     }
     frames = {name: builders[name](designs[name]) for name in DESIGNS if name in designs}

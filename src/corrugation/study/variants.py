@@ -31,7 +31,7 @@ __all__ = [
 
 VARIANT = "variant"
 # Designs whose analysis assumes one setting: not offered inside a study with variants.
-SINGLE_SETTING_DESIGNS = ("sobol", "morris")
+SINGLE_SETTING_DESIGNS = ("sobol", "morris", "surrogate")
 
 
 def as_discretisation(value) -> str | Discretisation:

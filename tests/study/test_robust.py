@@ -1,0 +1,52 @@
+"""Moment-independent indices (delta, PAWN) on the Ishigami function: sane values and
+the ranking its closed form implies."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+from scipy.stats import qmc
+
+from corrugation.study.models import ishigami
+from corrugation.study.robust import ROBUST_COLUMNS, output_diagnostics, robust_table
+
+PI = math.pi
+PARAMETERS = {name: {"min": -PI, "max": PI} for name in ("x1", "x2", "x3")}
+
+
+@pytest.fixture(scope="module")
+def ishigami_robust():
+    unit = qmc.Sobol(3, scramble=True, seed=2).random(512)
+    x = -PI + 2 * PI * unit
+    rows = pd.DataFrame(x, columns=["x1", "x2", "x3"])
+    rows["y"] = [ishigami(*xs) for xs in x]
+    rows = rows.assign(design="sobol", design_index=np.arange(len(rows)), status="ok")
+    return robust_table(rows, PARAMETERS, ["y"], seed=2)
+
+
+def test_columns_and_both_methods(ishigami_robust):
+    assert list(ishigami_robust.columns) == ROBUST_COLUMNS
+    assert set(ishigami_robust["method"]) == {"delta", "pawn"}
+    assert ((ishigami_robust["value"] >= 0) & (ishigami_robust["value"] <= 1)).all()
+    assert (ishigami_robust["conf_95"] > 0).all()
+    assert ishigami_robust["contact_loss_share"].isna().all()  # no contact_loss metric
+
+
+@pytest.mark.parametrize("method", ["delta", "pawn"])
+def test_x3_is_smallest_but_not_zero(ishigami_robust, method):
+    """x3 has S1 = 0 but ST = 0.24 (it acts through x1): a distribution-based index sees
+    it, smaller than x1's and x2's (ST 0.56 and 0.44)."""
+    rows = ishigami_robust[ishigami_robust["method"] == method].set_index("parameter")
+    value, conf = rows["value"], rows["conf_95"]
+    assert value["x3"] < min(value["x1"], value["x2"])
+    assert value["x3"] - conf["x3"] > 0.02
+
+
+def test_diagnostics_kurtosis_and_contact_loss():
+    rows = pd.DataFrame({"y": [0.0, 0.0, 0.0, 10.0], "contact_loss": [True, False, False, None]})
+    found = output_diagnostics(rows.astype({"contact_loss": "boolean"}), "y")
+    assert found["contact_loss_share"] == 0.25
+    assert found["excess_kurtosis"] == pytest.approx(-2.0 / 3.0)

@@ -1,0 +1,81 @@
+"""Surrogate (PCE) indices against the Ishigami function's closed form, and the checks
+of `designs.surrogate`."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from corrugation.study.config import ConfigError
+from corrugation.study.models import ISHIGAMI_A, ISHIGAMI_B, ishigami
+from corrugation.study.surrogate import (
+    check_surrogate,
+    pce_term_count,
+    surrogate_design,
+    surrogate_table,
+)
+
+PI = math.pi
+PARAMETERS = {name: {"min": -PI, "max": PI} for name in ("x1", "x2", "x3")}
+
+
+def ishigami_indices(a: float = ISHIGAMI_A, b: float = ISHIGAMI_B):
+    """Closed form (Sobol' & Levitan 1999): V = a²/8 + bπ⁴/5 + b²π⁸/18 + 1/2."""
+    v1 = 0.5 * (1 + b * PI**4 / 5) ** 2
+    v2 = a**2 / 8
+    v13 = b**2 * PI**8 * (1 / 18 - 1 / 50)
+    v = v1 + v2 + v13
+    return np.array([v1, v2, 0.0]) / v, np.array([v1 + v13, v2, v13]) / v
+
+
+def ishigami_results(n: int, seed: int) -> pd.DataFrame:
+    def frame(rows, base, names):
+        return rows
+
+    rows = surrogate_design(PARAMETERS, {}, (), n, seed, frame)
+    rows["y"] = [ishigami(*xs) for xs in rows[["x1", "x2", "x3"]].to_numpy()]
+    return rows.assign(design="surrogate", design_index=np.arange(n), status="ok")
+
+
+@pytest.fixture(scope="module")
+def ishigami_pce():
+    return surrogate_table(ishigami_results(256, 5), PARAMETERS, ["y"], degree=8, seed=5)
+
+
+def test_pce_at_256_runs_within_002_of_the_closed_form(ishigami_pce):
+    first, total = ishigami_indices()
+    for index, exact in (("S1", first), ("ST", total)):
+        rows = ishigami_pce[ishigami_pce["index"] == index]
+        np.testing.assert_allclose(rows["value"], exact, atol=0.02)
+        assert (rows["conf_95"] < 0.05).all()
+    assert (ishigami_pce["q2"] > 0.99).all()
+    assert (ishigami_pce["n"] == 256).all() and (ishigami_pce["method"] == "pce").all()
+
+
+def test_table_has_sobol_columns_then_q2_and_method(ishigami_pce):
+    from corrugation.study.sensitivity import SOBOL_COLUMNS
+
+    assert list(ishigami_pce.columns) == [*SOBOL_COLUMNS, "q2", "method"]
+
+
+@pytest.mark.parametrize(
+    ("section", "message"),
+    [
+        ({"method": "kriging", "n": 256, "degree": 4}, "method = 'kriging'; allowed: pce"),
+        ({"method": "pce", "n": 256, "degree": 0}, "degree = 0 must be in [1, 20]"),
+        ({"method": "pce", "n": 256, "degree": 21}, "degree = 21 must be in [1, 20]"),
+        ({"method": "pce", "n": 100, "degree": 8}, "n = 100 is below the 165 terms"),
+    ],
+)
+def test_bad_section_refused_in_one_line(section, message):
+    with pytest.raises(ConfigError, match="designs.surrogate") as error:
+        check_surrogate(section, PARAMETERS)
+    assert message in str(error.value) and "\n" not in str(error.value)
+
+
+def test_term_count_is_the_total_degree_basis():
+    assert pce_term_count(3, 8) == 165 and pce_term_count(4, 6) == 210
+    check_surrogate({"method": "pce", "n": 165, "degree": 8}, PARAMETERS)

@@ -1,0 +1,39 @@
+"""robust.parquet and surrogate.parquet through the `snakemake` command on a tiny
+Ishigami study, and a surrogate design refused before any job runs."""
+
+from __future__ import annotations
+
+from workflow_helpers import ishigami_config
+
+from corrugation.study.io import read_parquet_checked
+from corrugation.study.robust import ROBUST_COLUMNS
+from corrugation.study.surrogate import SURROGATE_COLUMNS
+
+SURROGATE = {"n": 64, "degree": 4, "seed": 9}  # 35 terms
+
+
+def test_robust_and_surrogate_tables(workdir):
+    designs = {"sobol": {"n": 8, "seed": 1}, "surrogate": SURROGATE}
+    workdir.write_config(ishigami_config(designs=designs, robust_indices=True))
+    analysis = "results/ish/analysis"
+    workdir.run(f"{analysis}/robust.parquet", f"{analysis}/surrogate.parquet")
+    design = read_parquet_checked(workdir.results("ish") / "design.parquet", "design")
+    assert (design["design"] == "surrogate").sum() == 64
+    robust = read_parquet_checked(workdir.root / analysis / "robust.parquet", "robust")
+    assert list(robust.columns) == ROBUST_COLUMNS
+    assert set(robust["design"]) == {"sobol", "surrogate"}
+    assert set(robust["method"]) == {"delta", "pawn"}
+    surrogate = read_parquet_checked(workdir.root / analysis / "surrogate.parquet", "surrogate")
+    assert list(surrogate.columns) == SURROGATE_COLUMNS
+    assert len(surrogate) == 6 and (surrogate["n"] == 64).all()
+    assert surrogate["q2"].between(-1, 1).all()
+
+
+def test_too_few_surrogate_runs_refused_in_one_line(workdir):
+    designs = {"surrogate": {"n": 20, "degree": 4}}
+    workdir.write_config(ishigami_config(designs=designs))
+    proc = workdir.run("-n", check=False)
+    assert proc.returncode != 0
+    message = "config designs.surrogate.n = 20 is below the 35 terms of a degree-4 PCE"
+    assert sum(message in line for line in proc.output.splitlines()) == 1, proc.output
+    assert "Traceback" not in proc.output
