@@ -152,7 +152,7 @@ properties:
           method: {type: string, default: pce}
           n: {type: integer, minimum: 1}
           seed: {$ref: "#/$defs/seed", default: 20261214}
-          degree: {type: integer, default: 6}
+          degree: {type: integer, default: 5}
   calibration:
     description: >
       Calibration against reported responses (corrugation.study.calibration): every

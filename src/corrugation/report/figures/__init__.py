@@ -28,6 +28,8 @@ from corrugation.report.figures.grid import (
 )
 from corrugation.report.figures.histories import history_figures
 from corrugation.report.figures.oat import oat_figures
+from corrugation.report.figures.robust import FIGURE_KINDS as ROBUST_FIGURE_KINDS
+from corrugation.report.figures.robust import robust_figures
 from corrugation.report.figures.sensitivity import morris_figure, sobol_figures
 from corrugation.report.figures.style import (
     FIGURE_FORMATS,
@@ -131,6 +133,7 @@ FIGURE_KINDS = {
     **TRACK_FIGURE_KINDS,
 }
 FIGURE_KINDS.update(CALIBRATION_FIGURE_KINDS)
+FIGURE_KINDS.update(ROBUST_FIGURE_KINDS)
 
 FIGURE_ORDER = [
     "history_rail_under_wheel",
@@ -144,6 +147,7 @@ FIGURE_ORDER = [
     "sobol_indices",
     "sobol_s2",
     "sobol_convergence",
+    *ROBUST_FIGURE_KINDS,
     "morris",
     "calibration_misfit_map",
     *PAPER_FIGURE_KINDS,
@@ -195,6 +199,7 @@ def study_figures(
             *grid_figures(results, outputs, factors, critical, fit),
             *contact_loss_figures(results, factors),
             *sobol_figures(tables.get("sobol"), tables.get("sobol_convergence")),
+            *robust_figures(config, tables),
             *morris_figure(tables.get("morris")),
             *calibration_figures(config, tables),
             *paper_figures(config, every_variant),

@@ -1,0 +1,76 @@
+"""OpenTURNS against chaospy on the Ishigami function (docs/surrogates.md).
+
+    python benchmarks/bench_surrogates.py [--library openturns|chaospy] [--n 256]
+
+A scrambled Sobol' sample of `n` points (scipy, seed 1) in the unit cube, mapped to
+[-π, π]³; per degree: the fit's time, the largest error of S1 and ST against the closed
+form, and the leave-one-out Q² where the library gives one. OpenTURNS fits through
+`corrugation.study.surrogate` (LARS, corrected LOO); chaospy by plain least squares
+(`fit_regression`: its sparse fit needs scikit-learn). Times on a shared machine are
+noisy: compare numbers of one run of this script only.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+import warnings
+
+import numpy as np
+from scipy.stats import qmc
+
+from corrugation.study.models import ishigami
+
+A, B, PI = 7.0, 0.1, math.pi
+
+
+def closed_form() -> tuple[np.ndarray, np.ndarray]:
+    """Sobol' & Levitan (1999): S1 and ST of y = sin x1 + a sin² x2 + b x3⁴ sin x1."""
+    v1, v2 = 0.5 * (1 + B * PI**4 / 5) ** 2, A**2 / 8
+    v13 = B**2 * PI**8 * (1 / 18 - 1 / 50)
+    v = v1 + v2 + v13
+    return np.array([v1, v2, 0.0]) / v, np.array([v1 + v13, v2, v13]) / v
+
+
+def openturns_row(u: np.ndarray, y: np.ndarray, degree: int) -> tuple:
+    from corrugation.study.surrogate import fit_pce, loo_q2, pce_indices
+
+    result = fit_pce(u, y, degree)
+    first, total = pce_indices(result)
+    return first, total, loo_q2(result)
+
+
+def chaospy_row(u: np.ndarray, y: np.ndarray, degree: int) -> tuple:
+    import chaospy as cp
+
+    dist = cp.J(*[cp.Uniform(0, 1) for _ in range(u.shape[1])])
+    model = cp.fit_regression(cp.generate_expansion(degree, dist, normed=True), u.T, y)
+    return cp.Sens_m(model, dist), cp.Sens_t(model, dist), float("nan")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--library", choices=("openturns", "chaospy"), default="openturns")
+    parser.add_argument("--n", type=int, default=256)
+    parser.add_argument("--degrees", type=int, nargs="+", default=[6, 8, 10])
+    args = parser.parse_args()
+    warnings.filterwarnings("ignore")
+    u = qmc.Sobol(3, scramble=True, seed=1).random(args.n)
+    y = np.array([ishigami(*x) for x in -PI + 2 * PI * u])
+    first_exact, total_exact = closed_form()
+    fit = openturns_row if args.library == "openturns" else chaospy_row
+    for degree in args.degrees:
+        start = time.perf_counter()
+        first, total, q2 = fit(u, y, degree)
+        print(
+            f"{args.library} degree {degree} ({math.comb(3 + degree, degree)} terms): "
+            f"{time.perf_counter() - start:.2f} s, max |S1 error| "
+            f"{np.abs(first - first_exact).max():.4f}, max |ST error| "
+            f"{np.abs(total - total_exact).max():.4f}, Q² {q2:.4f}",
+            flush=True,
+        )
+
+
+if __name__ == "__main__":
+    main()
