@@ -79,3 +79,16 @@ def test_bad_section_refused_in_one_line(section, message):
 def test_term_count_is_the_total_degree_basis():
     assert pce_term_count(3, 8) == 165 and pce_term_count(4, 6) == 210
     check_surrogate({"method": "pce", "n": 165, "degree": 8}, PARAMETERS)
+
+
+def test_the_readme_study_example_has_its_surrogate_rows():
+    from test_calibration import _readme_yaml
+    from test_config import validated
+
+    from corrugation.study.design import build_design
+
+    (example,) = _readme_yaml("Writing a study")
+    config = validated(example)
+    design = build_design(config)
+    assert (design["design"] == "surrogate").sum() == config["designs"]["surrogate"]["n"]
+    assert config["robust_indices"] is True
