@@ -14,7 +14,7 @@ __all__ = ["FIGURE_KINDS", "robust_figures"]
 FIGURE_KINDS = {
     "robust_indices": (
         "Robust and surrogate indices beside Sobol' ST",
-        "Per output, Sobol' ST, the PCE surrogate's ST (with its leave-one-out Q²), "
+        "Per output, Sobol' ST, the PCE surrogate's ST (its leave-one-out Q² in the title), "
         "Borgonovo's δ and PAWN's median KS distance, each divided by its largest value "
         "over the parameters: bars in the same order mean the same ranking. Whiskers: "
         "95 % intervals, scaled alike.",
@@ -29,8 +29,6 @@ def _estimates(tables: dict[str, pd.DataFrame], output: str) -> list[tuple[str, 
         table = tables.get(kind)
         if table is not None and not table.empty:
             rows = table[(table["output"] == output) & (table["index"] == "ST")]
-            if kind == "surrogate" and not rows.empty:
-                label = f"{label} (Q² {rows['q2'].iloc[0]:.2f})"
             found.append((label, rows))
     robust = tables.get("robust")
     if robust is not None and not robust.empty:
@@ -55,7 +53,9 @@ def _robust_bars(tables: dict[str, pd.DataFrame], outputs: list[str]) -> Figure:
             ax.bar(x + offset, part["value"] / scale, width=width, yerr=part["conf_95"] / scale,
                    capsize=2.0, label=label, error_kw={"elinewidth": 0.8})  # fmt: skip
         ax.set_xticks(x, [_short_name(n) for n in names], rotation=25, ha="right")
-        ax.set(title=_short_name(output), ylabel="index / largest (–)")
+        surrogate = dict(estimates).get("PCE ST")
+        q2 = "" if surrogate is None else f" (PCE Q² = {surrogate['q2'].iloc[0]:.2f})"
+        ax.set(title=f"{_short_name(output)}{q2}", ylabel="index / largest (–)")
     _figure_legend(fig, axes[0])
     return fig
 
