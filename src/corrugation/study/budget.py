@@ -177,6 +177,7 @@ def design_row_count(config: dict) -> int:
         rows += sobol["n"] * ((2 * d + 2) if sobol.get("second_order") else (d + 2))
     if "morris" in designs:
         rows += designs["morris"]["trajectories"] * (d + 1)
+    rows += designs.get("surrogate", {}).get("n", 0)
     if "calibration" in config:
         section = config["calibration"]
         rows += section["samples"] * len(section["targets"])

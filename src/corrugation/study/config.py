@@ -38,6 +38,7 @@ from corrugation.study.models import MODEL_METRICS, NOT_OUTPUTS
 from corrugation.study.settings import design_base, model_parameters, named_inputs
 from corrugation.study.space import DISTRIBUTIONS
 from corrugation.study.strict_yaml import check_config_size
+from corrugation.study.surrogate import check_surrogate
 from corrugation.study.variants import SINGLE_SETTING_DESIGNS, as_discretisation, variant_configs
 
 __all__ = ["check_config"]
@@ -337,6 +338,8 @@ def _check_designs(config: dict) -> None:
                 f"config designs.sobol.n = {n} must be a power of two >= 2 "
                 f"(Sobol' sequences balance only then); e.g. {lower} or {2 * lower}"
             )
+    if "surrogate" in designs:
+        check_surrogate(designs["surrogate"], config["parameters"])
     if "morris" in designs:
         levels = designs["morris"]["levels"]
         if levels < 2 or levels % 2:
@@ -393,7 +396,7 @@ def _boxes(config: dict) -> list[tuple[str, dict]]:
     factors = designs.get("grid", {}).get("factors", {})
     if factors:
         boxes.append(("designs.grid.factors", base | factors))
-    if {"sobol", "morris"} & set(designs):
+    if {"sobol", "morris", "surrogate"} & set(designs):
         ranges = {n: [s["min"], s["max"]] for n, s in config["parameters"].items()}
         boxes.append(("parameters", base | ranges))
     for i, entry in enumerate(config["histories"]):

@@ -24,6 +24,7 @@ from corrugation.study.factors import (
 from corrugation.study.identity import run_ids, run_settings
 from corrugation.study.settings import design_base, model_parameters, study_inputs
 from corrugation.study.space import from_unit, unit_problem
+from corrugation.study.surrogate import surrogate_design
 from corrugation.study.variants import VARIANT, variant_configs
 
 __all__ = [
@@ -36,7 +37,7 @@ __all__ = [
     "verify_run_ids",
 ]
 
-DESIGNS = ("oat", "grid", "sobol", "morris")
+DESIGNS = ("oat", "grid", "sobol", "morris", "surrogate")
 
 
 def _frame(rows: pd.DataFrame, base: dict, names: tuple) -> pd.DataFrame:
@@ -102,6 +103,9 @@ def _design_frames(config: dict) -> dict[str, pd.DataFrame]:
         ),
         "morris": lambda d: morris_design(
             parameters, base, names, d["trajectories"], d["levels"], d["seed"]
+        ),
+        "surrogate": lambda d: surrogate_design(
+            parameters, base, names, d["n"], d["seed"], _frame
         ),
     }
     frames = {name: builders[name](designs[name]) for name in DESIGNS if name in designs}

@@ -126,7 +126,7 @@ def design_settings(config: dict) -> dict:
 ANALYSIS_KINDS = ("sobol", "sobol_convergence", "morris", "critical_speed", "critical_speed_fit",
                   "variance_share", "track_receptance", "track_models", "paper_comparison",
                   "paper_dt_sweep", "paper_supports", "paper_speed_line",
-                  "paper_critical_speed", "paper_aliasing")  # fmt: skip
+                  "paper_critical_speed", "paper_aliasing", "robust", "surrogate")  # fmt: skip
 
 
 def made_from(config: dict, kind: str, name: str | None = None) -> str:

@@ -81,6 +81,14 @@ class MorrisDesign:
 
 
 @dataclass(frozen=True)
+class SurrogateDesign:
+    method: str  # "pce"
+    n: int  # runs of its own space-filling sample
+    seed: int
+    degree: int
+
+
+@dataclass(frozen=True)
 class Designs:
     """The designs a study runs; a design it does not run is None."""
 
@@ -88,10 +96,12 @@ class Designs:
     grid: GridDesign | None = None
     sobol: SobolDesign | None = None
     morris: MorrisDesign | None = None
+    surrogate: SurrogateDesign | None = None
 
     def names(self) -> tuple[str, ...]:
         """The designs that run, in design order."""
-        return tuple(n for n in ("oat", "grid", "sobol", "morris") if getattr(self, n))
+        names = ("oat", "grid", "sobol", "morris", "surrogate")
+        return tuple(n for n in names if getattr(self, n))
 
 
 @dataclass(frozen=True)
@@ -177,11 +187,17 @@ def _designs(designs: dict) -> Designs:
 
     oat, grid = designs.get("oat"), designs.get("grid")
     sobol, morris = designs.get("sobol"), designs.get("morris")
+    surrogate = designs.get("surrogate")
     return Designs(
         oat=OatDesign(values(oat["levels"])) if oat else None,
         grid=GridDesign(values(grid["factors"])) if grid else None,
         sobol=SobolDesign(sobol["n"], sobol["second_order"], sobol["seed"]) if sobol else None,
         morris=MorrisDesign(morris["trajectories"], morris["levels"], morris["seed"])
         if morris
+        else None,
+        surrogate=SurrogateDesign(
+            surrogate["method"], surrogate["n"], surrogate["seed"], surrogate["degree"]
+        )
+        if surrogate
         else None,
     )

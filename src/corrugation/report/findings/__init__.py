@@ -34,6 +34,7 @@ from corrugation.report.findings.base import Finder, Finding
 from corrugation.report.findings.calibration import calibration_findings
 from corrugation.report.findings.critical_speed import POOR_FIT_SHARE, critical_speed_findings
 from corrugation.report.findings.paper import paper_findings
+from corrugation.report.findings.robust import robust_findings, surrogate_findings
 from corrugation.report.findings.runs import CLEAR_SPLIT, contact_loss_findings, run_findings
 from corrugation.report.findings.sensitivity import (
     INTERACTION_MIN,
@@ -84,6 +85,8 @@ FINDERS: list[Finder] = [
     variance_share_findings,
     sobol_findings,
     morris_findings,
+    robust_findings,
+    surrogate_findings,
     critical_speed_findings,
     contact_loss_findings,
     run_findings,
