@@ -1,0 +1,143 @@
+"""The rounds of an adaptive Sobol' design: nesting of the sequence and the stopping rules."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+from SALib.sample import sobol as sobol_sample
+
+from corrugation.study.rounds import (
+    decision,
+    output_status,
+    overlapping_neighbours,
+    round_n,
+    rounds_frame,
+    suggested_n,
+)
+
+PROBLEM = {"num_vars": 3, "names": ["a", "b", "c"], "bounds": [[0.0, 1.0]] * 3}
+
+
+def st_table(values: dict[str, tuple[float, float]], output: str = "y", n: int = 64):
+    """A Sobol' table of one output: ST (and an S1 of half its value) per parameter."""
+    rows = []
+    for name, (value, conf) in values.items():
+        rows.append((output, "ST", name, None, value, conf, n))
+        rows.append((output, "S1", name, None, value / 2, conf, n))
+    columns = ["output", "index", "parameter", "parameter_2", "value", "conf_95", "n"]
+    return pd.DataFrame(rows, columns=columns)
+
+
+@pytest.mark.parametrize("second_order", [True, False])
+def test_each_round_starts_with_every_earlier_rounds_runs(second_order):
+    """The scrambled sequence is nested: round k's first rows are round k-1's, exactly, so
+    the run cache returns every earlier run (the premise of the rounds)."""
+    small = sobol_sample.sample(PROBLEM, 16, calc_second_order=second_order, seed=7)
+    large = sobol_sample.sample(PROBLEM, 64, calc_second_order=second_order, seed=7)
+    assert np.array_equal(large[: len(small)], small)
+    assert round_n(16, 2) == 64
+
+
+def test_overlapping_neighbours_in_ranking_order():
+    assert overlapping_neighbours([0.1, 0.5, 0.45], [0.01, 0.03, 0.03]) == [(1, 2)]
+    assert overlapping_neighbours([0.5, 0.3], [0.05, 0.05]) == []
+
+
+def test_suggested_n_from_the_square_root_law():
+    # intervals summing to 0.2 over a gap of 0.1 shrink by 2 at 4n
+    assert suggested_n(64, 0.1, 0.2) == 256
+    assert suggested_n(64, 0.0, 0.2) is None
+
+
+def test_ranked_separated_is_resolved():
+    status = output_status(st_table({"a": (0.6, 0.05), "b": (0.3, 0.05)}), "y", "ranked", 0.05)
+    assert status.resolved and not status.tied and not status.open
+
+
+def test_ranked_overlap_is_open_with_the_n_the_trend_asks_for():
+    status = output_status(st_table({"a": (0.6, 0.1), "b": (0.45, 0.1)}), "y", "ranked", 0.05)
+    assert not status.resolved
+    assert status.open == (("a", "b"),)
+    # separation: 64 (0.2 / 0.15)² = 113.8 -> 128; a tie needs both at 0.05: 256
+    assert status.needed_n == 128
+
+
+def test_ranked_narrow_overlap_is_a_tie():
+    """Depth 0.32 ± 0.04 against speed 0.29 ± 0.03 with width 0.05: equal, resolved."""
+    frame = st_table({"depth": (0.32, 0.04), "speed": (0.29, 0.03), "load": (0.1, 0.02)})
+    status = output_status(frame, "y", "ranked", 0.05)
+    assert status.resolved and status.tied == (("depth", "speed"),)
+
+
+def test_ranked_ignores_overlaps_below_the_negligible_index():
+    frame = st_table({"a": (0.8, 0.05), "b": (0.03, 0.1), "c": (0.01, 0.1)})
+    assert output_status(frame, "y", "ranked", 0.01).resolved
+
+
+def test_width_rule_names_the_wide_inputs():
+    frame = st_table({"a": (0.6, 0.03), "b": (0.3, 0.08)})
+    status = output_status(frame, "y", "width", 0.05)
+    assert not status.resolved and status.wide == ("b",)
+    assert status.needed_n == 256  # 64 (0.08 / 0.05)² = 163.8 -> 256
+    assert output_status(frame, "y", "width", 0.08).resolved
+
+
+def test_unknown_rule_and_output_refused():
+    frame = st_table({"a": (0.6, 0.03)})
+    with pytest.raises(ValueError, match="rule = 'tight'"):
+        output_status(frame, "y", "tight", 0.05)
+    with pytest.raises(ValueError, match="no ST of 'z'"):
+        output_status(frame, "z", "ranked", 0.05)
+
+
+def budget(**changes):
+    settings = {"rule": "ranked", "width": 0.05, "max_n": 256, "runs_per_sample": 8}
+    settings |= {"max_runs": 10**6, "outputs": ["y"]}
+    return settings | changes
+
+
+def test_decision_reasons():
+    open_ = st_table({"a": (0.6, 0.1), "b": (0.45, 0.1)})
+    done = st_table({"a": (0.6, 0.01), "b": (0.3, 0.01)})
+    assert decision(done, round=0, n=64, **budget()).reason == "resolved"
+    going = decision(open_, round=0, n=64, **budget())
+    assert (going.stop, going.reason, going.next_n) == (False, "continue", 128)
+    assert decision(open_, round=2, n=256, **budget()).reason == "max_n"
+    # the next round's 128 * 8 = 1024 runs besides 100 others pass 1000
+    capped = decision(open_, round=0, n=64, **budget(max_runs=1000), other_runs=100)
+    assert (capped.stop, capped.reason, capped.next_n) == (True, "max_runs", None)
+
+
+def test_decision_needs_every_listed_output():
+    frame = pd.concat(
+        [
+            st_table({"a": (0.6, 0.01), "b": (0.3, 0.01)}, "y"),
+            st_table({"a": (0.6, 0.1), "b": (0.45, 0.1)}, "z"),
+        ]
+    )
+    assert decision(frame, round=0, n=64, **budget(outputs=["y"])).stop
+    assert not decision(frame, round=0, n=64, **budget(outputs=["y", "z"])).stop
+
+
+def test_rounds_frame_columns_and_resolved_flag():
+    frame = pd.concat(
+        [
+            st_table({"a": (0.6, 0.01), "b": (0.3, 0.01)}, "y"),
+            st_table({"a": (0.6, 0.1), "b": (0.45, 0.1)}, "z"),
+        ]
+    )
+    made = decision(frame, round=1, n=64, **budget(outputs=["y", "z"]))
+    table = rounds_frame(frame, made)
+    assert list(table.columns) == [
+        "round",
+        "n",
+        "output",
+        "parameter",
+        "index",
+        "value",
+        "conf_95",
+        "resolved",
+    ]
+    assert set(table["round"]) == {1} and set(table["n"]) == {64}
+    assert table.groupby("output")["resolved"].first().to_dict() == {"y": True, "z": False}
