@@ -22,6 +22,7 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/design.smk"
 include: "workflow/rules/simulate.smk"
 include: "workflow/rules/analysis.smk"
+include: "workflow/rules/rounds.smk"
 include: "workflow/rules/calibration.smk"
 include: "workflow/rules/report.smk"
 

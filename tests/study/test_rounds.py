@@ -8,6 +8,7 @@ import pytest
 from SALib.sample import sobol as sobol_sample
 
 from corrugation.study.rounds import (
+    check_until,
     decision,
     output_status,
     overlapping_neighbours,
@@ -141,3 +142,24 @@ def test_rounds_frame_columns_and_resolved_flag():
     ]
     assert set(table["round"]) == {1} and set(table["n"]) == {64}
     assert table.groupby("output")["resolved"].first().to_dict() == {"y": True, "z": False}
+
+
+@pytest.mark.parametrize(
+    ("until", "message"),
+    [
+        ({"outputs": ["z"]}, "until.outputs: ['z'] are not in outputs; allowed: ['y']"),
+        ({"max_n": 96}, "until.max_n = 96: allowed a power of two >= designs.sobol.n = 16"),
+        ({"max_n": 8}, "until.max_n = 8: allowed a power of two >= designs.sobol.n = 16"),
+        ({"rule": "tight"}, "until.rule = 'tight': allowed ranked, width"),
+        ({"width": 1.5}, "until.width = 1.5: allowed 0 < width < 1"),
+    ],
+)
+def test_bad_until_named_with_its_allowed_values(until, message):
+    errors = check_until({"n": 16, "until": until}, ["y"])
+    assert len(errors) == 1 and message in errors[0]
+
+
+def test_until_with_variants_refused_and_absent_until_passes():
+    assert check_until({"n": 16}, ["y"]) == []
+    assert check_until({"n": 16, "until": {}}, ["y"]) == []
+    assert "not with variants" in check_until({"n": 16, "until": {}}, ["y"], variants=True)[0]

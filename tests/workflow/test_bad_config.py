@@ -44,6 +44,15 @@ CASES = {
         ishigami_config(designs={"sobol": {"n": 2**20, "seed": 1}}),
         "the design has 5242880 rows, over budget.max_runs = 1000000",
     ),
+    # issue 17: Sobol' until resolved
+    "until-output": (
+        ishigami_config(designs={"sobol": {"n": 8, "until": {"outputs": ["z"]}}}),
+        "config designs.sobol.until.outputs: ['z'] are not in outputs; allowed: ['y']",
+    ),
+    "until-max-n": (
+        ishigami_config(designs={"sobol": {"n": 64, "until": {"max_n": 32}}}),
+        "config designs.sobol.until.max_n = 32: allowed a power of two >= designs.sobol.n = 64",
+    ),
     "seed-0": (ishigami_config(designs={"sobol": {"n": 8, "seed": 0}}), "seed = 0: 0 is less"),
     "grid-without-speed": (
         vehicle_config(designs={"grid": {"factors": {"wavelength_m": [0.2, 0.5]}}}),

@@ -8,7 +8,7 @@ include: "inputs.smk"
 rule sobol:
     """First-order, total (and second-order) Sobol' indices, and their convergence in N."""
     input:
-        results=ANALYSIS_RESULTS,
+        results=sobol_results,
     output:
         sobol=f"{ANALYSIS_DIR}/sobol.parquet",
         convergence=f"{ANALYSIS_DIR}/sobol_convergence.parquet",

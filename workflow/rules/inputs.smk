@@ -3,11 +3,13 @@
 # config checks and the results-directory scan (tests/workflow/test_report_rules.py
 # does). Kept out of the rule files, which `snakemake --lint` wants free of functions.
 from corrugation.study.config import made_from
+from corrugation.study.rounds import round_stops
 from corrugation.study.variants import study_designs, study_grid_factors
 
 ANALYSIS_RESULTS = f"results/{config['study']}/results.parquet"
 ANALYSIS_DIR = f"results/{config['study']}/analysis"
 ANALYSIS_LOGS = f"results/{config['study']}/logs"
+ROUNDS_DIR = f"results/{config['study']}/rounds"  # Sobol' rounds (rounds.smk)
 CALIBRATION_KINDS = (
     "calibration_samples",
     "calibration_evaluations",
@@ -35,6 +37,8 @@ def analysis_tables():
     if "sobol" in designs:
         tables["sobol"] = f"{ANALYSIS_DIR}/sobol.parquet"
         tables["sobol_convergence"] = f"{ANALYSIS_DIR}/sobol_convergence.parquet"
+        if sobol_until():
+            tables["sobol_rounds"] = f"{ANALYSIS_DIR}/sobol_rounds.parquet"
     if "morris" in designs:
         tables["morris"] = f"{ANALYSIS_DIR}/morris.parquet"
     if "grid" in designs:
@@ -93,3 +97,30 @@ def calibration_study(wildcards):
     run_id, so the same cache entries): the model, the fixed settings, the calibration.
     """
     return {key: config[key] for key in ("model", "fixed", "calibration")}
+
+
+def final_round():
+    """The round at which the checkpoints stopped (each one read as it is made)."""
+    k = 0
+    while not round_stops(checkpoints.judge_round.get(round=k).output[0]):
+        k += 1
+    return k
+
+
+def rounds_until_stop(wildcards):
+    return [
+        f"{ANALYSIS_DIR}/rounds/round-{k}.parquet" for k in range(final_round() + 1)
+    ]
+
+
+def sobol_until():
+    """Whether the study's Sobol' design samples until resolved (designs.sobol.until)."""
+    return "until" in analysis_design("sobol")
+
+
+def sobol_results(wildcards):
+    """The results the Sobol' indices come from: the last round's with `until`."""
+    if not sobol_until():
+        return ANALYSIS_RESULTS
+    k = final_round()
+    return ANALYSIS_RESULTS if k == 0 else f"{ROUNDS_DIR}/round-{k}/results.parquet"

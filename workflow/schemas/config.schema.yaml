@@ -135,6 +135,19 @@ properties:
           n: {type: integer, minimum: 1}
           second_order: {type: boolean, default: false}
           seed: {$ref: "#/$defs/seed", default: 20261214}
+          until:
+            description: >
+              Sample until resolved (corrugation.study.rounds): round k runs the first
+              n 2^k base samples of the same sequence, until every listed output's ST
+              ranking is resolved (rule ranked; ties within width count) or every ST's
+              95 % half-width is at most width (rule width), or max_n or budget.max_runs.
+            type: object
+            additionalProperties: false
+            properties:
+              outputs: {type: array, items: {type: string}, minItems: 1}
+              rule: {type: string, enum: [ranked, width], default: ranked}
+              width: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.05}
+              max_n: {type: integer, minimum: 2, default: 16384}
       morris:
         type: object
         additionalProperties: false

@@ -37,6 +37,7 @@ from corrugation.study.factors import (
     row_parameters,
     split_row,
 )
+from corrugation.study.rounds import check_until
 from corrugation.study.space import DISTRIBUTIONS
 from corrugation.study.variants import SINGLE_SETTING_DESIGNS, as_discretisation, variant_configs
 
@@ -93,6 +94,9 @@ class ConfigError(ValueError):
 def design_settings(config: dict) -> dict:
     """The part of the config that decides the design table (and so every shard)."""
     settings = {key: config[key] for key in DESIGN_KEYS if key in config}
+    if "until" in settings.get("designs", {}).get("sobol", {}):  # decides the rounds only
+        sobol = {k: v for k, v in settings["designs"]["sobol"].items() if k != "until"}
+        settings["designs"] = settings["designs"] | {"sobol": sobol}
     if "calibration" in config:
         from corrugation.study.calibration import design_part  # it builds on this module
 
@@ -101,7 +105,15 @@ def design_settings(config: dict) -> dict:
 
 
 # Which config parts decide each kind of table (besides the model and schema versions).
-ANALYSIS_KINDS = ("sobol", "sobol_convergence", "morris", "critical_speed", "critical_speed_fit")
+ANALYSIS_KINDS = (
+    "sobol",
+    "sobol_convergence",
+    "sobol_round",
+    "sobol_rounds",
+    "morris",
+    "critical_speed",
+    "critical_speed_fit",
+)
 
 
 def _canonical_json(value) -> str:
@@ -140,6 +152,8 @@ def made_from(config: dict, kind: str, name: str | None = None) -> str:
             "outputs": config["outputs"],
             "allow_incomplete_sobol": config.get("allow_incomplete_sobol", False),
         }
+        if "until" in config["designs"].get("sobol", {}):
+            parts["until"] = config["designs"]["sobol"]["until"]
     elif kind == "report":
         # figures and report: they draw and print from the whole config (its
         # Configuration section, paper_check, the histories' names), so any change
@@ -720,6 +734,10 @@ def _check_designs(config: dict) -> None:
                 f"config designs.sobol.n = {n} must be a power of two >= 2 "
                 f"(Sobol' sequences balance only then); e.g. {lower} or {2 * lower}"
             )
+        for error in check_until(
+            designs["sobol"], config["outputs"], bool(config.get("variants"))
+        ):
+            raise ConfigError(f"config {error}")
     if "morris" in designs:
         levels = designs["morris"]["levels"]
         if levels < 2 or levels % 2:

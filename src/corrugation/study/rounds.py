@@ -17,11 +17,17 @@ The rounds stop when every listed output is resolved, or when the next round wou
 
 from __future__ import annotations
 
+import copy
+import logging
 import math
+import os
 from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
+
+from corrugation.study.io import read_footer, read_parquet_checked, write_parquet_atomic
+from corrugation.study.sensitivity import log_failures, sobol_block_size, sobol_table
 
 __all__ = [
     "MAX_SUGGESTED_N",
@@ -29,18 +35,29 @@ __all__ = [
     "RULES",
     "Decision",
     "OutputStatus",
+    "check_until",
     "decision",
+    "judge_round",
     "output_status",
     "overlapping_neighbours",
     "round_n",
+    "round_config",
+    "round_stops",
     "rounds_frame",
     "suggested_n",
+    "write_rounds_table",
 ]
+
+log = logging.getLogger(__name__)
 
 NEGLIGIBLE_ST = 0.05
 MAX_SUGGESTED_N = 2**20
 RULES = ("ranked", "width")
 ROUNDS_COLUMNS = ["round", "n", "output", "parameter", "index", "value", "conf_95", "resolved"]
+# besides the issue's columns: why the rounds stopped (or "continue") and the base samples
+# the 1/√n trend asks for, per output (0 when resolved or out of reach)
+EXTRA_COLUMNS = ["reason", "needed_n"]
+UNTIL_DEFAULTS = {"rule": "ranked", "width": 0.05, "max_n": 16384}
 
 
 def round_n(n: int, k: int) -> int:
@@ -192,3 +209,126 @@ def rounds_frame(sobol: pd.DataFrame, decision_: Decision) -> pd.DataFrame:
     frame.insert(0, "round", decision_.round)
     frame["resolved"] = frame["output"].map(resolved).astype(bool)
     return frame[ROUNDS_COLUMNS].reset_index(drop=True)
+
+
+def check_until(sobol: dict, outputs: list[str], variants: bool = False) -> list[str]:
+    """What is wrong with `designs.sobol.until` (one line each, naming the field and the
+    allowed values); [] when it is absent or right."""
+    until = sobol.get("until")
+    if until is None:
+        return []
+    errors = []
+    if variants:
+        errors.append(
+            "designs.sobol.until: not with variants (each variant would need rounds of its own)"
+        )
+    listed = until.get("outputs", outputs)
+    unknown = [name for name in listed if name not in outputs]
+    if unknown:
+        errors.append(
+            f"designs.sobol.until.outputs: {unknown} are not in outputs; allowed: {outputs}"
+        )
+    rule = until.get("rule", UNTIL_DEFAULTS["rule"])
+    if rule not in RULES:
+        errors.append(f"designs.sobol.until.rule = {rule!r}: allowed {', '.join(RULES)}")
+    width = until.get("width", UNTIL_DEFAULTS["width"])
+    if not 0 < width < 1:
+        errors.append(f"designs.sobol.until.width = {width!r}: allowed 0 < width < 1")
+    n, max_n = sobol["n"], until.get("max_n", UNTIL_DEFAULTS["max_n"])
+    if max_n < n or max_n & (max_n - 1):
+        errors.append(
+            f"designs.sobol.until.max_n = {max_n!r}: allowed a power of two >= "
+            f"designs.sobol.n = {n}"
+        )
+    return errors
+
+
+def until_settings(sobol: dict, outputs: list[str]) -> dict:
+    """`designs.sobol.until` with its defaults: outputs, rule, width, max_n."""
+    return UNTIL_DEFAULTS | {"outputs": list(outputs)} | dict(sobol["until"])
+
+
+def round_config(config: dict, k: int) -> dict:
+    """The study of round `k`: the Sobol' design alone at `n 2^k` base samples (its first
+    `n 2^(k-1)` base samples are round `k - 1`'s runs), and nothing else to run."""
+    made = copy.deepcopy(config)
+    sobol = made["designs"]["sobol"]
+    sobol.pop("until", None)
+    sobol["n"] = round_n(sobol["n"], k)
+    made["designs"] = {"sobol": sobol}
+    for key in ("calibration", "histories", "variants"):
+        made.pop(key, None)
+    return made
+
+
+def judge_round(
+    results_path: str | os.PathLike,
+    output: str | os.PathLike,
+    *,
+    round: int,
+    parameters: dict,
+    outputs: list[str],
+    second_order: bool,
+    seed: int | None,
+    until: dict,
+    max_runs: int,
+    other_runs: int,
+    allow_incomplete: bool = False,
+    made_from: str | None = None,
+) -> Decision:
+    """Round `round`'s indices from its results, judged (`decision`), written to `output`
+    (kind "sobol_round") with the decision in its footer (`stop`, `reason`)."""
+    results = read_parquet_checked(results_path, "results")
+    log_failures(results, "sobol", outputs)
+    indices = sobol_table(
+        results,
+        parameters,
+        outputs,
+        second_order=second_order,
+        seed=seed,
+        allow_incomplete=allow_incomplete,
+    )
+    n = int(indices["n"].max())
+    made = decision(
+        indices,
+        round=round,
+        n=n,
+        outputs=list(until["outputs"]),
+        rule=until["rule"],
+        width=float(until["width"]),
+        max_n=int(until["max_n"]),
+        runs_per_sample=sobol_block_size(len(parameters), second_order),
+        max_runs=max_runs,
+        other_runs=other_runs,
+    )
+    frame = rounds_frame(indices, made)
+    frame["reason"] = made.reason
+    needed = {status.output: status.needed_n or 0 for status in made.statuses}
+    frame["needed_n"] = frame["output"].map(needed).astype(np.int64)
+    extra = {"stop": str(made.stop).lower(), "reason": made.reason}
+    write_parquet_atomic(frame, output, "sobol_round", made_from, extra)
+    for status in made.statuses:
+        log.info(
+            "round %d, n = %d, %s: %s", round, n, status.output,
+            "resolved" if status.resolved else f"open (trend asks n = {status.needed_n})",
+        )  # fmt: skip
+    log.info("round %d: %s", round, made.reason)
+    return made
+
+
+def round_stops(path: str | os.PathLike) -> bool:
+    """Whether the rounds stop at the round whose judgement is in `path`."""
+    footer = read_footer(path) or {}
+    if footer.get("stop") not in ("true", "false"):
+        raise ValueError(f"{path}: no round decision in its footer; delete it to redo the round")
+    return footer["stop"] == "true"
+
+
+def write_rounds_table(
+    round_paths: list[str | os.PathLike], output: str | os.PathLike, made_from: str | None
+) -> pd.DataFrame:
+    """`sobol_rounds.parquet`: every round's judged indices, in round order."""
+    frames = [read_parquet_checked(path, "sobol_round") for path in round_paths]
+    table = pd.concat(frames, ignore_index=True).sort_values("round", kind="stable")
+    write_parquet_atomic(table, output, "sobol_rounds", made_from)
+    return table

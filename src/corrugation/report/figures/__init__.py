@@ -28,6 +28,7 @@ from corrugation.report.figures.grid import (
 )
 from corrugation.report.figures.histories import history_figures
 from corrugation.report.figures.oat import oat_figures
+from corrugation.report.figures.rounds import ROUNDS_FIGURE_KINDS, rounds_figure
 from corrugation.report.figures.sensitivity import morris_figure, sobol_figures
 from corrugation.report.figures.style import (
     FIGURE_FORMATS,
@@ -127,6 +128,7 @@ FIGURE_KINDS = {
         "steps), with the 95 % interval of μ*. Far right: influential; high σ: non-linear "
         "or interacting. Dashed: σ = μ*.",
     ),
+    **ROUNDS_FIGURE_KINDS,
     **PAPER_FIGURE_KINDS,
     **TRACK_FIGURE_KINDS,
 }
@@ -144,6 +146,7 @@ FIGURE_ORDER = [
     "sobol_indices",
     "sobol_s2",
     "sobol_convergence",
+    *ROUNDS_FIGURE_KINDS,
     "morris",
     "calibration_misfit_map",
     *PAPER_FIGURE_KINDS,
@@ -195,6 +198,7 @@ def study_figures(
             *grid_figures(results, outputs, factors, critical, fit),
             *contact_loss_figures(results, factors),
             *sobol_figures(tables.get("sobol"), tables.get("sobol_convergence")),
+            *rounds_figure(tables.get("sobol_rounds")),
             *morris_figure(tables.get("morris")),
             *calibration_figures(config, tables),
             *paper_figures(config, every_variant),

@@ -30,6 +30,7 @@ import pandas as pd
 
 from corrugation.report.findings.base import Finder, Finding
 from corrugation.report.findings.critical_speed import POOR_FIT_SHARE, critical_speed_findings
+from corrugation.report.findings.rounds import rounds_findings
 from corrugation.report.findings.runs import CLEAR_SPLIT, contact_loss_findings, run_findings
 from corrugation.report.findings.sensitivity import (
     INTERACTION_MIN,
@@ -72,6 +73,7 @@ TOPIC_TITLES = {
 
 FINDERS: list[Finder] = [
     sobol_findings,
+    rounds_findings,
     morris_findings,
     critical_speed_findings,
     contact_loss_findings,

@@ -78,15 +78,19 @@ def _ranking_warning(
     sample: str,
     power_of_two: bool,
     runs_per_sample: int,
+    tie_width: float | None = None,
 ) -> Finding | None:
     """The too-wide-interval warning for one output, or None when the ranking holds.
 
-    `frame` holds `value`, `conf` and `floor` per parameter, sorted by `value`."""
+    `frame` holds `value`, `conf` and `floor` per parameter, sorted by `value`. With
+    `tie_width` (a Sobol' design sampled until ranked), neighbours whose intervals are
+    both that narrow are tied, not too wide (`study.rounds`)."""
     names = list(frame.index)
     pairs = [  # positions in `frame`; the larger of the two must be ranked
         (i, j)
         for i, j in overlapping_neighbours(frame["value"], frame["conf"])
         if frame["value"].iloc[i] >= frame["floor"].iloc[i]
+        and not _tied(frame["conf"].iloc[i], frame["conf"].iloc[j], tie_width)
     ]
     if not pairs:
         return None
@@ -128,7 +132,30 @@ def _ranking_warning(
     return Finding("sensitivity", text, output, warning=True)
 
 
-def _sobol_output(sobol: pd.DataFrame, output: str) -> list[Finding]:
+def _tied(conf_i: float, conf_j: float, tie_width: float | None) -> bool:
+    return tie_width is not None and conf_i <= tie_width and conf_j <= tie_width
+
+
+def _tie_finding(output: str, major: pd.DataFrame, tie_width: float) -> Finding | None:
+    """Neighbours measured to `tie_width` whose intervals overlap: equally important."""
+    ties = [
+        (major.index[i], major.index[j])
+        for i, j in overlapping_neighbours(major["ST"], major["c_ST"])
+        if _tied(major["c_ST"].iloc[i], major["c_ST"].iloc[j], tie_width)
+    ]
+    if not ties:
+        return None
+    pairs = w.join([f"{w.name(a)} and {w.name(b)}" for a, b in ties])
+    text = (
+        f"For the {w.name(output)}, {pairs} matter equally: their ST intervals overlap "
+        f"and each is within ±{tie_width:g}."
+    )
+    return Finding("sensitivity", text, output)
+
+
+def _sobol_output(
+    sobol: pd.DataFrame, output: str, tie_width: float | None = None
+) -> list[Finding]:
     frame = _sobol_wide(sobol, output)
     second_order = bool(((sobol["output"] == output) & (sobol["index"] == "S2")).any())
     block = sobol_block_size(len(frame), second_order)  # runs per base sample
@@ -167,7 +194,11 @@ def _sobol_output(sobol: pd.DataFrame, output: str) -> list[Finding]:
         "base samples",
         power_of_two=True,
         runs_per_sample=block,
+        tie_width=tie_width,
     )
+    tie = _tie_finding(output, major, tie_width) if tie_width is not None else None
+    if tie is not None:
+        out.append(tie)
     if warning is not None:
         out.append(warning)
     elif len(major) > 1:
@@ -208,9 +239,13 @@ def sobol_findings(config: dict, results: pd.DataFrame, tables: dict) -> list[Fi
     sobol = tables.get("sobol")
     if sobol is None or sobol.empty:
         return []
+    until = config.get("designs", {}).get("sobol", {}).get("until") or {}
+    tie_width = until.get("width", 0.05) if until.get("rule", "ranked") == "ranked" else None
+    if not until:
+        tie_width = None
     out = []
     for output in dict.fromkeys(sobol["output"]):
-        out += _sobol_output(sobol, output)
+        out += _sobol_output(sobol, output, tie_width)
     morris = tables.get("morris")
     if morris is not None and not morris.empty:
         out += _morris_agreement(sobol, morris)

@@ -1,0 +1,112 @@
+# Sobol' until resolved (designs.sobol.until; corrugation.study.rounds): round 0 is the
+# study's own Sobol' design; round k runs the first n 2^k base samples of the same
+# sequence (every earlier round's runs come from the run cache), and the checkpoint
+# judge_round decides after each round whether another runs. `snakemake -n` shows the
+# rounds known so far; a killed round resumes with the same command.
+
+
+include: "rounds_inputs.smk"
+
+
+rule round_design:
+    """The design of Sobol' round k >= 1: the Sobol' rows alone at n 2^k base samples."""
+    output:
+        f"{ROUNDS_DIR}/round-{{round}}/design.parquet",
+    log:
+        f"{ROUNDS_DIR}/round-{{round}}/logs/design.log",
+    localrule: True
+    conda:
+        "../envs/study.yaml"
+    params:
+        settings=round_design_settings,
+    script:
+        "../scripts/design.py"
+
+
+rule simulate_round:
+    """One shard of a Sobol' round; runs of earlier rounds are cache hits."""
+    input:
+        design=f"{ROUNDS_DIR}/round-{{round}}/design.parquet",
+    output:
+        f"{ROUNDS_DIR}/round-{{round}}/runs/shard-{{shard}}.parquet",
+    log:
+        f"{ROUNDS_DIR}/round-{{round}}/logs/simulate/shard-{{shard}}.log",
+    benchmark:
+        f"{ROUNDS_DIR}/round-{{round}}/benchmarks/simulate/shard-{{shard}}.tsv"
+    conda:
+        "../envs/study.yaml"
+    resources:
+        mem_mb=SIMULATE_MEM_MB,
+        runtime=SIMULATE_RUNTIME_MIN,
+    params:
+        shard=shard_number,
+        model=config["model"],
+        fixed=config["fixed"],
+        variants={},
+        cache=CACHE,
+        made_from=round_shard_made_from,
+    script:
+        "../scripts/simulate.py"
+
+
+rule gather_round:
+    """The results table of a Sobol' round."""
+    input:
+        design=f"{ROUNDS_DIR}/round-{{round}}/design.parquet",
+        shards=round_shards,
+    output:
+        f"{ROUNDS_DIR}/round-{{round}}/results.parquet",
+    log:
+        f"{ROUNDS_DIR}/round-{{round}}/logs/gather.log",
+    localrule: True
+    conda:
+        "../envs/study.yaml"
+    params:
+        model=config["model"],
+        fixed=config["fixed"],
+        variants={},
+        made_from=round_shard_made_from,
+    script:
+        "../scripts/gather.py"
+
+
+checkpoint judge_round:
+    """Round k's indices judged by designs.sobol.until: stop, or run round k + 1."""
+    input:
+        results=round_results,
+        design=f"{RESULTS}/design.parquet",
+    output:
+        f"{ANALYSIS_DIR}/rounds/round-{{round}}.parquet",
+    log:
+        f"{ANALYSIS_LOGS}/rounds/round-{{round}}.log",
+    localrule: True
+    conda:
+        "../envs/study.yaml"
+    params:
+        parameters=config["parameters"],
+        outputs=config["outputs"],
+        second_order=sobol_second_order,
+        seed=sobol_seed,
+        until=until_settings_of_study,
+        max_runs=config["budget"]["max_runs"],
+        allow_incomplete=config.get("allow_incomplete_sobol", False),
+        made_from=made_from(config, "sobol"),
+    script:
+        "../scripts/judge_round.py"
+
+
+rule sobol_rounds:
+    """Every round's indices in one table (analysis/sobol_rounds.parquet)."""
+    input:
+        rounds_until_stop,
+    output:
+        f"{ANALYSIS_DIR}/sobol_rounds.parquet",
+    log:
+        f"{ANALYSIS_LOGS}/sobol_rounds.log",
+    localrule: True
+    conda:
+        "../envs/study.yaml"
+    params:
+        made_from=made_from(config, "sobol"),
+    script:
+        "../scripts/sobol_rounds.py"
