@@ -9,7 +9,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from corrugation.study.config import ConfigError
+from corrugation.study.errors import ConfigError
 from corrugation.study.models import ISHIGAMI_A, ISHIGAMI_B, ishigami
 from corrugation.study.surrogate import (
     check_surrogate,

@@ -4,12 +4,14 @@
 # does). Kept out of the rule files, which `snakemake --lint` wants free of functions.
 from corrugation.study.identity import made_from
 from corrugation.study.paper import PAPER_KINDS
+from corrugation.study.rounds import round_stops
 from corrugation.study.sensitivity import track_factors
 from corrugation.study.variants import study_designs, study_grid_factors
 
 ANALYSIS_RESULTS = f"results/{config['study']}/results.parquet"
 ANALYSIS_DIR = f"results/{config['study']}/analysis"
 ANALYSIS_LOGS = f"results/{config['study']}/logs"
+ROUNDS_DIR = f"results/{config['study']}/rounds"  # Sobol' rounds (rounds.smk)
 CALIBRATION_KINDS = (
     "calibration_samples",
     "calibration_evaluations",
@@ -43,6 +45,8 @@ def analysis_tables():
         tables["sobol_convergence"] = f"{ANALYSIS_DIR}/sobol_convergence.parquet"
         if has_variance_share():
             tables["variance_share"] = f"{ANALYSIS_DIR}/variance_share.parquet"
+        if sobol_until():
+            tables["sobol_rounds"] = f"{ANALYSIS_DIR}/sobol_rounds.parquet"
     if "morris" in designs:
         tables["morris"] = f"{ANALYSIS_DIR}/morris.parquet"
     if config.get("robust_indices") and {"sobol", "surrogate"} & set(designs):
@@ -157,3 +161,30 @@ def calibration_target_count(wildcards):
 
 def calibration_tolerance_pct(wildcards):
     return config["calibration"]["tolerance_pct"]
+
+
+def final_round():
+    """The round at which the checkpoints stopped (each one read as it is made)."""
+    k = 0
+    while not round_stops(checkpoints.judge_round.get(round=k).output[0]):
+        k += 1
+    return k
+
+
+def rounds_until_stop(wildcards):
+    return [
+        f"{ANALYSIS_DIR}/rounds/round-{k}.parquet" for k in range(final_round() + 1)
+    ]
+
+
+def sobol_until():
+    """Whether the study's Sobol' design samples until resolved (designs.sobol.until)."""
+    return "until" in analysis_design("sobol")
+
+
+def sobol_results(wildcards):
+    """The results the Sobol' indices come from: the last round's with `until`."""
+    if not sobol_until():
+        return ANALYSIS_RESULTS
+    k = final_round()
+    return ANALYSIS_RESULTS if k == 0 else f"{ROUNDS_DIR}/round-{k}/results.parquet"

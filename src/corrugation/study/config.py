@@ -35,6 +35,7 @@ from corrugation.study.factors import (
     split_row,
 )
 from corrugation.study.models import MODEL_METRICS, NOT_OUTPUTS
+from corrugation.study.rounds import check_until
 from corrugation.study.settings import design_base, model_parameters, named_inputs
 from corrugation.study.space import DISTRIBUTIONS
 from corrugation.study.strict_yaml import check_config_size
@@ -338,6 +339,10 @@ def _check_designs(config: dict) -> None:
                 f"config designs.sobol.n = {n} must be a power of two >= 2 "
                 f"(Sobol' sequences balance only then); e.g. {lower} or {2 * lower}"
             )
+        for error in check_until(
+            designs["sobol"], config["outputs"], bool(config.get("variants"))
+        ):
+            raise ConfigError(f"config {error}")
     if "surrogate" in designs:
         check_surrogate(designs["surrogate"], config["parameters"])
     if "morris" in designs:

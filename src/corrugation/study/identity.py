@@ -117,6 +117,9 @@ DESIGN_KEYS = ("model", "fixed", "parameters", "base", "designs", "shard_size", 
 def design_settings(config: dict) -> dict:
     """The part of the config that decides the design table (and so every shard)."""
     settings = {key: config[key] for key in DESIGN_KEYS if key in config}
+    if "until" in settings.get("designs", {}).get("sobol", {}):  # decides the rounds only
+        sobol = {k: v for k, v in settings["designs"]["sobol"].items() if k != "until"}
+        settings["designs"] = settings["designs"] | {"sobol": sobol}
     if "calibration" in config:
         settings["calibration"] = design_part(config["calibration"])
     return settings
@@ -126,7 +129,8 @@ def design_settings(config: dict) -> dict:
 ANALYSIS_KINDS = ("sobol", "sobol_convergence", "morris", "critical_speed", "critical_speed_fit",
                   "variance_share", "track_receptance", "track_models", "paper_comparison",
                   "paper_dt_sweep", "paper_supports", "paper_speed_line",
-                  "paper_critical_speed", "paper_aliasing", "robust", "surrogate")  # fmt: skip
+                  "paper_critical_speed", "paper_aliasing", "robust", "surrogate",
+                  "sobol_round", "sobol_rounds")  # fmt: skip
 
 
 def made_from(config: dict, kind: str, name: str | None = None) -> str:
@@ -147,6 +151,8 @@ def made_from(config: dict, kind: str, name: str | None = None) -> str:
             "outputs": config["outputs"],
             "allow_incomplete_sobol": config.get("allow_incomplete_sobol", False),
         }
+        if "until" in config["designs"].get("sobol", {}):
+            parts["until"] = config["designs"]["sobol"]["until"]
     elif kind == "report":
         # figures and report: they draw and print from the whole config (its
         # Configuration section, paper_check, the histories' names), so any change

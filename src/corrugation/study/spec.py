@@ -71,6 +71,7 @@ class SobolDesign:
     n: int  # base samples, a power of two
     second_order: bool
     seed: int
+    until: Mapping | None = None  # sample until resolved (`study.rounds`), or a fixed n
 
 
 @dataclass(frozen=True)
@@ -191,7 +192,9 @@ def _designs(designs: dict) -> Designs:
     return Designs(
         oat=OatDesign(values(oat["levels"])) if oat else None,
         grid=GridDesign(values(grid["factors"])) if grid else None,
-        sobol=SobolDesign(sobol["n"], sobol["second_order"], sobol["seed"]) if sobol else None,
+        sobol=SobolDesign(sobol["n"], sobol["second_order"], sobol["seed"], sobol.get("until"))
+        if sobol
+        else None,
         morris=MorrisDesign(morris["trajectories"], morris["levels"], morris["seed"])
         if morris
         else None,

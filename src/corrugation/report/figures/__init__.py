@@ -30,6 +30,7 @@ from corrugation.report.figures.histories import history_figures
 from corrugation.report.figures.oat import oat_figures
 from corrugation.report.figures.robust import FIGURE_KINDS as ROBUST_FIGURE_KINDS
 from corrugation.report.figures.robust import robust_figures
+from corrugation.report.figures.rounds import ROUNDS_FIGURE_KINDS, rounds_figure
 from corrugation.report.figures.sensitivity import morris_figure, sobol_figures
 from corrugation.report.figures.style import (
     FIGURE_FORMATS,
@@ -130,6 +131,7 @@ FIGURE_KINDS = {
         "steps), with the 95 % interval of μ*. Far right: influential; high σ: non-linear "
         "or interacting. Dashed: σ = μ*.",
     ),
+    **ROUNDS_FIGURE_KINDS,
     **PAPER_FIGURE_KINDS,
     **TRACK_FIGURE_KINDS,
 }
@@ -153,6 +155,7 @@ FIGURE_ORDER = [
     "sobol_s2",
     "sobol_convergence",
     *ROBUST_FIGURE_KINDS,
+    *ROUNDS_FIGURE_KINDS,
     "morris",
     "calibration_misfit_map",
     *PAPER_FIGURE_KINDS,
@@ -206,6 +209,7 @@ def study_figures(
             *contact_loss_figures(results, factors),
             *sobol_figures(tables.get("sobol"), tables.get("sobol_convergence")),
             *robust_figures(config, tables),
+            *rounds_figure(tables.get("sobol_rounds")),
             *morris_figure(tables.get("morris")),
             *calibration_figures(config, tables),
             *paper_figures(every_tables, (config.get("fixed") or {}).get("params")),

@@ -35,6 +35,7 @@ from corrugation.report.findings.calibration import calibration_findings
 from corrugation.report.findings.critical_speed import POOR_FIT_SHARE, critical_speed_findings
 from corrugation.report.findings.paper import paper_findings
 from corrugation.report.findings.robust import robust_findings, surrogate_findings
+from corrugation.report.findings.rounds import rounds_findings
 from corrugation.report.findings.runs import CLEAR_SPLIT, contact_loss_findings, run_findings
 from corrugation.report.findings.sensitivity import (
     INTERACTION_MIN,
@@ -84,6 +85,7 @@ FINDERS: list[Finder] = [
     calibration_findings,
     variance_share_findings,
     sobol_findings,
+    rounds_findings,
     morris_findings,
     robust_findings,
     surrogate_findings,
