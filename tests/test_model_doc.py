@@ -62,6 +62,8 @@ def test_every_parameter_table_row_is_the_codes_default():
     for name, text in rows.items():
         if DEFAULTS[name] is None:  # K_H: linearised at the static wheel load
             assert text.startswith("unset"), name
+        elif DEFAULTS[name] in ((), ""):  # a table or a file: none by default
+            assert text.startswith("none"), name
         elif isinstance(DEFAULTS[name], str):  # a choice: the default named in backticks
             assert text == f"`{DEFAULTS[name]}`", name
         else:

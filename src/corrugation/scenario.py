@@ -16,6 +16,7 @@ import numbers
 from dataclasses import asdict, dataclass, field, fields, replace
 
 from corrugation.model.contact import CONTACT_LAWS, ContactParameters
+from corrugation.model.profile import PROFILE_KINDS, SPECTRA, ProfileParameters, read_measured
 from corrugation.model.rail import RAIL_THEORIES, RailParameters
 from corrugation.model.supports import SUPPORT_MODELS, SupportParameters
 from corrugation.model.vehicle import VehicleParameters, car_body_mass_kg
@@ -71,6 +72,10 @@ PLAUSIBLE_RANGES = {
     "supports.sleeper_mass_kg": (1e-4, 1e4),
     "supports.ballast_stiffness_n_per_m": (1e4, 1e10),
     "supports.ballast_damping_n_s_per_m": (1.0, 1e8),
+    # the roughness background (docs/model.md, "Rail roughness"), checked by its group
+    "profile.seed": (0.0, 2.0**32 - 1),
+    "profile.level_offset_db": (-60.0, 60.0),
+    "profile.scale": (1e-6, 100.0),
 }
 # The study inputs' plausible ranges (the physical limits, > 0 etc., are in `validate`).
 SCENARIO_RANGES = {
@@ -131,7 +136,12 @@ def _check_range(name: str, value: float, bounds: tuple[float, float]) -> None:
 
 
 # String-valued model parameters and the values each allows.
-CHOICE_FIELDS = {("rail", "theory"): RAIL_THEORIES, ("supports", "model"): SUPPORT_MODELS}
+CHOICE_FIELDS = {
+    ("rail", "theory"): RAIL_THEORIES,
+    ("supports", "model"): SUPPORT_MODELS,
+    ("profile", "kind"): PROFILE_KINDS,
+    ("profile", "spectrum"): SPECTRA,
+}
 # Fields that only act under one choice: (group, choice field, value) -> fields. They are
 # left out of a run's identity otherwise, so adding an option keeps every other run's hash.
 OPTION_FIELDS = {
@@ -144,9 +154,20 @@ OPTION_FIELDS = {
         "ballast_stiffness_n_per_m",
         "ballast_damping_n_s_per_m",
     ),
+    ("profile", "kind", "spectrum"): ("spectrum", "bands", "seed", "level_offset_db"),
+    ("profile", "spectrum", "user"): ("bands",),
+    ("profile", "kind", "measured"): ("file", "scale", "file_sha256"),
 }
 # The choices MODEL.md's model makes: their names are left out of its identity too.
-DEFAULT_CHOICES = {("rail", "theory"): "euler_bernoulli", ("supports", "model"): "single"}
+DEFAULT_CHOICES = {
+    ("rail", "theory"): "euler_bernoulli",
+    ("supports", "model"): "single",
+    ("profile", "kind"): "harmonic",
+}
+# Groups whose fields are checked by the group itself (strings, tables, signed numbers).
+SELF_CHECKED_GROUPS = ("profile",)
+# Factors that may be zero or negative (`study.factors.check_factor_value`).
+SIGNED_FACTORS = ("profile.seed", "profile.level_offset_db")
 
 
 @dataclass(frozen=True)
@@ -157,6 +178,7 @@ class ModelParameters:
     supports: SupportParameters = field(default_factory=SupportParameters)
     vehicle: VehicleParameters = field(default_factory=VehicleParameters)
     contact: ContactParameters = field(default_factory=ContactParameters)
+    profile: ProfileParameters = field(default_factory=ProfileParameters)
 
     @classmethod
     def from_dict(cls, overrides: dict | None) -> ModelParameters:
@@ -189,6 +211,10 @@ class ModelParameters:
             current = getattr(self, group.name)
             for item in fields(current):
                 key = f"{group.name}.{item.name}"
+                if group.name in SELF_CHECKED_GROUPS and (group.name, item.name) not in (
+                    CHOICE_FIELDS
+                ):
+                    continue
                 value = getattr(current, item.name)
                 if value is None and key == "contact.linear_stiffness_n_per_m":
                     continue
@@ -207,6 +233,7 @@ class ModelParameters:
                 f"than params.vehicle.half_bogie_distance_m = "
                 f"{vehicle.half_bogie_distance_m!r}: the two bogies' wheelsets would meet"
             )
+        self.profile.validate(self.rail.length_m)
 
     def as_floats(self) -> ModelParameters:
         """The same parameters with every number a Python float (numpy scalars too)."""
@@ -236,10 +263,16 @@ class ModelParameters:
         for (group, name, value), option_fields in OPTION_FIELDS.items():
             if getattr(getattr(self, group), name) != value:
                 for key in option_fields:
-                    identity[group].pop(key)
+                    identity[group].pop(key, None)
         for (group, name), value in DEFAULT_CHOICES.items():
             if identity[group][name] == value:
                 identity[group].pop(name)
+        if "file" in identity["profile"]:  # a measured profile is its content too
+            identity["profile"]["file_sha256"] = read_measured(
+                self.profile.file, self.rail.length_m
+            )[2]
+        if not identity["profile"]:  # harmonic: the identity it had before profiles existed
+            identity.pop("profile")
         return identity
 
 

@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from numbers import Real
 
 import numpy as np
 import pandas as pd
 
+from corrugation.model.profile import shortest_wavelength_m
 from corrugation.model.system import TrackSystem, build_system, run_path_m
 from corrugation.scenario import (
     DEFAULT_CONTACT,
@@ -64,7 +65,7 @@ class SimulationResult:
 
 def static_rail_deflection_m(system: TrackSystem) -> float:
     """Largest `w(x_i)` over the wheels, smooth rail, static, at the start position."""
-    system = replace(system, depth_m=0.0)
+    system = system.smooth()
     y, force = static_equilibrium(system)
     return float(system.rail_under_wheels(y[: system.n_rail_dof], 0.0, force).max())
 
@@ -79,6 +80,7 @@ def discretised_system(scenario: Scenario, discretisation, params: ModelParamete
         scenario.speed_m_per_s,
         params.rail,
         params.supports,
+        shortest_wavelength_m=shortest_wavelength_m(params.profile),
     )
     system = build_system(params, scenario, choice.elements_per_bay, contact)
     return (system, choice, *choice.steps(system.duration_s))
@@ -178,6 +180,7 @@ def check_run_size(
         params.rail,
         travel,
         supports=params.supports,
+        shortest_wavelength_m=shortest_wavelength_m(params.profile),
     )
     if history:
         size = size | {"memory_bytes": size["memory_bytes"] + history_memory_bytes(size)}

@@ -58,6 +58,7 @@ $defs:
       supports: {type: object}
       vehicle: {type: object}
       contact: {type: object}
+      profile: {type: object}
 
 properties:
   study:

@@ -6,13 +6,13 @@ Both solvers take this object; they differ only in their time loop.
 from __future__ import annotations
 
 import functools
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import scipy.sparse as sp
 
 from corrugation.model.contact import linearised_stiffness
-from corrugation.model.profile import corrugation_dip
+from corrugation.model.profile import background, background_values, corrugation_dip
 from corrugation.model.rail import (
     RAIL_DOF_PER_NODE,
     RailMesh,
@@ -74,6 +74,9 @@ class TrackSystem:
     speed_m_per_s: float
     start_position_m: float  # car body centre at t = 0
     travel_m: float
+    # the roughness background (model/profile.py): samples b(j h), j = 0..n; none: harmonic
+    profile_spacing_m: float = 1.0
+    profile_samples_m: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
     @property
     def duration_s(self) -> float:
@@ -98,7 +101,15 @@ class TrackSystem:
         return x_v[..., None] + self.wheel_offsets_m
 
     def roughness(self, x_m) -> np.ndarray:
-        return corrugation_dip(x_m, self.depth_m, self.wavelength_m)
+        """`r(x)`: the corrugation dip plus the background (docs/model.md)."""
+        dip = corrugation_dip(x_m, self.depth_m, self.wavelength_m)
+        if self.profile_samples_m.size == 0:
+            return dip
+        return dip + background_values(x_m, self.profile_spacing_m, self.profile_samples_m)
+
+    def smooth(self) -> TrackSystem:
+        """The same system on a smooth rail (no corrugation, no background)."""
+        return replace(self, depth_m=0.0, profile_samples_m=np.zeros(0))
 
     def wheel_interpolation(self, x_wheels: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """First rail DOF of each wheel's element and the shape functions, (4,), (4, 4)."""
@@ -208,6 +219,7 @@ def build_system(params, scenario, elements_per_bay: int, law: str) -> TrackSyst
     offsets = wheel_offsets_m(params.vehicle)
     p0 = static_wheel_load_n(scenario.axle_load_t)
     start, travel = run_path_m(params)
+    spacing, samples = background(params.profile, params.rail.length_m)
     return TrackSystem(
         mesh=mesh,
         track_mass=m_t,
@@ -227,4 +239,6 @@ def build_system(params, scenario, elements_per_bay: int, law: str) -> TrackSyst
         speed_m_per_s=scenario.speed_m_per_s,
         start_position_m=start,
         travel_m=travel,
+        profile_spacing_m=spacing,
+        profile_samples_m=samples,
     )

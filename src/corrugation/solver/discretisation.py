@@ -84,10 +84,13 @@ def highest_frequency_hz(
     speed_m_per_s: float,
     rail: RailParameters,
     supports: SupportParameters | None = None,
+    shortest_wavelength_m: float | None = None,
 ) -> float:
     excitation = speed_m_per_s / wavelength_m if depth_m > 0 else 0.0
+    background = speed_m_per_s / shortest_wavelength_m if shortest_wavelength_m else 0.0
     return max(
         excitation,
+        background,
         speed_m_per_s / rail.sleeper_spacing_m,
         F_SYSTEM_HZ,
         sleeper_frequency_hz(supports),
@@ -125,13 +128,17 @@ def choose_discretisation(
     speed_m_per_s: float,
     rail: RailParameters,
     supports: SupportParameters | None = None,
+    shortest_wavelength_m: float | None = None,
 ) -> Discretisation:
-    """The discretisation `name` ('paper' or 'converged') for one run."""
+    """The discretisation `name` ('paper' or 'converged') for one run; a roughness
+    background's `shortest_wavelength_m` is driven at `v / λ_min` like a corrugation."""
     if isinstance(name, Discretisation):  # an explicit step and mesh (the Δt sweep)
         return name
     if name == "paper":
         return Discretisation(PAPER_DT_S, 1)
-    f_max = highest_frequency_hz(depth_m, wavelength_m, speed_m_per_s, rail, supports)
+    f_max = highest_frequency_hz(
+        depth_m, wavelength_m, speed_m_per_s, rail, supports, shortest_wavelength_m
+    )
     per_wave, least = (
         (TIMOSHENKO_ELEMENTS_PER_BENDING_WAVE, TIMOSHENKO_MIN_ELEMENTS_PER_BAY)
         if rail.is_timoshenko
@@ -152,6 +159,7 @@ def run_size(
     rail: RailParameters,
     travel_m: float,
     supports: SupportParameters | None = None,
+    shortest_wavelength_m: float | None = None,
 ) -> dict[str, int | float]:
     """Steps, DOF and the solver's working memory for one run, without running it.
 
@@ -163,7 +171,9 @@ def run_size(
     per step) gives 52 and 124 MiB, an upper bound (16 per step gave 32 MiB, 1.5× low, at
     the long run).
     """
-    choice = choose_discretisation(name, depth_m, wavelength_m, speed_m_per_s, rail, supports)
+    choice = choose_discretisation(
+        name, depth_m, wavelength_m, speed_m_per_s, rail, supports, shortest_wavelength_m
+    )
     _, n_steps = choice.steps(travel_m / speed_m_per_s)
     n_rail = 2 * (rail.n_bays * choice.elements_per_bay + 1)
     n_sleepers = rail.n_bays + 1 if supports is not None and supports.is_two_layer else 0

@@ -30,7 +30,7 @@ import scipy.sparse as sp
 
 from corrugation.jit import njit
 from corrugation.model.contact import LAW_CODES, contact_force_into
-from corrugation.model.profile import dip_at
+from corrugation.model.profile import background_at, dip_at
 from corrugation.model.rail import (
     RAIL_DOF_PER_NODE,
     locate_element,
@@ -195,7 +195,8 @@ def _solve_small(m, x):
 def wheel_kinematics(t, path, first, shapes, rough, kink):
     """Each wheel's element (its first rail DOF), shape functions, roughness and the
     rail's shear-kink flexibility under it (0 for Euler-Bernoulli) at `t`."""
-    x0, speed, offsets, element_length, n_elements, phi, depth, wavelength, ei, kga = path
+    x0, speed, offsets, element_length, n_elements, phi, depth, wavelength, ei, kga = path[:10]
+    spacing, samples = path[10], path[11]
     x_v = x0 + speed * t
     for i in range(offsets.size):
         x = x_v + offsets[i]
@@ -203,6 +204,8 @@ def wheel_kinematics(t, path, first, shapes, rough, kink):
         first[i] = RAIL_DOF_PER_NODE * e
         shape_functions_into(local, element_length, phi, shapes[i])
         rough[i] = dip_at(x, depth, wavelength)
+        if samples.size:  # a background (a harmonic run adds nothing, not even 0.0)
+            rough[i] += background_at(x, spacing, samples)
         kink[i] = shear_kink_flexibility(local, element_length, ei, kga)
 
 
@@ -594,6 +597,8 @@ def solve_fast(system: TrackSystem, dt: float, n_steps: int) -> History:
         system.wavelength_m,
         system.bending_stiffness_n_m2,
         system.kink_shear_stiffness_n,
+        system.profile_spacing_m,
+        system.profile_samples_m,
     )
     contact = (
         LAW_CODES[system.law],

@@ -15,6 +15,7 @@ import json
 import math
 import re
 
+from corrugation.model.profile import shortest_wavelength_m
 from corrugation.model.system import run_path_m
 from corrugation.model.vehicle import car_body_mass_kg
 from corrugation.names import KMH_PER_MS, MODEL_INPUTS
@@ -909,6 +910,8 @@ def _measures(point: dict, config: dict, check) -> dict | None:
     cost = run_cost(inputs, as_discretisation(config["fixed"]["discretisation"]), params, travel)
     rail, speed = params.rail, scenario.speed_m_per_s
     excitation = speed / scenario.wavelength_m if scenario.depth_m > 0 else 0.0
+    shortest = shortest_wavelength_m(params.profile)
+    excitation = max(excitation, speed / shortest if shortest else 0.0)
     frequency = excitation + speed / rail.sleeper_spacing_m + sleeper_frequency_hz(params.supports)
     bays = rail.length_m / rail.sleeper_spacing_m
     return {
@@ -999,6 +1002,7 @@ def run_cost(
         params.rail,
         travel,
         supports=params.supports,
+        shortest_wavelength_m=shortest_wavelength_m(params.profile),
     )
     memory = size["memory_bytes"] + (history_memory_bytes(size) if history else 0)
     return {"n_steps": size["n_steps"], "memory_mb": memory / 2**20}

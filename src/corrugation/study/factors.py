@@ -16,7 +16,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
-from corrugation.scenario import ModelParameters
+from corrugation.scenario import SIGNED_FACTORS, ModelParameters
 
 __all__ = [
     "NUMBER",
@@ -100,7 +100,7 @@ def check_factor_value(name: str, value) -> None:
         return
     if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
         raise ValueError(f"= {value!r} must be a finite number")
-    if value <= 0:
+    if value <= 0 and name not in SIGNED_FACTORS:
         raise ValueError(f"= {value!r} must be > 0")
 
 

@@ -1,0 +1,180 @@
+"""Rail roughness in one-third-octave bands: the bands, the ISO 3095 limit, synthesis of a
+profile from band levels, and the analysis of a profile into band levels (EN 15610).
+
+A roughness level is `L = 20 log10(r_rms / 1 µm)` (dB re 1 µm) of the profile band-passed
+to one one-third-octave band of wavelength. The bands are the base-10 series: centre
+wavelengths `10^(n/10)` mm (nominal 2000, 1600, ..., 1, 0.8 mm), edges a factor
+`10^(±1/20)` either side (docs/model.md, "Rail roughness").
+
+The analysis is done in the wavenumber domain (an ideal band-pass): the profile, less
+its straight-line trend, is transformed (FFT), and each band's mean square is the sum of
+the one-sided periodogram over the bins whose wavelength lies in the band; the bands the
+record resolves are those holding at least one bin and lying above twice the sample
+spacing. The synthesis puts components exactly on the bins of the same transform, so a
+synthesised profile analysed over its own length gives its band levels back exactly.
+
+This module imports nothing of the package: the model (`model/profile.py`), the report
+and the checks all read it.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+
+__all__ = [
+    "BAND_EDGE_FACTOR",
+    "GRASSIE_BANDS_MM",
+    "ISO3095_LIMIT_DB",
+    "NOMINAL_BANDS_MM",
+    "band_centre_m",
+    "band_levels",
+    "band_rms_m",
+    "grassie_band_rms",
+    "level_db",
+    "nominal_band_index",
+    "synthesise",
+]
+
+# One-third-octave bands of wavelength, longest first: nominal centres (mm).
+NOMINAL_BANDS_MM = (
+    2000, 1600, 1250, 1000, 800, 630, 500, 400, 315, 250, 200, 160, 125, 100, 80, 63, 50,
+    40, 31.5, 25, 20, 16, 12.5, 10, 8, 6.3, 5, 4, 3.15, 2.5, 2, 1.6, 1.25, 1, 0.8,
+)  # fmt: skip
+# band k's exact centre is 10^((33 - k)/10) mm (2000 -> 1995.3 mm)
+_FIRST_EXPONENT = 33
+BAND_EDGE_FACTOR = 10.0 ** (1.0 / 20.0)
+# ISO 3095:2013's limit spectrum (dB re 1 µm) per nominal band (mm).
+ISO3095_LIMIT_DB = {
+    **dict.fromkeys((2000, 1600, 1250, 1000, 800, 630, 500, 400), 17.1),
+    **{315: 15.0, 250: 13.0, 200: 11.0, 160: 9.0, 125: 7.0, 100: 4.9, 80: 2.9, 63: 0.9},
+    **{50: -1.1, 40: -3.2, 31.5: -5.0},
+    **{mm: round(-5.0 - 0.6 * k, 1) for k, mm in enumerate(NOMINAL_BANDS_MM[19:34], 1)},
+    0.8: -14.0,
+}
+# EN 13231-3 / Grassie, Saxon & Smith (1999): wavelength ranges (mm) and rms limits (µm).
+GRASSIE_BANDS_MM = (
+    (10.0, 30.0, 3.0),
+    (30.0, 100.0, 7.0),
+    (100.0, 300.0, 7.0),
+    (300.0, 1000.0, 45.0),
+    (1000.0, 3000.0, 100.0),
+)
+REFERENCE_M = 1e-6  # 1 µm
+
+
+def band_centre_m(index: int) -> float:
+    """The exact centre wavelength (m) of band `index` of NOMINAL_BANDS_MM."""
+    return 10.0 ** ((_FIRST_EXPONENT - index) / 10.0) * 1e-3
+
+
+def nominal_band_index(wavelength_mm: float) -> int | None:
+    """The band whose nominal or exact centre is `wavelength_mm` (within 2 %), or None."""
+    for index, nominal in enumerate(NOMINAL_BANDS_MM):
+        exact = band_centre_m(index) * 1e3
+        if min(abs(wavelength_mm - nominal) / nominal, abs(wavelength_mm - exact) / exact) < 0.02:
+            return index
+    return None
+
+
+def level_db(rms_m):
+    """`20 log10(r_rms / 1 µm)`; -inf for a zero rms."""
+    with np.errstate(divide="ignore"):
+        return 20.0 * np.log10(np.asarray(rms_m, dtype=float) / REFERENCE_M)
+
+
+def band_rms_m(level: float) -> float:
+    """The rms (m) of a band of `level` dB re 1 µm."""
+    return REFERENCE_M * 10.0 ** (level / 20.0)
+
+
+def _in_band(wavenumber: np.ndarray, longest_m: float, shortest_m: float) -> np.ndarray:
+    """Bins (cycles/m) whose wavelength lies in `(shortest, longest]`, half-open the same
+    way in the synthesis and the analysis, so that no bin falls in two bands."""
+    return (wavenumber >= 1.0 / longest_m) & (wavenumber < 1.0 / shortest_m)
+
+
+def _band_limits(index: int) -> tuple[float, float]:
+    centre = band_centre_m(index)
+    return centre * BAND_EDGE_FACTOR, centre / BAND_EDGE_FACTOR
+
+
+def synthesise(
+    bands: list[tuple[int, float]], length_m: float, n_samples: int, seed: int
+) -> np.ndarray:
+    """A profile (m) at `x_j = j L / n` (`j = 0..n-1`, periodic over `L`) whose band `k`
+    has the level `bands`' `(k, level_db)` gives it: in every band, equal-amplitude
+    cosines on the transform's bins `m/L` that fall in it, with phases uniform on
+    `[0, 2π)` from `seed`, `a = r_rms √(2/n_bins)` so that the band's mean square is
+    `Σ a²/2 = r_rms²`. Bands holding no bin are left out (the length does not resolve
+    them)."""
+    wavenumber = np.fft.rfftfreq(n_samples, d=length_m / n_samples)
+    spectrum = np.zeros(wavenumber.size, dtype=complex)
+    phases = np.random.default_rng(seed).uniform(0.0, 2.0 * math.pi, wavenumber.size)
+    nyquist = n_samples // 2 if n_samples % 2 == 0 else None
+    for index, level in bands:
+        bins = np.flatnonzero(_in_band(wavenumber, *_band_limits(index)))
+        bins = bins[(bins > 0) & (bins != nyquist)]
+        if bins.size == 0:
+            continue
+        amplitude = band_rms_m(level) * math.sqrt(2.0 / bins.size)
+        spectrum[bins] = 0.5 * n_samples * amplitude * np.exp(1j * phases[bins])
+    return np.fft.irfft(spectrum, n_samples)
+
+
+def _periodogram(position_m, dip_m) -> tuple[np.ndarray, np.ndarray]:
+    """(wavenumber in cycles/m, one-sided mean square per bin) of a profile on a uniform
+    grid (resampled onto one if it is not), less its straight-line trend."""
+    x = np.asarray(position_m, dtype=float)
+    r = np.asarray(dip_m, dtype=float)
+    if x.ndim != 1 or x.shape != r.shape or x.size < 4:
+        raise ValueError("position_m and dip_m must be 1-D arrays of the same length >= 4")
+    if not (np.isfinite(x).all() and np.isfinite(r).all()):
+        raise ValueError("position_m and dip_m must be finite")
+    if not (np.diff(x) > 0).all():
+        raise ValueError("position_m must increase strictly")
+    spacing = (x[-1] - x[0]) / (x.size - 1)
+    if not np.allclose(np.diff(x), spacing, rtol=1e-6, atol=0.0):
+        x_uniform = x[0] + spacing * np.arange(x.size)
+        r = np.interp(x_uniform, x, r)
+    r = r - np.polyval(np.polyfit(np.arange(r.size), r, 1), np.arange(r.size))
+    n = r.size
+    transform = np.fft.rfft(r)
+    mean_square = 2.0 * np.abs(transform) ** 2 / n**2
+    mean_square[0] = 0.0
+    if n % 2 == 0:
+        mean_square[-1] /= 2.0
+    return np.fft.rfftfreq(n, d=spacing), mean_square
+
+
+def band_levels(position_m, dip_m) -> pd.DataFrame:
+    """The one-third-octave analysis of a profile (EN 15610's: band-pass, rms, dB re
+    1 µm): one row per band the record resolves, longest wavelength first, with columns
+    `band_mm` (nominal centre), `centre_m` (exact), `rms_um` and `level_db`.
+
+    `position_m` along the rail (increasing; a non-uniform grid is resampled onto a
+    uniform one), `dip_m` the profile in metres."""
+    wavenumber, mean_square = _periodogram(position_m, dip_m)
+    spacing = 1.0 / (2.0 * wavenumber[-1]) if wavenumber.size > 1 else math.inf
+    rows = []
+    for index, nominal in enumerate(NOMINAL_BANDS_MM):
+        longest, shortest = _band_limits(index)
+        inside = _in_band(wavenumber, longest, shortest) & (wavenumber > 0)
+        if not inside.any() or shortest < 2.0 * spacing:
+            continue
+        rms = math.sqrt(float(mean_square[inside].sum()))
+        rows.append((nominal, band_centre_m(index), 1e6 * rms, float(level_db(rms))))
+    return pd.DataFrame(rows, columns=["band_mm", "centre_m", "rms_um", "level_db"])
+
+
+def grassie_band_rms(position_m, dip_m) -> dict[tuple[float, float], float]:
+    """{(shortest mm, longest mm): rms µm} of the profile band-passed to each of
+    GRASSIE_BANDS_MM (EN 13231-3's acceptance bands)."""
+    wavenumber, mean_square = _periodogram(position_m, dip_m)
+    out = {}
+    for shortest, longest, _ in GRASSIE_BANDS_MM:
+        inside = _in_band(wavenumber, 1e-3 * longest, 1e-3 * shortest) & (wavenumber > 0)
+        out[shortest, longest] = 1e6 * math.sqrt(float(mean_square[inside].sum()))
+    return out
