@@ -87,6 +87,22 @@ NAMES = {
         "m/s²", 1.0, "max car-body acceleration", "car-body acceleration", **_NON_NEGATIVE
     ),
     "contact_loss": Name("", None, "contact loss", "contact loss", axis_unit="share of runs"),
+    "rail_seat_load_max_kN": Name(
+        "kN", 1e-3, "max rail-seat load", "rail-seat load", **_NON_NEGATIVE
+    ),
+    "ballast_load_max_kN": Name("kN", 1e-3, "max ballast load", "ballast load", **_NON_NEGATIVE),
+    "rail_bending_moment_max_kNm": Name(
+        "kN·m", 1e-3, "max rail bending moment under a wheel", "bending moment", response=True
+    ),
+    "rail_bending_stress_max_MPa": Name(
+        "MPa", 1e-6, "max rail bending stress under a wheel", "bending stress", response=True
+    ),
+    **{
+        f"roughness_rms_{lo}_{hi}mm_um": Name(
+            "µm", 1e6, f"roughness rms {lo}–{hi} mm", f"rms {lo}–{hi} mm", minimum=0.0
+        )
+        for lo, hi in ((10, 30), (30, 100), (100, 300), (300, 1000), (1000, 3000))
+    },
     "dt_s": Name("s"),
     "elements_per_bay": Name("", None),
     "n_steps": Name("", None),

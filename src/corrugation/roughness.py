@@ -32,6 +32,7 @@ __all__ = [
     "band_centre_m",
     "band_levels",
     "band_rms_m",
+    "force_band_levels",
     "grassie_band_rms",
     "level_db",
     "nominal_band_index",
@@ -178,3 +179,34 @@ def grassie_band_rms(position_m, dip_m) -> dict[tuple[float, float], float]:
         inside = _in_band(wavenumber, 1e-3 * longest, 1e-3 * shortest) & (wavenumber > 0)
         out[shortest, longest] = 1e6 * math.sqrt(float(mean_square[inside].sum()))
     return out
+
+
+def force_band_levels(
+    time_s, force_n, lowest_hz: float = 10.0, highest_hz: float = 2000.0
+) -> pd.DataFrame:
+    """One-third-octave band levels of a force history (dB re 1 N): the mean-removed
+    force's periodogram summed over each band `f_c 10^(±1/20)`, `f_c = 10^(n/10)` Hz
+    between `lowest_hz` and `highest_hz` (nominal 10 ... 2000 Hz), bands the record or
+    its sampling do not resolve left out. `force_n` (samples, wheels) is averaged over
+    its columns in mean square. Columns: `band_hz` (nominal), `centre_hz`, `rms_n`,
+    `level_db`."""
+    t = np.asarray(time_s, dtype=float)
+    force = np.asarray(force_n, dtype=float)
+    force = force[:, None] if force.ndim == 1 else force
+    dt = (t[-1] - t[0]) / (t.size - 1)
+    n = t.size
+    dynamic = force - force.mean(axis=0)
+    mean_square = (2.0 * np.abs(np.fft.rfft(dynamic, axis=0)) ** 2 / n**2).mean(axis=1)
+    mean_square[0] = 0.0
+    frequency = np.fft.rfftfreq(n, d=dt)
+    rows = []
+    first, last = round(10 * math.log10(lowest_hz)), round(10 * math.log10(highest_hz))
+    for exponent in range(first, last + 1):
+        centre = 10.0 ** (exponent / 10.0)
+        inside = (frequency >= centre / BAND_EDGE_FACTOR) & (frequency < centre * BAND_EDGE_FACTOR)
+        if not inside.any() or centre * BAND_EDGE_FACTOR > frequency[-1]:
+            continue
+        rms = math.sqrt(float(mean_square[inside].sum()))
+        nominal = float(f"{centre:.2g}") if centre < 100 else float(f"{centre:.3g}")
+        rows.append((nominal, centre, rms, float(20.0 * np.log10(max(rms, 1e-300)))))
+    return pd.DataFrame(rows, columns=["band_hz", "centre_hz", "rms_n", "level_db"])

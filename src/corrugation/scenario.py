@@ -47,6 +47,7 @@ PLAUSIBLE_RANGES = {
     "rail.mass_per_length_kg_per_m": (1.0, 1e4),
     "rail.length_m": (1.0, 1e4),
     "rail.sleeper_spacing_m": (0.05, 10.0),
+    "rail.section_modulus_m3": (1e-6, 1e-1),
     "supports.stiffness_n_per_m": (1e4, 1e10),
     "supports.damping_n_s_per_m": (1.0, 1e8),
     "vehicle.car_body_mass_kg": (1e2, 1e7),
@@ -164,6 +165,9 @@ DEFAULT_CHOICES = {
     ("supports", "model"): "single",
     ("profile", "kind"): "harmonic",
 }
+# Fields that change only outputs added after MODEL_VERSION 1 (the bending stress): left
+# out of a run's identity at their default, so the default model's run ids stay.
+OUTPUT_ONLY_FIELDS = (("rail", "section_modulus_m3"),)
 # Groups whose fields are checked by the group itself (strings, tables, signed numbers).
 SELF_CHECKED_GROUPS = ("profile",)
 # Factors that may be zero or negative (`study.factors.check_factor_value`).
@@ -266,6 +270,9 @@ class ModelParameters:
                     identity[group].pop(key, None)
         for (group, name), value in DEFAULT_CHOICES.items():
             if identity[group][name] == value:
+                identity[group].pop(name)
+        for group, name in OUTPUT_ONLY_FIELDS:
+            if identity[group][name] == getattr(getattr(ModelParameters(), group), name):
                 identity[group].pop(name)
         if "file" in identity["profile"]:  # a measured profile is its content too
             identity["profile"]["file_sha256"] = read_measured(

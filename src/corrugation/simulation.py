@@ -133,7 +133,9 @@ def simulate(
                 "the model parameters"
             )
     return SimulationResult(
-        scenario=scenario, metrics=metrics, history=history_frame(result) if history else None
+        scenario=scenario,
+        metrics=metrics,
+        history=history_frame(result, system) if history else None,
     )
 
 

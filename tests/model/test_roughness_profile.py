@@ -216,3 +216,15 @@ def test_bad_measured_files_are_refused_with_one_line(tmp_path, x, dip, match):
 def test_a_file_without_the_columns_is_refused(tmp_path):
     (tmp_path / "bad.csv").write_text("x,y\n0,0\n48,0\n")
     _refused({"kind": "measured", "file": str(tmp_path / "bad.csv")}, "lacks the column")
+
+
+def test_force_band_levels_put_a_sinusoid_in_its_band():
+    """A 10 N-amplitude 100 Hz force on a 70 kN mean: 20 log10(10/√2) dB at 100 Hz."""
+    from corrugation.roughness import force_band_levels
+
+    t = np.arange(20000) * 5e-5  # 1 s
+    force = 7e4 + 10.0 * np.sin(2 * np.pi * 100.0 * t)
+    table = force_band_levels(t, np.column_stack([force, force])).set_index("band_hz")
+    assert table.loc[100.0, "level_db"] == pytest.approx(20 * math.log10(10 / math.sqrt(2)))
+    assert table.drop(index=100.0)["level_db"].max() < -100.0
+    assert table.index[0] == 10.0 and table.index[-1] == 2000.0

@@ -54,6 +54,8 @@ class RailParameters:
     shear_modulus_pa: float = 7.7e10
     shear_coefficient: float = 0.34
     area_m2: float = 6.977e-3
+    # the bending stress M/Z (an output only): UIC54's foot, whose I is this rail's
+    section_modulus_m3: float = 2.79e-4
 
     @property
     def bending_stiffness_n_m2(self) -> float:
@@ -288,14 +290,35 @@ def timoshenko_element_matrices(rail: RailParameters, length: float) -> tuple:
     return mass, stiffness
 
 
-def rail_matrices(mesh: RailMesh) -> tuple[sp.csr_matrix, sp.csr_matrix]:
-    """Assembled rail mass and bending stiffness matrices `(M_r, K_r)`, free ends."""
+def element_matrices(mesh: RailMesh) -> tuple[np.ndarray, np.ndarray]:
+    """`(M_e, K_e)` of the mesh's elements (all alike), for its beam theory."""
     rail = mesh.rail
     if rail.is_timoshenko:
-        me, ke = timoshenko_element_matrices(rail, mesh.element_length_m)
-    else:
-        me = element_mass(rail.mass_per_length_kg_per_m, mesh.element_length_m)
-        ke = element_stiffness(rail.bending_stiffness_n_m2, mesh.element_length_m)
+        return timoshenko_element_matrices(rail, mesh.element_length_m)
+    return (
+        element_mass(rail.mass_per_length_kg_per_m, mesh.element_length_m),
+        element_stiffness(rail.bending_stiffness_n_m2, mesh.element_length_m),
+    )
+
+
+@njit
+def bending_moment_at(q, first, local, ke, shapes, force):
+    """The rail's bending moment (sagging positive) under a wheel at local coordinate
+    `local` of the element whose first DOF is `first`, loaded by `force` (downward):
+    the element's end forces from its neighbours, `r = K_e q_e - Nᵀ P`, taken about
+    the wheel, `M = r_θ1 - r_w1 e` (the left part's equilibrium; exact in statics, where
+    a Hermite mesh's nodal values are; the element's own inertia is left out)."""
+    r0 = -shapes[0] * force
+    r1 = -shapes[1] * force
+    for k in range(4):
+        r0 += ke[0, k] * q[first + k]
+        r1 += ke[1, k] * q[first + k]
+    return r1 - r0 * local
+
+
+def rail_matrices(mesh: RailMesh) -> tuple[sp.csr_matrix, sp.csr_matrix]:
+    """Assembled rail mass and bending stiffness matrices `(M_r, K_r)`, free ends."""
+    me, ke = element_matrices(mesh)
     first_dof = RAIL_DOF_PER_NODE * np.arange(mesh.n_elements)
     dofs = first_dof[:, None] + np.arange(4)[None, :]
     rows = np.repeat(dofs, 4, axis=1).ravel()

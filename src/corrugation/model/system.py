@@ -77,6 +77,7 @@ class TrackSystem:
     # the roughness background (model/profile.py): samples b(j h), j = 0..n; none: harmonic
     profile_spacing_m: float = 1.0
     profile_samples_m: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    supports: SupportParameters = field(default_factory=SupportParameters)
 
     @property
     def duration_s(self) -> float:
@@ -241,4 +242,5 @@ def build_system(params, scenario, elements_per_bay: int, law: str) -> TrackSyst
         travel_m=travel,
         profile_spacing_m=spacing,
         profile_samples_m=samples,
+        supports=params.supports,
     )

@@ -54,6 +54,8 @@ class History:
     contact_force_n: np.ndarray
     wheel_disp_m: np.ndarray
     carbody_acc_m_per_s2: np.ndarray
+    # after settling: the largest rail-seat load, ballast load (N), bending moment (N m)
+    track_peaks: np.ndarray | None = None
 
     def is_finite(self) -> bool:
         return all(

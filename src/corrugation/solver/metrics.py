@@ -6,9 +6,15 @@ import numpy as np
 import pandas as pd
 
 from corrugation.model.system import SETTLING_DISTANCE_M, TrackSystem
+from corrugation.roughness import GRASSIE_BANDS_MM, grassie_band_rms
 from corrugation.solver.history import History
 
 __all__ = ["METRIC_NAMES", "history_frame", "metrics_from_history"]
+
+# The profile's rms in EN 13231-3's acceptance bands (Grassie, Saxon & Smith 1999).
+ROUGHNESS_RMS_NAMES = tuple(f"roughness_rms_{lo:g}_{hi:g}mm_um" for lo, hi, _ in GRASSIE_BANDS_MM)
+# Samples of the profile per shortest acceptance band's lower edge (10 mm) for its rms.
+PROFILE_SAMPLES_PER_10MM = 40
 
 METRIC_NAMES = (
     "rail_disp_max_mm",
@@ -20,6 +26,11 @@ METRIC_NAMES = (
     "contact_loss",
     "wheel_disp_max_mm",
     "carbody_acc_max_ms2",
+    "rail_seat_load_max_kN",
+    "ballast_load_max_kN",
+    "rail_bending_moment_max_kNm",
+    "rail_bending_stress_max_MPa",
+    *ROUGHNESS_RMS_NAMES,
     "dt_s",
     "elements_per_bay",
     "n_steps",
@@ -49,6 +60,7 @@ def metrics_from_history(
         lost = bool((force <= 0.0).any())  # a wheel in the air carries exactly zero
     force_max = float(force.max())
     dt = float(history.time_s[1] - history.time_s[0])
+    seat, ballast, moment = history.track_peaks
     return {
         "rail_disp_max_mm": 1e3 * float(history.rail_under_wheel_m[keep].max()),
         "rail_disp_mid_max_mm": 1e3 * float(history.rail_mid_m[keep].max()),
@@ -59,6 +71,11 @@ def metrics_from_history(
         "contact_loss": lost,
         "wheel_disp_max_mm": 1e3 * float(history.wheel_disp_m[keep].max()),
         "carbody_acc_max_ms2": float(np.abs(history.carbody_acc_m_per_s2[keep]).max()),
+        "rail_seat_load_max_kN": 1e-3 * float(seat),
+        "ballast_load_max_kN": 1e-3 * float(ballast),
+        "rail_bending_moment_max_kNm": 1e-3 * float(moment),
+        "rail_bending_stress_max_MPa": 1e-6 * float(moment) / system.mesh.rail.section_modulus_m3,
+        **profile_band_rms(system),
         "dt_s": dt,
         "elements_per_bay": int(elements_per_bay),
         "n_steps": int(history.time_s.size - 1),
@@ -66,8 +83,20 @@ def metrics_from_history(
     }
 
 
-def history_frame(history: History) -> pd.DataFrame:
-    """The time histories as a table: time, position, mid-rail and per-wheel columns."""
+def profile_band_rms(system: TrackSystem) -> dict[str, float]:
+    """The rail profile's (corrugation and background) rms in µm in each acceptance band,
+    sampled over the whole rail (`corrugation.roughness.grassie_band_rms`)."""
+    length = system.mesh.rail.length_m
+    n = int(np.ceil(length / 0.010 * PROFILE_SAMPLES_PER_10MM))
+    x = np.arange(n) * (length / n)
+    rms = grassie_band_rms(x, system.roughness(x))
+    return dict(zip(ROUGHNESS_RMS_NAMES, rms.values(), strict=True))
+
+
+def history_frame(history: History, system: TrackSystem | None = None) -> pd.DataFrame:
+    """The time histories as a table: time, position, mid-rail and per-wheel columns,
+    and with `system` the rail profile under wheel 1 (`roughness_wheel_1_mm`, for the
+    roughness spectrum of a history run)."""
     columns = {
         "time_s": history.time_s,
         "vehicle_position_m": history.vehicle_position_m,
@@ -80,4 +109,7 @@ def history_frame(history: History) -> pd.DataFrame:
     for i in range(4):
         columns[f"wheel_disp_{i + 1}_mm"] = 1e3 * history.wheel_disp_m[:, i]
     columns["carbody_acc_ms2"] = history.carbody_acc_m_per_s2
+    if system is not None:
+        x = history.vehicle_position_m + system.wheel_offsets_m[0]
+        columns["roughness_wheel_1_mm"] = 1e3 * system.roughness(x)
     return pd.DataFrame(columns)

@@ -39,6 +39,7 @@ from corrugation.model.rail import (
 )
 from corrugation.model.system import FIRST_WHEEL_DOF, TrackSystem
 from corrugation.solver.history import History, newmark_constants
+from corrugation.solver.loads import N_PEAKS, load_model, settle_step, track_peaks
 from corrugation.solver.static import NEWTON_MAX_ITERATIONS, static_equilibrium
 
 __all__ = ["DivergenceError", "SupportCoupling", "solve_fast", "support_coupling"]
@@ -192,7 +193,7 @@ def _solve_small(m, x):
 
 
 @njit
-def wheel_kinematics(t, path, first, shapes, rough, kink):
+def wheel_kinematics(t, path, first, shapes, rough, kink, local):
     """Each wheel's element (its first rail DOF), shape functions, roughness and the
     rail's shear-kink flexibility under it (0 for Euler-Bernoulli) at `t`."""
     x0, speed, offsets, element_length, n_elements, phi, depth, wavelength, ei, kga = path[:10]
@@ -200,13 +201,14 @@ def wheel_kinematics(t, path, first, shapes, rough, kink):
     x_v = x0 + speed * t
     for i in range(offsets.size):
         x = x_v + offsets[i]
-        e, local = locate_element(x, element_length, n_elements)
+        e, at = locate_element(x, element_length, n_elements)
         first[i] = RAIL_DOF_PER_NODE * e
-        shape_functions_into(local, element_length, phi, shapes[i])
+        local[i] = at
+        shape_functions_into(at, element_length, phi, shapes[i])
         rough[i] = dip_at(x, depth, wavelength)
         if samples.size:  # a background (a harmonic run adds nothing, not even 0.0)
             rough[i] += background_at(x, spacing, samples)
-        kink[i] = shear_kink_flexibility(local, element_length, ei, kga)
+        kink[i] = shear_kink_flexibility(at, element_length, ei, kga)
 
 
 @njit
@@ -389,8 +391,10 @@ def record(n, state, z_static, first, shapes, kink, force, mid, out):
 
 
 @njit
-def _time_loop(n_steps, dt, coeffs, rail, sup, veh, path, contact, state, mid, out):
-    """Integrate `n_steps`; 0 on success, else the step at which it failed."""
+def _time_loop(n_steps, dt, coeffs, rail, sup, veh, path, contact, state, mid, out, peaks_in):
+    """Integrate `n_steps`; 0 on success, else the step at which it failed. From step
+    `settle` on, `peaks` keeps the track's largest loads (`solver/loads.track_peaks`)."""
+    loads, settle, peaks = peaks_in
     q, s, z = state[0], state[3], state[6]
     n_w = path[2].size
     n_v = z.size
@@ -411,6 +415,7 @@ def _time_loop(n_steps, dt, coeffs, rail, sup, veh, path, contact, state, mid, o
     shapes = np.empty((n_w, 4))
     rough = np.empty(n_w)
     kink = np.empty(n_w)
+    local = np.empty(n_w)
     delta0 = np.empty(n_w)
     flex = np.empty((n_w, n_w))
     delta = np.empty(n_w)
@@ -418,7 +423,7 @@ def _time_loop(n_steps, dt, coeffs, rail, sup, veh, path, contact, state, mid, o
     tangent = np.empty(n_w)
     step = np.empty(n_w)
     jac = np.empty((n_w, n_w))
-    wheel_kinematics(0.0, path, first, shapes, rough, kink)
+    wheel_kinematics(0.0, path, first, shapes, rough, kink, local)
     z_static = veh[4]
     out_under = out[1]
     for i in range(n_w):  # the static compressions start Newton
@@ -426,7 +431,7 @@ def _time_loop(n_steps, dt, coeffs, rail, sup, veh, path, contact, state, mid, o
         delta[i] = z_static[wheel] + z[wheel] - out_under[0, i] - rough[i]
     delta_prev = delta.copy()
     for n in range(1, n_steps + 1):
-        wheel_kinematics(n * dt, path, first, shapes, rough, kink)
+        wheel_kinematics(n * dt, path, first, shapes, rough, kink, local)
         predictor(coeffs, rail, sup, veh, state, work)
         condense(rail, sup, veh, work, first, shapes, rough, kink, delta0, flex)
         if not solve_contact(contact, flex, delta0, delta, delta_prev, force, tangent, jac, step):
@@ -434,6 +439,10 @@ def _time_loop(n_steps, dt, coeffs, rail, sup, veh, path, contact, state, mid, o
         correct(coeffs, rail, sup, veh, state, work, first, shapes, force)
         if not record(n, state, z_static, first, shapes, kink, force, mid, out):
             return n
+        if n >= settle:
+            track_peaks(
+                state[0], state[1], state[3], state[4], loads, first, local, shapes, force, peaks
+            )
     return 0
 
 
@@ -609,8 +618,21 @@ def solve_fast(system: TrackSystem, dt: float, n_steps: int) -> History:
     )
     state = (q, np.zeros(n_r), np.zeros(n_r), s, np.zeros(s.size), np.zeros(s.size))
     state += (np.zeros(n_v), np.zeros(n_v), np.zeros(n_v))
+    peaks = np.full(N_PEAKS, -np.inf)
+    peaks_in = (load_model(system), settle_step(system, dt, n_steps), peaks)
     failed_at = _time_loop(
-        n_steps, dt, coeffs, rail, sup.as_tuple(), veh, path, contact, state, system.mid_dof, out
+        n_steps,
+        dt,
+        coeffs,
+        rail,
+        sup.as_tuple(),
+        veh,
+        path,
+        contact,
+        state,
+        system.mid_dof,
+        out,
+        peaks_in,
     )
     if failed_at:
         raise DivergenceError(
@@ -625,4 +647,5 @@ def solve_fast(system: TrackSystem, dt: float, n_steps: int) -> History:
         contact_force_n=out[2],
         wheel_disp_m=out[3],
         carbody_acc_m_per_s2=out[4],
+        track_peaks=peaks,
     )

@@ -19,6 +19,7 @@ import scipy.sparse.linalg as spla
 from corrugation.model.contact import contact_force_in_series
 from corrugation.model.system import FIRST_WHEEL_DOF, TrackSystem
 from corrugation.solver.history import History, newmark_constants
+from corrugation.solver.loads import N_PEAKS, load_model, settle_step, track_peaks
 from corrugation.solver.static import (
     external_load,
     full_matrices,
@@ -68,7 +69,7 @@ def solve_reference(system: TrackSystem, dt: float, n_steps: int) -> History:
     v = np.zeros_like(y)
     acc = np.zeros_like(y)  # at rest in static equilibrium
     n_t, mid = system.n_track_dof, system.mid_dof
-    rec = _Recorder(n_steps + 1)
+    rec = _Recorder(n_steps + 1, system, settle_step(system, dt, n_steps))
     rec.store(0, 0.0, system, y + shift, force, acc, n_t, mid)
     for n in range(1, n_steps + 1):
         t = n * dt
@@ -91,14 +92,16 @@ def solve_reference(system: TrackSystem, dt: float, n_steps: int) -> History:
         acc_new = a[0] * (y_new - y) - a[2] * v - a[3] * acc
         v = v + a[6] * acc + a[7] * acc_new
         y, acc = y_new, acc_new
-        rec.store(n, t, system, y + shift, force, acc, n_t, mid)
+        rec.store(n, t, system, y + shift, force, acc, n_t, mid, v)
     return rec.history(system)
 
 
 class _Recorder:
     """Fills the history arrays step by step."""
 
-    def __init__(self, n: int):
+    def __init__(self, n: int, system: TrackSystem, settle: int):
+        self.loads, self.settle = load_model(system), settle
+        self.peaks = np.full(N_PEAKS, -np.inf)
         self.t = np.empty(n)
         self.mid = np.empty(n)
         self.under = np.empty((n, 4))
@@ -106,8 +109,16 @@ class _Recorder:
         self.wheel = np.empty((n, 4))
         self.acc = np.empty(n)
 
-    def store(self, n, t, system, y, force, acc, n_t, mid):
+    def store(self, n, t, system, y, force, acc, n_t, mid, v=None):
         q = y[:n_t]
+        if n >= self.settle:
+            n_r = system.n_rail_dof
+            first, shapes = system.wheel_interpolation(system.wheel_positions(t))
+            local = np.array([system.mesh.locate(float(x))[1] for x in system.wheel_positions(t)])
+            track_peaks(
+                q[:n_r], v[:n_r], q[n_r:], v[n_r:n_t], self.loads, first, local, shapes,
+                np.asarray(force, dtype=float), self.peaks,
+            )  # fmt: skip
         self.t[n] = t
         self.mid[n] = q[mid]
         self.under[n] = system.rail_under_wheels(q, t, force)
@@ -125,4 +136,5 @@ class _Recorder:
             contact_force_n=self.force,
             wheel_disp_m=self.wheel,
             carbody_acc_m_per_s2=self.acc,
+            track_peaks=self.peaks,
         )

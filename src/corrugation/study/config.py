@@ -627,9 +627,13 @@ def _check_names(config: dict) -> None:
     metrics = [m for m in MODEL_METRICS[model] if m not in NOT_OUTPUTS]
     for output in config["outputs"]:
         if output not in metrics:
+            shown = ", ".join(metrics[:10]) + (
+                f", and {len(metrics) - 10} more (docs/model.md, Outputs of one run)"
+                if len(metrics) > 10
+                else ""
+            )
             raise ConfigError(
-                f"config outputs: {output!r} is not a metric of model {model}; "
-                f"allowed: {', '.join(metrics)}"
+                f"config outputs: {output!r} is not a metric of model {model}; allowed: {shown}"
             )
 
 

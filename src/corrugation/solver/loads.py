@@ -1,0 +1,82 @@
+"""What the track carries: the rail-seat and ballast loads at the sleepers and the rail's
+bending moment under the wheels (docs/model.md, "Outputs of one run").
+
+Both solvers take their running maxima over the settled steps with `track_peaks`, the
+fast one inside its compiled loop, the reference one from Python.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from corrugation.jit import njit
+from corrugation.model.rail import RAIL_DOF_PER_NODE, bending_moment_at, element_matrices
+from corrugation.model.system import SETTLING_DISTANCE_M
+
+__all__ = ["N_PEAKS", "load_model", "settle_step", "support_forces", "track_peaks"]
+
+N_PEAKS = 3  # rail seat, ballast (the ground under a single layer), bending moment
+
+
+def load_model(system) -> tuple:
+    """`(seat_dof, k_seat, c_seat, k_ground, c_ground, K_e)`: the rail DOF of every
+    sleeper, the layer under the rail (`k_s, c_s`, or the pad's), the ballast's (two
+    layers; else the same layer) and the rail element's stiffness."""
+    supports = system.supports
+    seat_dof = RAIL_DOF_PER_NODE * system.mesh.sleeper_nodes.astype(np.int64)
+    ke = np.ascontiguousarray(element_matrices(system.mesh)[1])
+    if supports.is_two_layer:
+        return (
+            seat_dof,
+            supports.pad_stiffness_n_per_m,
+            supports.pad_damping_n_s_per_m,
+            supports.ballast_stiffness_n_per_m,
+            supports.ballast_damping_n_s_per_m,
+            ke,
+        )
+    k, c = supports.stiffness_n_per_m, supports.damping_n_s_per_m
+    return seat_dof, k, c, k, c, ke
+
+
+@njit
+def track_peaks(q, qd, s, sd, loads, first, local, shapes, force, peaks):
+    """Raise `peaks` to this step's largest rail-seat load (the spring and dashpot under
+    the rail: `k_s w + c_s ẇ`, or the pad's `k_p (w - s) + c_p (ẇ - ṡ)`), ballast load
+    (`k_b s + c_b ṡ`; the seat load under a single layer) and sagging bending moment
+    under a wheel (`bending_moment_at`). Sleeper `k` of a two-layer track is support DOF
+    `k` (`model/supports.py`)."""
+    seat_dof, k_seat, c_seat, k_ground, c_ground, ke = loads
+    two_layer = s.size > 0
+    for k in range(seat_dof.size):
+        r = seat_dof[k]
+        if two_layer:
+            seat = k_seat * (q[r] - s[k]) + c_seat * (qd[r] - sd[k])
+            ground = k_ground * s[k] + c_ground * sd[k]
+        else:
+            seat = k_seat * q[r] + c_seat * qd[r]
+            ground = seat
+        peaks[0] = max(peaks[0], seat)
+        peaks[1] = max(peaks[1], ground)
+    for i in range(force.size):
+        peaks[2] = max(peaks[2], bending_moment_at(q, first[i], local[i], ke, shapes[i], force[i]))
+
+
+def support_forces(system, q_track: np.ndarray, qd_track: np.ndarray | None = None):
+    """(rail-seat loads, ballast loads) at every sleeper, N, for a track state."""
+    seat_dof, k_seat, c_seat, k_ground, c_ground, _ = load_model(system)
+    qd_track = np.zeros_like(q_track) if qd_track is None else qd_track
+    n_r = system.n_rail_dof
+    w, wd = q_track[seat_dof], qd_track[seat_dof]
+    if system.n_track_dof == n_r:
+        seat = k_seat * w + c_seat * wd
+        return seat, seat
+    s, sd = q_track[n_r:], qd_track[n_r:]
+    return k_seat * (w - s) + c_seat * (wd - sd), k_ground * s + c_ground * sd
+
+
+def settle_step(system, dt: float, n_steps: int) -> int:
+    """The first step after the settling distance, as `solver.metrics.settled` masks."""
+    time = np.arange(n_steps + 1) * dt
+    position = system.start_position_m + system.speed_m_per_s * time
+    keep = position - system.start_position_m >= SETTLING_DISTANCE_M - 1e-12
+    return int(np.argmax(keep)) if keep.any() else n_steps + 1
