@@ -1,0 +1,23 @@
+"""config/roughness.yaml passes the config checks, and its runs carry the ISO 3095
+background with the seed and the level as factors."""
+
+from pathlib import Path
+
+import yaml
+from snakemake.utils import validate
+
+from corrugation.study.config import check_config
+from corrugation.study.design import build_design
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def test_the_roughness_study_is_valid_and_varies_seed_and_level():
+    config = yaml.safe_load((ROOT / "config" / "roughness.yaml").read_text())
+    validate(config, str(ROOT / "workflow" / "schemas" / "config.schema.yaml"))
+    check_config(config)
+    design = build_design(config)
+    assert design["run_id"].nunique() == len(design) == 64
+    assert design["profile.seed"].between(0, 1000).all()
+    assert design["profile.level_offset_db"].between(-10, 10).all()
+    assert config["fixed"]["params"]["profile"]["kind"] == "spectrum"
