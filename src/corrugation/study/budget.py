@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 
+from corrugation.model.profile import shortest_wavelength_m
 from corrugation.model.system import run_path_m
 from corrugation.names import KMH_PER_MS, MODEL_INPUTS
 from corrugation.scenario import MAX_SPEED_KMH, ModelParameters
@@ -85,6 +86,7 @@ def run_cost(
         params.rail,
         travel,
         supports=params.supports,
+        shortest_wavelength_m=shortest_wavelength_m(params.profile),
     )
     memory = size["memory_bytes"] + (history_memory_bytes(size) if history else 0)
     return {"n_steps": size["n_steps"], "memory_mb": memory / 2**20}

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import itertools
 
+from corrugation.model.profile import shortest_wavelength_m
 from corrugation.model.system import run_path_m
 from corrugation.model.vehicle import car_body_mass_kg
 from corrugation.scenario import ModelParameters, Scenario
@@ -139,6 +140,8 @@ def _measures(point: dict, config: dict, check) -> dict | None:
     cost = run_cost(inputs, as_discretisation(config["fixed"]["discretisation"]), params, travel)
     rail, speed = params.rail, scenario.speed_m_per_s
     excitation = speed / scenario.wavelength_m if scenario.depth_m > 0 else 0.0
+    shortest = shortest_wavelength_m(params.profile)
+    excitation = max(excitation, speed / shortest if shortest else 0.0)
     frequency = excitation + speed / rail.sleeper_spacing_m + sleeper_frequency_hz(params.supports)
     bays = rail.length_m / rail.sleeper_spacing_m
     return {
