@@ -11,7 +11,7 @@ STAMP := $(VENV)/.installed
 # being in the lock too.
 LOCK := requirements.lock
 
-.PHONY: run test browser-test slurm-test lint format bench clean-results lock
+.PHONY: run test test-fast browser-test slurm-test lint format bench clean-results lock
 
 $(STAMP): $(LOCK) pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -30,6 +30,11 @@ run: $(STAMP)
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -n 2 --dist loadgroup -q
+
+# The edit loop: everything but the Snakemake runs (tests/workflow) and the slow physics
+# checks; `make test` is still the whole suite, and what CI runs.
+test-fast: $(STAMP)
+	$(BIN)/python -m pytest -n 2 --dist loadgroup -q -m "not slow and not workflow"
 
 # The default study's report in headless Chromium (figures load, no console errors, the
 # findings on screen) and page 1 of its PDF (pdftotext); installs chromium and

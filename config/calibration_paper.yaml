@@ -1,4 +1,4 @@
-# Which single-layer track reproduces the paper's reported rail displacements (MODEL.md,
+# Which single-layer track reproduces the paper's reported rail displacements (docs/model.md,
 # last section)? Support stiffness, support damping and the (linear) contact stiffness are
 # calibrated against the reports whose scenario the paper states; the converged
 # discretisation and linear contact (the paper's law). A few minutes on 2 cores.
@@ -61,6 +61,6 @@ calibration:
       min: 8.0e+8
       max: 1.7e+9
       source: >-
-        linearised Hertz 1.5 P0^(1/3)/G at the targets' 10-22 t (1.06e9-1.38e9 N/m, MODEL.md,
+        linearised Hertz 1.5 P0^(1/3)/G at the targets' 10-22 t (1.06e9-1.38e9 N/m, docs/model.md,
         G for a 0.43 m wheel), ±25 % for wheel radius and profile
 shard_size: 64

@@ -44,7 +44,7 @@ variants:
   dt_0.5ms: {fixed: {discretisation: {dt_s: 0.0005, elements_per_bay: 1}}, designs: *fig5}
   dt_0.2ms: {fixed: {discretisation: {dt_s: 0.0002, elements_per_bay: 1}}, designs: *fig5}
   dt_0.1ms: {fixed: {discretisation: {dt_s: 0.0001, elements_per_bay: 1}}, designs: *fig5}
-  # Why they differ (b): the supports the paper does not state, around MODEL.md's
+  # Why they differ (b): the supports the paper does not state, around docs/model.md's
   # k_s = 1.1e7 N/m and c_s = 2e4 N s/m, converged with linear contact.
   supports_damping:
     designs:

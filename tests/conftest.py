@@ -20,3 +20,14 @@ def study_spec():
         return load_study(copy.deepcopy(config))
 
     return build
+
+
+WORKFLOW_DIR = "workflow"  # tests/workflow: real Snakemake runs, one subprocess each
+
+
+def pytest_collection_modifyitems(config, items):
+    """Every test under tests/workflow/ is marked `workflow`: `make test-fast` leaves
+    those (and the `slow` physics checks) out for the edit loop."""
+    for item in items:
+        if WORKFLOW_DIR in item.path.relative_to(config.rootpath).parts[:2]:
+            item.add_marker(pytest.mark.workflow)

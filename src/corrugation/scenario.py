@@ -159,7 +159,7 @@ OPTION_FIELDS = {
     ("profile", "spectrum", "user"): ("bands",),
     ("profile", "kind", "measured"): ("file", "scale", "file_sha256"),
 }
-# The choices MODEL.md's model makes: their names are left out of its identity too.
+# The choices docs/model.md's model makes: their names are left out of its identity too.
 DEFAULT_CHOICES = {
     ("rail", "theory"): "euler_bernoulli",
     ("supports", "model"): "single",
@@ -260,7 +260,7 @@ class ModelParameters:
         the run cache recognises them (e.g. a study factor held at its default). Fields
         of an option that is off are left out (the Timoshenko rail's shear modulus on an
         Euler-Bernoulli rail, the pad of a single-layer support), and so are the option
-        names when they hold MODEL.md's choice: the default model's identity is the one
+        names when they hold docs/model.md's choice: the default model's identity is the one
         it had before the options existed, and its cached runs stay valid.
         """
         identity = asdict(self)

@@ -1,5 +1,5 @@
 """The `converged` discretisation with the track options: halving Δt and the element
-length changes every extreme by less than MODEL.md's tolerance at the 200 km/h corners
+length changes every extreme by less than docs/model.md's tolerance at the 200 km/h corners
 of the default design space (the highest excitation and sleeper-passing frequencies,
 where the options matter most), linear contact. The measure is
 tests/solver/test_convergence.py's."""

@@ -11,8 +11,8 @@ from corrugation.study.design import build_design
 from corrugation.study.errors import ConfigError
 from corrugation.study.factors import factor_label, row_parameters, split_row
 from corrugation.study.identity import run_id, run_settings
-from corrugation.study.runner import run_shard
 from corrugation.study.settings import design_base, study_inputs
+from corrugation.study.shard_run import run_shard
 from corrugation.study.shards import write_design
 
 K_S = "supports.stiffness_n_per_m"

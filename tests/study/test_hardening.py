@@ -19,9 +19,12 @@ from corrugation.study.budget import design_row_count
 from corrugation.study.cache import RunCache, checksum
 from corrugation.study.design import build_design
 from corrugation.study.errors import ConfigError
+from corrugation.study.gather import gather
 from corrugation.study.identity import made_from
 from corrugation.study.io import SchemaVersionError, read_footer
-from corrugation.study.runner import check_results_dir, gather, metric_dtypes, run_shard
+from corrugation.study.models import metric_dtypes
+from corrugation.study.results_dir import check_results_dir
+from corrugation.study.shard_run import run_shard
 from corrugation.study.shards import count_distinct_runs, shard_count, shard_name, write_design
 from corrugation.study.strict_yaml import check_yaml_file
 

@@ -13,19 +13,13 @@ import pytest
 from test_config import ishigami as ishigami_config
 from test_config import validated, vehicle, with_change
 
+from corrugation.study.faults import FAULT_ENV, parse_faults
+from corrugation.study.gather import ShardFileError, gather, read_shard
+from corrugation.study.histories import write_history
 from corrugation.study.io import SchemaVersionError, read_parquet_checked
-from corrugation.study.runner import (
-    FAULT_ENV,
-    ShardFileError,
-    StorageError,
-    check_results_dir,
-    gather,
-    ishigami,
-    parse_faults,
-    read_shard,
-    run_shard,
-    write_history,
-)
+from corrugation.study.models import ishigami
+from corrugation.study.results_dir import check_results_dir
+from corrugation.study.shard_run import StorageError, run_shard
 from corrugation.study.shards import write_design
 
 

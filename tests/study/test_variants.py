@@ -20,8 +20,8 @@ from corrugation.study.config import check_config
 from corrugation.study.design import build_design, verify_run_ids
 from corrugation.study.errors import ConfigError
 from corrugation.study.identity import canonical_json, run_settings
-from corrugation.study.runner import run_shard
 from corrugation.study.schema import format_schema_error
+from corrugation.study.shard_run import run_shard
 from corrugation.study.shards import write_design
 from corrugation.study.variants import study_grid_factors, variant_fixed
 

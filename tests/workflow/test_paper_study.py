@@ -46,7 +46,7 @@ def test_a_reduced_paper_study_runs_end_to_end(workdir):
     )
     combined = table.set_index("claim").loc["wavelength_1m_change_pct"]
     assert pd.isna(combined["wavelength_m"]) and combined["axle_load_t"] == 14.875
-    # the smooth rail's static deflection is MODEL.md's k_s choice: the paper's 2 mm
+    # the smooth rail's static deflection is docs/model.md's k_s choice: the paper's 2 mm
     smooth = table.set_index("claim").loc["smooth_rail_disp"]
     assert smooth["verdict"] == "reproduced"
     sweep = pd.read_csv(out / "report" / "tables" / "paper_dt_sweep.csv")

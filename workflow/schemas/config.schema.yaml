@@ -50,7 +50,7 @@ $defs:
           dt_s: {type: number, exclusiveMinimum: 0, maximum: 0.05}
           elements_per_bay: {type: integer, minimum: 1, maximum: 64}
   params:
-    description: "MODEL.md overrides, {group: {field: value}}"
+    description: "docs/model.md overrides, {group: {field: value}}"
     type: object
     additionalProperties: false
     properties:

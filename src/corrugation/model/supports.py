@@ -1,4 +1,4 @@
-"""The rail's supports at every sleeper: one spring-dashpot layer (MODEL.md, the default)
+"""The rail's supports at every sleeper: one spring-dashpot layer (docs/model.md, the default)
 or two layers (rail pad, sleeper mass, ballast).
 
 `single`: a mass-less spring `k_s` and dashpot `c_s` from the rail's `w` DOF to ground.
@@ -11,9 +11,9 @@ downward).
 
 Defaults of the two-layer model (docs/track-models.md gives the sources): pad stiffness
 and damping, and a half-sleeper mass, of a concrete-sleeper ballasted track; the ballast
-stiffness is chosen so that pad and ballast in series equal MODEL.md's `k_s` (the same
+stiffness is chosen so that pad and ballast in series equal docs/model.md's `k_s` (the same
 static deflection), and its damping so that the support's low-frequency damping is near
-MODEL.md's `c_s`.
+docs/model.md's `c_s`.
 """
 
 from __future__ import annotations

@@ -308,7 +308,7 @@ def paper_check(tables: dict[str, pd.DataFrame]) -> list[TableEntry]:
         ),
         "paper_supports": (
             "Fig. 5 against the support parameters",
-            "Converged, linear contact; the other support parameter at MODEL.md's value.",
+            "Converged, linear contact; the other support parameter at the default model's value.",
         ),
     }
     findings = pd.DataFrame({"finding": paper_sentences(tables)})

@@ -36,7 +36,7 @@ PAPER_FIGURE_KINDS = {
     "paper_supports": (
         "Could an unstated support explain them?",
         "Maximum rail deflection of the Fig. 5 cases against support damping and support "
-        "stiffness per sleeper (the other at MODEL.md's value, dotted), converged with "
+        "stiffness per sleeper (the other at the default model's value, dotted), converged with "
         "linear contact; dashed lines are the paper's values.",
     ),
 }

@@ -31,7 +31,8 @@ TABLE_KINDS = {
     kind: SCHEMA_VERSION
     for kind in (
         "design", "shard", "results", "history",
-        "sobol", "sobol_convergence", "variance_share", "morris",
+        "sobol", "sobol_convergence", "sobol_round", "sobol_rounds", "variance_share",
+        "morris", "robust", "surrogate",
         "critical_speed", "critical_speed_fit",
         "calibration_samples", "calibration_evaluations", "calibration_parameters",
         "calibration_targets", "calibration_summary", "calibration_verdict",

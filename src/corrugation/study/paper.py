@@ -6,7 +6,7 @@ Everything here is a function of `results.parquet` of a study with `paper_check:
 (`config/paper.yaml`): the three settings are the variants `paper_discretisation`,
 `converged_linear` and `converged_hertz`; the Δt sweep the variants whose
 `fixed.discretisation` is an explicit step (`dt_*`); the support sweep the variants that
-vary a `supports.*` factor on their grid. The paper's values are MODEL.md's last section.
+vary a `supports.*` factor on their grid. The paper's values are docs/model.md's last section.
 """
 
 from __future__ import annotations
@@ -266,7 +266,7 @@ def _explicit_step(spec: dict | None) -> bool:
 
 def support_sweep_table(results: pd.DataFrame, config: dict) -> pd.DataFrame:
     """Fig. 5's cases against each support factor a variant varies on its grid, the
-    other support values at the study's (MODEL.md's unless `fixed.params` says)."""
+    other support values at the study's (docs/model.md's unless `fixed.params` says)."""
     parts = []
     for name, spec in (config.get("variants") or {}).items():
         factors = (((spec or {}).get("designs") or {}).get("grid") or {}).get("factors", {})
