@@ -72,7 +72,9 @@ def rules() -> dict[str, dict[str, str]]:
 
 def environment_modules(env_file: str) -> set[str]:
     dependencies = yaml.safe_load(Path(env_file).read_text())["dependencies"]
-    names = {re.split(r"[ <>=]", spec, maxsplit=1)[0] for spec in dependencies}
+    # conda packages, and those a `pip:` entry installs from PyPI
+    specs = [s for d in dependencies for s in (d["pip"] if isinstance(d, dict) else [d])]
+    names = {re.split(r"[ <>=]", spec, maxsplit=1)[0] for spec in specs}
     return {MODULE_OF.get(name, name) for name in names - TOOLING} | {"corrugation"}
 
 
