@@ -25,6 +25,7 @@ def study_spec():
 WORKFLOW_DIR = "workflow"  # tests/workflow: real Snakemake runs, one subprocess each
 
 
+@pytest.hookimpl(tryfirst=True)  # before `-m` deselects by marker
 def pytest_collection_modifyitems(config, items):
     """Every test under tests/workflow/ is marked `workflow`: `make test-fast` leaves
     those (and the `slow` physics checks) out for the edit loop."""
