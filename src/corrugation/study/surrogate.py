@@ -150,23 +150,27 @@ def _output_records(
 
     z = _normal_quantile(0.5 + CONF_LEVEL / 2)
     conf = z * boot.std(axis=0, ddof=1)
-    records = []
-    for i, (index, values) in enumerate((("S1", first), ("ST", total))):
-        for j, name in enumerate(names):
-            records.append(
-                {
-                    "output": output,
-                    "index": index,
-                    "parameter": name,
-                    "parameter_2": "",
-                    "value": float(values[j]),
-                    "conf_95": float(conf[i, j]),
-                    "n": len(y),
-                    "q2": q2,
-                    "method": "pce",
-                }
-            )
-    return records
+    return _records(output, names, np.stack([first, total]), conf, len(y), q2)
+
+
+def _records(output, names, values, conf, n, q2) -> list[dict]:
+    """`surrogate.parquet`'s rows of one output: S1 then ST (`values[0]`, `values[1]`,
+    with their half-widths `conf`) per parameter."""
+    return [
+        {
+            "output": output,
+            "index": index,
+            "parameter": name,
+            "parameter_2": "",
+            "value": float(values[i, j]),
+            "conf_95": float(conf[i, j]),
+            "n": n,
+            "q2": q2,
+            "method": "pce",
+        }
+        for i, index in enumerate(("S1", "ST"))
+        for j, name in enumerate(names)
+    ]
 
 
 def _normal_quantile(p: float) -> float:
@@ -192,20 +196,9 @@ def surrogate_table(
     records = []
     for output in outputs:
         y = rows[output].to_numpy(dtype=float)
-        if np.ptp(y) == 0.0:
-            nan = {"value": np.nan, "conf_95": np.nan, "n": len(y), "q2": np.nan}
-            records += [
-                {
-                    "output": output,
-                    "index": index,
-                    "parameter": name,
-                    "parameter_2": "",
-                    **nan,
-                    "method": "pce",
-                }  # fmt: skip
-                for index in ("S1", "ST")
-                for name in names
-            ]
+        if np.ptp(y) == 0.0:  # constant: no indices
+            nan = np.full((2, len(names)), np.nan)
+            records += _records(output, names, nan, nan, len(y), np.nan)
             continue
         records += _output_records(x_unit, y, names, output, degree, seed)
     return pd.DataFrame.from_records(records, columns=SURROGATE_COLUMNS)

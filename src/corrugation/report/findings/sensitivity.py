@@ -3,13 +3,17 @@ the warning with a suggested sample size where neighbours' intervals overlap."""
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pandas as pd
 
 from corrugation.report.findings import words as w
 from corrugation.report.findings.base import Finding
+from corrugation.study.rounds import (  # the ranking rule the rounds stop by, stated once
+    MAX_SUGGESTED_N,
+    NEGLIGIBLE_ST,
+    overlapping_neighbours,
+    suggested_n,
+)
 from corrugation.study.sensitivity import sobol_block_size
 
 __all__ = [
@@ -23,35 +27,8 @@ __all__ = [
     "suggested_n",
 ]
 
-NEGLIGIBLE_ST = 0.05
 INTERACTION_MIN = 0.05
 NEGLIGIBLE_MU_STAR_SHARE = 0.05  # of the largest μ* of the output
-MAX_SUGGESTED_N = 2**20
-
-
-def overlapping_neighbours(values, confs) -> list[tuple[int, int]]:
-    """Index pairs `(i, j)` of neighbours in the descending ranking of `values` whose
-    intervals `value ± conf` overlap: `values[i] - values[j] < confs[i] + confs[j]`."""
-    values, confs = np.asarray(values, float), np.asarray(confs, float)
-    order = np.argsort(-values, kind="stable")
-    return [
-        (int(i), int(j))
-        for i, j in zip(order[:-1], order[1:], strict=True)
-        if values[i] - values[j] < confs[i] + confs[j]
-    ]
-
-
-def suggested_n(n: int, gap: float, conf_sum: float, power_of_two: bool = True) -> int | None:
-    """The sample size at which intervals `conf_sum` wide at `n` shrink (as `1/√n`) below
-    `gap`: `n (conf_sum / gap)²`, rounded up (to a power of two); None when that exceeds
-    `MAX_SUGGESTED_N` or the gap is zero."""
-    if gap <= 0 or not np.isfinite(conf_sum):
-        return None
-    needed = n * (conf_sum / gap) ** 2
-    if needed > MAX_SUGGESTED_N:
-        return None
-    needed = max(math.ceil(needed - 1e-9), n + 1)
-    return 2 ** math.ceil(math.log2(needed)) if power_of_two else needed
 
 
 def _sobol_wide(sobol: pd.DataFrame, output: str) -> pd.DataFrame:
