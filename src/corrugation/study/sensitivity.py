@@ -15,8 +15,6 @@ import warnings
 
 import numpy as np
 import pandas as pd
-from SALib.analyze import morris as salib_morris
-from SALib.analyze import sobol as salib_sobol
 
 from corrugation.study.factors import is_factor
 from corrugation.study.io import read_parquet_checked, write_parquet_atomic
@@ -150,6 +148,8 @@ def _analyze_sobol(
         return si
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
+        from SALib.analyze import sobol as salib_sobol  # scipy.stats: not at parse time
+
         return salib_sobol.analyze(
             problem,
             y,
@@ -310,6 +310,8 @@ def morris_table(
     records = []
     for output in outputs:
         y = kept[output].to_numpy(dtype=float)
+        from SALib.analyze import morris as salib_morris
+
         si = salib_morris.analyze(
             problem,
             x_unit,

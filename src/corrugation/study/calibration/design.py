@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import pandas as pd
-from scipy.stats import qmc
 
 from corrugation.names import MODEL_INPUTS
 from corrugation.study.space import from_unit
@@ -27,6 +26,8 @@ def target_inputs(target: dict) -> dict:
 
 def sample_box(section: dict) -> pd.DataFrame:
     """`samples` points of a scrambled Sobol' sequence (scipy), mapped onto the box."""
+    from scipy.stats import qmc  # ~1 s of scipy.stats that parsing the workflow needs not
+
     box = section["parameters"]
     sampler = qmc.Sobol(d=len(box), scramble=True, seed=section["seed"])
     return from_unit(sampler.random(section["samples"]), box)
