@@ -9,8 +9,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from corrugation.study import models
 from corrugation.study.errors import ConfigError
-from corrugation.study.models import ISHIGAMI_A, ISHIGAMI_B, ishigami
+from corrugation.study.models import ishigami
 from corrugation.study.surrogate import (
     check_surrogate,
     pce_term_count,
@@ -22,13 +23,10 @@ PI = math.pi
 PARAMETERS = {name: {"min": -PI, "max": PI} for name in ("x1", "x2", "x3")}
 
 
-def ishigami_indices(a: float = ISHIGAMI_A, b: float = ISHIGAMI_B):
-    """Closed form (Sobol' & Levitan 1999): V = a²/8 + bπ⁴/5 + b²π⁸/18 + 1/2."""
-    v1 = 0.5 * (1 + b * PI**4 / 5) ** 2
-    v2 = a**2 / 8
-    v13 = b**2 * PI**8 * (1 / 18 - 1 / 50)
-    v = v1 + v2 + v13
-    return np.array([v1, v2, 0.0]) / v, np.array([v1 + v13, v2, v13]) / v
+def ishigami_indices():
+    """Closed form as arrays over x1, x2, x3 (`study.models.ishigami_indices`)."""
+    closed = models.ishigami_indices()
+    return (np.array(list(closed["S1"].values())), np.array(list(closed["ST"].values())))
 
 
 def ishigami_results(n: int, seed: int) -> pd.DataFrame:

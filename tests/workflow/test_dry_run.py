@@ -14,7 +14,9 @@ def test_dry_run_of_the_large_study_shows_the_whole_plan(workdir):
     elapsed_s = time.perf_counter() - start
     counts = dict(line.split() for line in proc.output.splitlines()
                   if len(line.split()) == 2 and line.split()[1].isdigit())  # fmt: skip
-    assert counts["simulate"] == "64"  # 10,240 runs in shards of 160
+    # sampled until ranked from n = 256: round 0's 2,560 runs in shards of 160, then the
+    # checkpoint that decides on round 1
+    assert counts["simulate"] == "16" and counts["judge_round"] == "1"
     assert counts["design"] == "1" and counts["gather"] == "1"
     # Its time is measured by benchmarks/bench_study.py, not asserted on a shared machine.
     print(f"dry run of config/large.yaml: {elapsed_s:.2f} s, {counts['total']} jobs")

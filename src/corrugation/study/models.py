@@ -25,6 +25,7 @@ __all__ = [
     "design_inputs",
     "evaluate",
     "ishigami",
+    "ishigami_indices",
     "metric_dtypes",
 ]
 
@@ -40,6 +41,19 @@ ISHIGAMI_B = 0.1
 def ishigami(x1: float, x2: float, x3: float, a: float = ISHIGAMI_A, b: float = ISHIGAMI_B):
     """Ishigami & Homma (1990): `y = sin x1 + a sin² x2 + b x3⁴ sin x1`."""
     return math.sin(x1) + a * math.sin(x2) ** 2 + b * x3**4 * math.sin(x1)
+
+
+def ishigami_indices(a: float = ISHIGAMI_A, b: float = ISHIGAMI_B) -> dict[str, dict[str, float]]:
+    """The closed-form indices (Sobol' & Levitan 1999): `{"S1": {x: value}, "ST": ...}`,
+    from V = a²/8 + bπ⁴/5 + b²π⁸/18 + 1/2 and the x1–x3 interaction's V13."""
+    v1 = 0.5 * (1 + b * math.pi**4 / 5) ** 2
+    v2 = a**2 / 8
+    v13 = b**2 * math.pi**8 * (1 / 18 - 1 / 50)
+    v = v1 + v2 + v13
+    return {
+        "S1": {"x1": v1 / v, "x2": v2 / v, "x3": 0.0},
+        "ST": {"x1": (v1 + v13) / v, "x2": v2 / v, "x3": v13 / v},
+    }
 
 
 def metric_dtypes(model: str) -> dict[str, str]:

@@ -34,6 +34,7 @@ from corrugation.report.findings.base import Finder, Finding
 from corrugation.report.findings.calibration import calibration_findings
 from corrugation.report.findings.critical_speed import POOR_FIT_SHARE, critical_speed_findings
 from corrugation.report.findings.paper import paper_findings
+from corrugation.report.findings.ranking import ranking_findings
 from corrugation.report.findings.robust import robust_findings, surrogate_findings
 from corrugation.report.findings.rounds import rounds_findings
 from corrugation.report.findings.runs import CLEAR_SPLIT, contact_loss_findings, run_findings
@@ -64,6 +65,7 @@ __all__ = [
     "morris_findings",
     "overlapping_neighbours",
     "paper_findings",
+    "ranking_findings",
     "reading_rules",
     "run_findings",
     "sobol_findings",
@@ -83,6 +85,7 @@ TOPIC_TITLES = {
 FINDERS: list[Finder] = [
     paper_findings,
     calibration_findings,
+    ranking_findings,
     variance_share_findings,
     sobol_findings,
     rounds_findings,

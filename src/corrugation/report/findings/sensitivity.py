@@ -8,6 +8,7 @@ import pandas as pd
 
 from corrugation.report.findings import words as w
 from corrugation.report.findings.base import Finding
+from corrugation.report.findings.ranking import tie_width
 from corrugation.study.rounds import (  # the ranking rule the rounds stop by, stated once
     MAX_SUGGESTED_N,
     NEGLIGIBLE_ST,
@@ -216,13 +217,10 @@ def sobol_findings(config: dict, results: pd.DataFrame, tables: dict) -> list[Fi
     sobol = tables.get("sobol")
     if sobol is None or sobol.empty:
         return []
-    until = config.get("designs", {}).get("sobol", {}).get("until") or {}
-    tie_width = until.get("width", 0.05) if until.get("rule", "ranked") == "ranked" else None
-    if not until:
-        tie_width = None
+    width = tie_width(config.get("designs", {}).get("sobol") or {})
     out = []
     for output in dict.fromkeys(sobol["output"]):
-        out += _sobol_output(sobol, output, tie_width)
+        out += _sobol_output(sobol, output, width)
     morris = tables.get("morris")
     if morris is not None and not morris.empty:
         out += _morris_agreement(sobol, morris)

@@ -1,0 +1,100 @@
+"""The verdict per output: which estimator ranks its parameters, at what cost in runs,
+or precisely why none does (`study.ranking` decides; this module words it)."""
+
+from __future__ import annotations
+
+import pandas as pd
+
+from corrugation.report.findings import words as w
+from corrugation.report.findings.base import Finding
+from corrugation.study.ranking import Judged, Verdict, verdicts
+from corrugation.study.rounds import UNTIL_DEFAULTS
+from corrugation.study.surrogate import Q2_TRUSTED
+
+__all__ = ["ranking_findings", "ranking_words", "tie_width"]
+
+ESTIMATOR_WORDS = {"sobol": "Sobol' ST", "surrogate": "the PCE surrogate's ST"}
+
+
+def tie_width(sobol_section: dict) -> float:
+    """The half-width within which overlapping neighbours count as tied: the `until`
+    width when the study samples until ranked, else the rounds' default."""
+    until = sobol_section.get("until") or {}
+    return float(until.get("width", UNTIL_DEFAULTS["width"]))
+
+
+def ranking_words(groups: tuple[tuple[str, ...], ...]) -> str:
+    """`depth d > train speed v = axle load Q`: tied inputs joined by `=`."""
+    return " > ".join(" = ".join(w.name(p) for p in group) for group in groups)
+
+
+def _why_not(judged: Judged) -> str:
+    """Why one estimator does not rank an output."""
+    label = ESTIMATOR_WORDS[judged.estimator]
+    if not judged.trusted:
+        return f"the PCE surrogate is untrusted (Q² = {judged.q2:.2f} < {Q2_TRUSTED})"
+    pairs = w.join([f"{w.name(a)} and {w.name(b)}" for a, b in judged.status.open])
+    text = f"{label}'s intervals of {pairs} overlap at {judged.runs} runs"
+    needed = judged.status.needed_n
+    if judged.estimator == "sobol" and needed:
+        text += f" (about {needed * judged.runs // judged.n} would separate them)"
+    return text
+
+
+def _verdict_finding(verdict: Verdict) -> Finding:
+    chosen, name = verdict.chosen, w.name(verdict.output)
+    if chosen is None:
+        reasons = "; ".join(_why_not(j) for j in verdict.judged)
+        text = f"The parameters of the {name} cannot be ranked yet: {reasons}."
+        return Finding("sensitivity", text, verdict.output, warning=True)
+    q2 = f", Q² = {chosen.q2:.2f}" if chosen.q2 is not None else ""
+    text = (
+        f"{w.sentence(ESTIMATOR_WORDS[chosen.estimator])} ranks the parameters of the {name} "
+        f"({chosen.runs} runs{q2}): {ranking_words(chosen.groups) or 'none reaches 0.05'}."
+    )
+    others = [j for j in verdict.judged if j is not chosen and not j.ranks]
+    if others:
+        text += f" Not by the other: {_why_not(others[0])}."
+    return Finding("sensitivity", text, verdict.output)
+
+
+def _table(found: list[Verdict]) -> pd.DataFrame:
+    rows = []
+    for v in found:
+        chosen = v.chosen
+        rows.append({
+            "output": w.name(v.output),
+            "ranked by": ESTIMATOR_WORDS[chosen.estimator] if chosen else "none yet",
+            "ranking (= tied)": ranking_words(chosen.groups) if chosen else "–",
+            "runs": str(chosen.runs) if chosen else "–",
+        })  # fmt: skip
+    return pd.DataFrame(rows)
+
+
+def ranking_findings(config: dict, results: pd.DataFrame, tables: dict) -> list[Finding]:
+    """The verdict of every output, when the study has both a Sobol' and a surrogate
+    table: one table (output, estimator, ranking, runs) and one sentence per output."""
+    sobol, surrogate = tables.get("sobol"), tables.get("surrogate")
+    present = [t for t in (sobol, surrogate) if t is not None and not t.empty]
+    if len(present) < 2:  # one estimator: its own findings say whether it ranks
+        return []
+    outputs = list(dict.fromkeys(o for t in present for o in t["output"]))
+    section = config.get("designs", {}).get("sobol") or {}
+    num_vars = second_order = 0
+    if sobol is not None and not sobol.empty:
+        num_vars = sobol.loc[sobol["index"] == "ST", "parameter"].nunique()
+        second_order = bool((sobol["index"] == "S2").any())
+    found = verdicts(outputs, sobol, surrogate, num_vars=num_vars,
+                     second_order=second_order, width=tie_width(section))  # fmt: skip
+    found = [v for v in found if v.judged]
+    if not found:
+        return []
+    ranked = sum(v.chosen is not None for v in found)
+    head = Finding(
+        "sensitivity",
+        f"{ranked} of {len(found)} outputs have a ranking that resolves; the table names the "
+        f"estimator behind each (Sobol' ST first, the surrogate where Q² ≥ {Q2_TRUSTED}).",
+        table=_table(found),
+        warning=ranked < len(found),
+    )
+    return [head] + [_verdict_finding(v) for v in found]

@@ -1,0 +1,87 @@
+"""The verdict per output (study.ranking): Sobol' ST when it resolves, else a trusted
+surrogate that resolves, else none with each estimator's reason; and its sentences."""
+
+from __future__ import annotations
+
+import pandas as pd
+import pytest
+
+from corrugation.report.findings.ranking import ranking_findings, ranking_words
+from corrugation.study.ranking import verdicts
+
+PARAMS = ["a", "b", "c"]
+
+
+def table(st: dict[str, tuple[float, float]], n: int, output: str = "y", q2=None):
+    rows = [
+        {"output": output, "index": "ST", "parameter": p, "parameter_2": "", "value": v,
+         "conf_95": c, "n": n}
+        for p, (v, c) in st.items()
+    ]  # fmt: skip
+    frame = pd.DataFrame(rows)
+    if q2 is not None:
+        frame = frame.assign(q2=q2, method="pce")
+    return frame
+
+
+RESOLVED = {"a": (0.6, 0.05), "b": (0.3, 0.05), "c": (0.01, 0.01)}
+OPEN = {"a": (0.6, 0.2), "b": (0.4, 0.2), "c": (0.01, 0.01)}
+TIED = {"a": (0.6, 0.03), "b": (0.3, 0.04), "c": (0.28, 0.04)}
+
+
+def test_sobol_first_when_it_resolves():
+    (v,) = verdicts(["y"], table(RESOLVED, 128), table(OPEN, 256, q2=0.99), num_vars=3)
+    assert v.chosen.estimator == "sobol"
+    assert v.chosen.runs == 128 * 5 and v.chosen.groups == (("a",), ("b",))
+
+
+def test_a_trusted_surrogate_ranks_what_sobol_cannot():
+    (v,) = verdicts(["y"], table(OPEN, 128), table(RESOLVED, 256, q2=0.95), num_vars=3)
+    assert v.chosen.estimator == "surrogate" and v.chosen.runs == 256
+    sobol = v.judged[0]
+    assert sobol.status.open == (("a", "b"),) and sobol.status.needed_n > 128
+
+
+def test_an_untrusted_surrogate_ranks_nothing():
+    (v,) = verdicts(["y"], table(OPEN, 128), table(RESOLVED, 256, q2=0.85), num_vars=3)
+    assert v.chosen is None
+    assert [j.ranks for j in v.judged] == [False, False]
+
+
+def test_tied_neighbours_share_a_group():
+    (v,) = verdicts(["y"], table(TIED, 1024), None, num_vars=3, width=0.05)
+    assert v.chosen.groups == (("a",), ("b", "c"))
+    (v,) = verdicts(["y"], table(TIED, 1024), None, num_vars=3, width=0.03)
+    assert v.chosen is None  # intervals of 0.04 are not tied at a width of 0.03
+
+
+def test_a_constant_output_is_not_judged():
+    constant = table({p: (float("nan"), float("nan")) for p in PARAMS}, 128)
+    (v,) = verdicts(["y"], constant, None, num_vars=3)
+    assert v.judged == () and v.chosen is None
+
+
+@pytest.fixture
+def config():
+    return {"outputs": ["y", "z"], "parameters": dict.fromkeys(PARAMS, {}),
+            "designs": {"sobol": {"n": 128}}}  # fmt: skip
+
+
+def test_findings_name_the_estimator_and_the_reason(config):
+    sobol = pd.concat([table(RESOLVED, 128), table(OPEN, 128, "z")])
+    surrogate = pd.concat([table(OPEN, 256, q2=0.97), table(RESOLVED, 256, "z", q2=0.5)])
+    head, y, z = ranking_findings(config, pd.DataFrame(), {"sobol": sobol, "surrogate": surrogate})
+    assert head.warning and head.text.startswith("1 of 2 outputs")
+    assert list(head.table["ranked by"]) == ["Sobol' ST", "none yet"]
+    assert "(640 runs)" in y.text and not y.warning
+    assert z.warning and "cannot be ranked yet" in z.text
+    assert "Q² = 0.50 < 0.9" in z.text and "overlap at 640 runs" in z.text
+
+
+def test_ranking_words_join_ties():
+    assert ranking_words((("depth_mm",), ("speed_kmh", "axle_load_t"))).count(" = ") == 1
+
+
+def test_one_estimator_alone_gets_no_verdict(config):
+    assert ranking_findings(config, pd.DataFrame(), {}) == []
+    assert ranking_findings(config, pd.DataFrame(), {"sobol": table(RESOLVED, 128)}) == []
