@@ -26,17 +26,15 @@ from pathlib import Path
 import numpy as np
 from scipy.stats import qmc
 
-from corrugation.study.models import ishigami
+from corrugation.study.models import ishigami, ishigami_indices
 
-A, B, PI = 7.0, 0.1, math.pi
+PI = math.pi
 
 
 def closed_form() -> tuple[np.ndarray, np.ndarray]:
     """Sobol' & Levitan (1999): S1 and ST of y = sin x1 + a sin² x2 + b x3⁴ sin x1."""
-    v1, v2 = 0.5 * (1 + B * PI**4 / 5) ** 2, A**2 / 8
-    v13 = B**2 * PI**8 * (1 / 18 - 1 / 50)
-    v = v1 + v2 + v13
-    return np.array([v1, v2, 0.0]) / v, np.array([v1 + v13, v2, v13]) / v
+    closed = ishigami_indices()
+    return np.array(list(closed["S1"].values())), np.array(list(closed["ST"].values()))
 
 
 def openturns_row(u: np.ndarray, y: np.ndarray, degree: int) -> tuple:
