@@ -1,6 +1,10 @@
 # The default study: every design over the default ranges, Hertz contact, converged
 # discretisation. Sized to finish end to end (report included) in a few minutes on
-# 2 cores; config/large.yaml is the full-size Sobol' study.
+# 2 cores; config/large.yaml is the full-size Sobol' study. Its 768 Sobol' runs rank the
+# rail deflection's inputs; for the contact force and the dynamic factor they cannot (the
+# 1/√n trend asks for 2,048–4,096 base samples, 12,000–25,000 runs), so a sparse PCE on
+# 512 runs of its own (surrogate, trusted where its leave-one-out Q² ≥ 0.9) ranks them,
+# and the report's verdict table names the estimator behind each ranking.
 study: default
 model: vehicle_track
 fixed:
@@ -27,6 +31,7 @@ designs:
       speed_kmh: [50.0, 75.0, 100.0, 125.0, 150.0, 175.0, 200.0]
   sobol: {n: 128, second_order: false, seed: 20261214}
   morris: {trajectories: 20, levels: 4, seed: 20261214}
+  surrogate: {method: pce, n: 512, seed: 20261214, degree: 5}
 histories:
   - {name: smooth_0.2m, depth_mm: 0.0, wavelength_m: 0.2, axle_load_t: 14.875, speed_kmh: 100.0}
   - {name: corrugated_0.2m, depth_mm: 0.5, wavelength_m: 0.2, axle_load_t: 14.875, speed_kmh: 100.0}

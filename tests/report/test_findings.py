@@ -113,9 +113,11 @@ def test_warning_exactly_when_neighbours_intervals_overlap(conf_top, conf_second
         gap, width = 0.31 - 0.12, conf_top + conf_second
         expected = 2 ** math.ceil(math.log2(64 * (width / gap) ** 2))
         runs = expected * (4 + 2)  # a base sample is D + 2 runs without S2
+        # tied instead, both intervals within ±0.05, would take 64 (c / 0.05)² or more
+        assert expected < 64 * (min(conf_top, conf_second) / 0.05) ** 2
         assert (
-            f"about {expected} base samples would separate them ({runs} runs; now 64)"
-            in (warnings[0])
+            f"about {expected} base samples would separate them or tie them within ±0.05 "
+            f"({runs} runs; now 64)" in (warnings[0])
         )
 
 
@@ -127,11 +129,12 @@ def test_no_warning_for_overlap_among_negligible_parameters():
     assert not texts(findings({}, ok_results(), tables), warning=True)
 
 
-def test_equal_indices_get_no_finite_n():
+def test_equal_indices_resolve_as_a_tie():
+    # never separated, but tied once both intervals are within ±0.05: 0.1 -> 0.05 at 4 n
     st = {"axle_load_t": 0.4, "speed_kmh": 0.4}
     tables = {"sobol": sobol_rows("rail_disp_max_mm", st, {"axle_load_t": 0.1, "speed_kmh": 0.1})}
     (warning,) = texts(findings({}, ok_results(), tables), warning=True)
-    assert "equally important" in warning
+    assert "about 256 base samples would separate them or tie them within ±0.05" in warning
 
 
 def test_suggested_n_follows_the_inverse_square_root_scaling():

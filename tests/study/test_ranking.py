@@ -75,7 +75,7 @@ def test_findings_name_the_estimator_and_the_reason(config):
     assert list(head.table["ranked by"]) == ["Sobol' ST", "none yet"]
     assert "(640 runs)" in y.text and not y.warning
     assert z.warning and "cannot be ranked yet" in z.text
-    assert "Q² = 0.50 < 0.9" in z.text and "overlap at 640 runs" in z.text
+    assert "Q² = 0.50 < 0.9" in z.text and "along a – b at 640 runs" in z.text
 
 
 def test_ranking_words_join_ties():
@@ -85,3 +85,15 @@ def test_ranking_words_join_ties():
 def test_one_estimator_alone_gets_no_verdict(config):
     assert ranking_findings(config, pd.DataFrame(), {}) == []
     assert ranking_findings(config, pd.DataFrame(), {"sobol": table(RESOLVED, 128)}) == []
+
+
+def test_a_sobol_warning_is_no_warning_where_the_surrogate_ranks(config):
+    from corrugation.report.findings import findings
+
+    results = pd.DataFrame({"status": ["ok"], "run_id": ["r"], "design": ["sobol"]})
+    sobol = table(OPEN, 128)
+    alone = [f for f in findings(config, results, {"sobol": sobol}) if "too small" in f.text]
+    assert alone[0].warning
+    both = {"sobol": sobol, "surrogate": table(RESOLVED, 256, q2=0.95)}
+    (beside,) = [f for f in findings(config, results, both) if "too small" in f.text]
+    assert not beside.warning and "surrogate's ST ranks it instead" in beside.text

@@ -11,7 +11,7 @@ from corrugation.study.ranking import Judged, Verdict, verdicts
 from corrugation.study.rounds import UNTIL_DEFAULTS
 from corrugation.study.surrogate import Q2_TRUSTED
 
-__all__ = ["ranking_findings", "ranking_words", "tie_width"]
+__all__ = ["ranked_elsewhere", "ranking_findings", "ranking_words", "tie_width"]
 
 ESTIMATOR_WORDS = {"sobol": "Sobol' ST", "surrogate": "the PCE surrogate's ST"}
 
@@ -28,16 +28,26 @@ def ranking_words(groups: tuple[tuple[str, ...], ...]) -> str:
     return " > ".join(" = ".join(w.name(p) for p in group) for group in groups)
 
 
+def _chains(pairs: tuple[tuple[str, str], ...]) -> str:
+    """Overlapping neighbour pairs as chains: `depth d – train speed v – axle load Q`."""
+    chains: list[list[str]] = []
+    for a, b in pairs:
+        if chains and chains[-1][-1] == a:
+            chains[-1].append(b)
+        else:
+            chains.append([a, b])
+    return "; ".join(" – ".join(w.name(p) for p in chain) for chain in chains)
+
+
 def _why_not(judged: Judged) -> str:
     """Why one estimator does not rank an output."""
     label = ESTIMATOR_WORDS[judged.estimator]
     if not judged.trusted:
         return f"the PCE surrogate is untrusted (Q² = {judged.q2:.2f} < {Q2_TRUSTED})"
-    pairs = w.join([f"{w.name(a)} and {w.name(b)}" for a, b in judged.status.open])
-    text = f"{label}'s intervals of {pairs} overlap at {judged.runs} runs"
+    text = f"{label}'s intervals overlap along {_chains(judged.status.open)} at {judged.runs} runs"
     needed = judged.status.needed_n
     if judged.estimator == "sobol" and needed:
-        text += f" (about {needed * judged.runs // judged.n} would separate them)"
+        text += f" (about {needed * judged.runs // judged.n} would resolve them)"
     return text
 
 
@@ -71,22 +81,39 @@ def _table(found: list[Verdict]) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def _study_verdicts(config: dict, tables: dict) -> list[Verdict]:
+    """Every output's verdict, when the study has both a Sobol' and a surrogate table
+    (with one estimator alone, its own findings say whether it ranks)."""
+    sobol, surrogate = tables.get("sobol"), tables.get("surrogate")
+    present = [t for t in (sobol, surrogate) if t is not None and not t.empty]
+    if len(present) < 2:
+        return []
+    outputs = list(dict.fromkeys(o for t in present for o in t["output"]))
+    num_vars = sobol.loc[sobol["index"] == "ST", "parameter"].nunique()
+    found = verdicts(
+        outputs,
+        sobol,
+        surrogate,
+        num_vars=num_vars,
+        second_order=bool((sobol["index"] == "S2").any()),
+        width=tie_width(config.get("designs", {}).get("sobol") or {}),
+    )
+    return [v for v in found if v.judged]
+
+
+def ranked_elsewhere(config: dict, tables: dict) -> dict[str, str]:
+    """Outputs that an estimator other than Sobol' ranks: output -> its words."""
+    return {
+        v.output: ESTIMATOR_WORDS[v.chosen.estimator]
+        for v in _study_verdicts(config, tables)
+        if v.chosen is not None and v.chosen.estimator != "sobol"
+    }
+
+
 def ranking_findings(config: dict, results: pd.DataFrame, tables: dict) -> list[Finding]:
     """The verdict of every output, when the study has both a Sobol' and a surrogate
     table: one table (output, estimator, ranking, runs) and one sentence per output."""
-    sobol, surrogate = tables.get("sobol"), tables.get("surrogate")
-    present = [t for t in (sobol, surrogate) if t is not None and not t.empty]
-    if len(present) < 2:  # one estimator: its own findings say whether it ranks
-        return []
-    outputs = list(dict.fromkeys(o for t in present for o in t["output"]))
-    section = config.get("designs", {}).get("sobol") or {}
-    num_vars = second_order = 0
-    if sobol is not None and not sobol.empty:
-        num_vars = sobol.loc[sobol["index"] == "ST", "parameter"].nunique()
-        second_order = bool((sobol["index"] == "S2").any())
-    found = verdicts(outputs, sobol, surrogate, num_vars=num_vars,
-                     second_order=second_order, width=tie_width(section))  # fmt: skip
-    found = [v for v in found if v.judged]
+    found = _study_verdicts(config, tables)
     if not found:
         return []
     ranked = sum(v.chosen is not None for v in found)

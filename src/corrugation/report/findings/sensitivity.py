@@ -8,10 +8,11 @@ import pandas as pd
 
 from corrugation.report.findings import words as w
 from corrugation.report.findings.base import Finding
-from corrugation.report.findings.ranking import tie_width
+from corrugation.report.findings.ranking import ranked_elsewhere, tie_width
 from corrugation.study.rounds import (  # the ranking rule the rounds stop by, stated once
     MAX_SUGGESTED_N,
     NEGLIGIBLE_ST,
+    output_status,
     overlapping_neighbours,
     suggested_n,
 )
@@ -57,12 +58,16 @@ def _ranking_warning(
     power_of_two: bool,
     runs_per_sample: int,
     tie_width: float | None = None,
+    needed_n: int | None = None,
+    elsewhere: str = "",
 ) -> Finding | None:
     """The too-wide-interval warning for one output, or None when the ranking holds.
 
     `frame` holds `value`, `conf` and `floor` per parameter, sorted by `value`. With
-    `tie_width` (a Sobol' design sampled until ranked), neighbours whose intervals are
-    both that narrow are tied, not too wide (`study.rounds`)."""
+    `tie_width` (Sobol'), neighbours whose intervals are both that narrow are tied, not
+    too wide, and `needed_n` is the rounds' own trend (`study.rounds.output_status`:
+    separated or tied, whichever comes first). With `elsewhere` (the estimator that ranks
+    the output instead), the sentence says so and is not a warning."""
     names = list(frame.index)
     pairs = [  # positions in `frame`; the larger of the two must be ranked
         (i, j)
@@ -94,6 +99,10 @@ def _ranking_warning(
         )
         for i, j in pairs
     ]
+    resolve = "separate them"
+    if tie_width is not None:
+        needed = [needed_n]
+        resolve = f"separate them or tie them within ±{tie_width:g}"
     if any(value is None for value in needed):
         advice = (
             f"at least one pair is too close to separate with under {MAX_SUGGESTED_N} {sample}: "
@@ -101,13 +110,15 @@ def _ranking_warning(
         )
     else:
         m = max(needed)
-        advice = f"about {m} {sample} would separate them ({m * runs_per_sample} runs; now {n})"
+        advice = f"about {m} {sample} would {resolve} ({m * runs_per_sample} runs; now {n})"
     text = (
         f"The sample is too small to rank the parameters of the {w.name(output)}: the 95 % "
         f"intervals of {symbol} of neighbours in the ranking overlap along {'; '.join(clauses)}. "
         f"Intervals shrink as 1/√n, so {advice}."
     )
-    return Finding("sensitivity", text, output, warning=True)
+    if elsewhere:
+        text += f" {w.sentence(elsewhere)} ranks it instead (above)."
+    return Finding("sensitivity", text, output, warning=not elsewhere)
 
 
 def _tied(conf_i: float, conf_j: float, tie_width: float | None) -> bool:
@@ -132,7 +143,7 @@ def _tie_finding(output: str, major: pd.DataFrame, tie_width: float) -> Finding 
 
 
 def _sobol_output(
-    sobol: pd.DataFrame, output: str, tie_width: float | None = None
+    sobol: pd.DataFrame, output: str, tie_width: float | None = None, elsewhere: str = ""
 ) -> list[Finding]:
     frame = _sobol_wide(sobol, output)
     second_order = bool(((sobol["output"] == output) & (sobol["index"] == "S2")).any())
@@ -173,6 +184,8 @@ def _sobol_output(
         power_of_two=True,
         runs_per_sample=block,
         tie_width=tie_width,
+        needed_n=output_status(sobol, output, "ranked", tie_width).needed_n,
+        elsewhere=elsewhere,
     )
     tie = _tie_finding(output, major, tie_width) if tie_width is not None else None
     if tie is not None:
@@ -218,9 +231,10 @@ def sobol_findings(config: dict, results: pd.DataFrame, tables: dict) -> list[Fi
     if sobol is None or sobol.empty:
         return []
     width = tie_width(config.get("designs", {}).get("sobol") or {})
+    elsewhere = ranked_elsewhere(config, tables)
     out = []
     for output in dict.fromkeys(sobol["output"]):
-        out += _sobol_output(sobol, output, width)
+        out += _sobol_output(sobol, output, width, elsewhere.get(output, ""))
     morris = tables.get("morris")
     if morris is not None and not morris.empty:
         out += _morris_agreement(sobol, morris)
