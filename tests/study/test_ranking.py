@@ -79,7 +79,10 @@ def test_findings_name_the_estimator_and_the_reason(config):
 
 
 def test_ranking_words_join_ties():
-    assert ranking_words((("depth_mm",), ("speed_kmh", "axle_load_t"))).count(" = ") == 1
+    groups = (("depth_mm",), ("speed_kmh", "axle_load_t"))
+    assert ranking_words(groups).count(" = ") == 1
+    assert ranking_words(groups, short=True) == "d > v = Q"
+    assert ranking_words((("supports.stiffness_n_per_m",),), short=True) == "supports stiffness"
 
 
 def test_one_estimator_alone_gets_no_verdict(config):

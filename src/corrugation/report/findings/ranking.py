@@ -14,6 +14,7 @@ from corrugation.study.surrogate import Q2_TRUSTED
 __all__ = ["ranked_elsewhere", "ranking_findings", "ranking_words", "tie_width"]
 
 ESTIMATOR_WORDS = {"sobol": "Sobol' ST", "surrogate": "the PCE surrogate's ST"}
+TABLE_WORDS = {"sobol": "Sobol' ST", "surrogate": "PCE ST"}
 
 
 def tie_width(sobol_section: dict) -> float:
@@ -23,9 +24,18 @@ def tie_width(sobol_section: dict) -> float:
     return float(until.get("width", UNTIL_DEFAULTS["width"]))
 
 
-def ranking_words(groups: tuple[tuple[str, ...], ...]) -> str:
-    """`depth d > train speed v = axle load Q`: tied inputs joined by `=`."""
-    return " > ".join(" = ".join(w.name(p) for p in group) for group in groups)
+def ranking_words(groups: tuple[tuple[str, ...], ...], short: bool = False) -> str:
+    """`depth d > train speed v = axle load Q`: tied inputs joined by `=`; `short`
+    gives each input by its symbol where it has one (`d > v = Q`), for a table cell."""
+    label = _symbol if short else w.name
+    return " > ".join(" = ".join(label(p) for p in group) for group in groups)
+
+
+def _symbol(parameter: str) -> str:
+    """`λ` for the corrugation wavelength λ; the whole name where it ends in no symbol."""
+    name = w.name(parameter)
+    last = name.rsplit(" ", 1)[-1]
+    return last if len(last) <= 2 and last != name else name
 
 
 def _chains(pairs: tuple[tuple[str, str], ...]) -> str:
@@ -74,8 +84,8 @@ def _table(found: list[Verdict]) -> pd.DataFrame:
         chosen = v.chosen
         rows.append({
             "output": w.name(v.output),
-            "ranked by": ESTIMATOR_WORDS[chosen.estimator] if chosen else "none yet",
-            "ranking (= tied)": ranking_words(chosen.groups) if chosen else "–",
+            "ranked by": TABLE_WORDS[chosen.estimator] if chosen else "none yet",
+            "ranking (= tied)": ranking_words(chosen.groups, short=True) if chosen else "–",
             "runs": str(chosen.runs) if chosen else "–",
         })  # fmt: skip
     return pd.DataFrame(rows)
