@@ -71,8 +71,12 @@ def sha256_lines(lines) -> str:
 
 def test_default_study_run_ids_are_unchanged():
     config = load("config.yaml")
-    table = build_design(config)
-    assert "variant" not in table
+    full = build_design(config)
+    assert "variant" not in full
+    # the pins are of the designs the default study had before its surrogate (issue 17):
+    # adding a design leaves every other design's rows and run ids as they were
+    table = full[full["design"] != "surrogate"]
+    assert (full["design"] == "surrogate").sum() == config["designs"]["surrogate"]["n"]
     sampled = table["design"].isin(["sobol", "morris"])
     assert sha256_lines(table.loc[~sampled, "run_id"]) == DEFAULT_FIXED_RUN_IDS_SHA256
     inputs = table.loc[sampled, list(config["parameters"])].itertuples(index=False)
@@ -80,7 +84,7 @@ def test_default_study_run_ids_are_unchanged():
     assert sha256_lines(rows) == DEFAULT_SAMPLED_INPUTS_SHA256
     settings = canonical_json(run_settings(config))
     assert sha256_lines([settings]) == DEFAULT_SETTINGS_SHA256
-    verify_run_ids(table, config)
+    verify_run_ids(full, config)
 
 
 def test_a_variant_without_overrides_hashes_like_the_study():
