@@ -19,6 +19,7 @@ and the checks all read it.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -125,6 +126,29 @@ def synthesise(
     return np.fft.irfft(spectrum, n_samples)
 
 
+@functools.lru_cache(maxsize=8)
+def _trend_basis(n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """`(j, lhs, scale)` of `np.polyfit(j, ·, 1)` at `j = 0..n-1`, built as numpy builds
+    them (the column-scaled Vandermonde matrix): they depend on `n` alone, and building
+    them was most of a run's profile analysis."""
+    j = np.arange(n) + 0.0
+    lhs = np.vander(j, 2)
+    scale = np.sqrt((lhs * lhs).sum(axis=0))
+    lhs /= scale
+    for array in (j, lhs, scale):
+        array.flags.writeable = False
+    return j, lhs, scale
+
+
+def _detrended(r: np.ndarray) -> np.ndarray:
+    """`r` less its least-squares straight line over the sample index, bit for bit
+    `r - np.polyval(np.polyfit(j, r, 1), j)`: the same least-squares solve on the same
+    matrix, and `polyval`'s Horner sum `(0 j + c0) j + c1` is `c0 j + c1` exactly."""
+    j, lhs, scale = _trend_basis(r.size)
+    slope, intercept = np.linalg.lstsq(lhs, r, r.size * np.finfo(float).eps)[0] / scale
+    return r - (slope * j + intercept)
+
+
 def _periodogram(position_m, dip_m) -> tuple[np.ndarray, np.ndarray]:
     """(wavenumber in cycles/m, one-sided mean square per bin) of a profile on a uniform
     grid (resampled onto one if it is not), less its straight-line trend."""
@@ -140,7 +164,7 @@ def _periodogram(position_m, dip_m) -> tuple[np.ndarray, np.ndarray]:
     if not np.allclose(np.diff(x), spacing, rtol=1e-6, atol=0.0):
         x_uniform = x[0] + spacing * np.arange(x.size)
         r = np.interp(x_uniform, x, r)
-    r = r - np.polyval(np.polyfit(np.arange(r.size), r, 1), np.arange(r.size))
+    r = _detrended(r)
     n = r.size
     transform = np.fft.rfft(r)
     mean_square = 2.0 * np.abs(transform) ** 2 / n**2

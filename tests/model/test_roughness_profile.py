@@ -228,3 +228,18 @@ def test_force_band_levels_put_a_sinusoid_in_its_band():
     assert table.loc[100.0, "level_db"] == pytest.approx(20 * math.log10(10 / math.sqrt(2)))
     assert table.drop(index=100.0)["level_db"].max() < -100.0
     assert table.index[0] == 10.0 and table.index[-1] == 2000.0
+
+
+@pytest.mark.parametrize("n", [4, 7, 1000, 192_000])
+def test_detrend_is_numpys_polyfit_line_bit_for_bit(n):
+    """The analysis's trend removal reuses the fit's matrix per length: the profile less
+    `np.polyval(np.polyfit(j, r, 1), j)`, bit for bit, on profiles with a trend."""
+    from corrugation.roughness import _detrended
+
+    rng = np.random.default_rng(n)
+    j = np.arange(n)
+    for _ in range(3):
+        r = 1e-4 * rng.normal(size=n) + rng.uniform(-1, 1) * 1e-7 * j + rng.uniform(0, 1e-3)
+        expected = r - np.polyval(np.polyfit(j, r, 1), j)
+        assert np.array_equal(_detrended(r), expected)
+        assert abs(np.polyfit(j, _detrended(r), 1)[0]) < 1e-12 * np.abs(r).max()
