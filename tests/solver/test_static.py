@@ -33,3 +33,20 @@ def test_linear_and_hertz_give_the_same_static_rail_on_a_smooth_rail():
     # compression differs (Hertz: G P^(2/3); linearised: P/K_H = 2/3 of it).
     np.testing.assert_allclose(f_hz, f_lin, rtol=1e-6)
     np.testing.assert_allclose(y_hz[:n_r], y_lin[:n_r], rtol=1e-6, atol=1e-12)
+
+
+def test_a_runs_two_static_solves_share_one_assembled_stiffness():
+    """The smooth system of a run (its static deflection) reuses the run's `K`; a system
+    of another mesh gets its own, equal to a fresh assembly."""
+    from corrugation.solver.static import _block, full_stiffness
+
+    scenario = Scenario(depth_mm=0.5, wavelength_m=0.2, axle_load_t=14.0, speed_kmh=100.0)
+    system = build_system(ModelParameters(), scenario, 1, "linear")
+    k = full_stiffness(system)
+    assert full_stiffness(system.smooth()) is k
+    finer = build_system(ModelParameters(), scenario, 2, "linear")
+    other = full_stiffness(finer)
+    assert other is not k and other.shape != k.shape
+    fresh = _block(finer.track_stiffness, finer.vehicle_stiffness)
+    assert (other != fresh).nnz == 0
+    assert full_stiffness(system) is not k  # only the last one is kept

@@ -31,10 +31,22 @@ def full_matrices(system: TrackSystem) -> tuple[sp.csr_matrix, sp.csr_matrix, sp
     )
 
 
+# The last `K` assembled, with the two blocks it was made from: a run's two static
+# solves (its system and the same system smooth) share both blocks, and the assembly
+# was a third of each solve. Keyed by identity, the blocks held so that no id is reused.
+_LAST_STIFFNESS: list = []
+
+
 def full_stiffness(system: TrackSystem) -> sp.csr_matrix:
     """`K` of `full_matrices` alone: statics needs no mass or damping (a run does two
-    static solves, and assembling `M` and `C` as well was most of each)."""
-    return _block(system.track_stiffness, system.vehicle_stiffness)
+    static solves, and assembling `M` and `C` as well was most of each). The same
+    matrix object again for the same blocks: callers must not change it in place."""
+    track, vehicle = system.track_stiffness, system.vehicle_stiffness
+    if _LAST_STIFFNESS and _LAST_STIFFNESS[0] is track and _LAST_STIFFNESS[1] is vehicle:
+        return _LAST_STIFFNESS[2]
+    stiffness = _block(track, vehicle)
+    _LAST_STIFFNESS[:] = [track, vehicle, stiffness]
+    return stiffness
 
 
 def external_load(system: TrackSystem) -> np.ndarray:
