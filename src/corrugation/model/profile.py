@@ -25,7 +25,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-import scipy.fft
 
 from corrugation.jit import njit
 from corrugation.roughness import (
@@ -230,6 +229,8 @@ def _shortest_m() -> float:
 def _grid(length_m: float) -> int:
     """Samples over the rail: SAMPLES_PER_SHORTEST_WAVELENGTH per shortest wavelength,
     rounded up to a length the FFT is fast for."""
+    import scipy.fft  # here: a harmonic run needs none of it (0.3 s of a job's start-up)
+
     samples = math.ceil(SAMPLES_PER_SHORTEST_WAVELENGTH * length_m / _shortest_m())
     return scipy.fft.next_fast_len(samples)
 
