@@ -16,6 +16,12 @@ a10364e) into the scratch folder and imported beside today's; without the reposi
 history the comparison is skipped with a word. Both integrate the same
 systems, interleaved, and their histories must be bit for bit the same; the table gives
 the time of `solve_fast` (setup and steps, the best of `--repeats`) and µs per step.
+
+A run's work outside the time loop, before and after in the same run as well: the
+profile's band analysis (`roughness.grassie_band_rms`, the band-rms metrics) and the
+two static solves of a run (its system, then the same system smooth), with
+`roughness.py` and `solver/static.py` as they were at `BEFORE_RUN` (main before this
+work) read from git beside today's; their results must be the same bit for bit.
 """
 
 from __future__ import annotations
@@ -72,24 +78,79 @@ def converged_system(scenario, params, contact):
 
 
 BEFORE = "a10364e"  # main before the kernel's per-step work (issue 16)
+BEFORE_RUN = "c9f229a"  # main before the work outside the time loop (issue 16)
 
 
-def kernel_before():
-    """The fast solver's module as it was at `BEFORE`, from git, or None without history."""
+def module_before(revision=BEFORE, source="src/corrugation/solver/newmark.py"):
+    """A module of the package as it was at `revision`, from git, or None without history."""
     root = Path(__file__).resolve().parents[1]
     shown = subprocess.run(
-        ["git", "-C", str(root), "show", f"{BEFORE}:src/corrugation/solver/newmark.py"],
+        ["git", "-C", str(root), "show", f"{revision}:{source}"],
         capture_output=True,
         text=True,
     )
     if shown.returncode != 0:
         return None
-    path = Path(CACHE) / "newmark_before.py"
+    name = f"{Path(source).stem}_before"
+    path = Path(CACHE) / f"{name}.py"
     path.write_text(shown.stdout)
-    spec = importlib.util.spec_from_file_location("newmark_before", path)
+    spec = importlib.util.spec_from_file_location(name, path)
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
+
+
+def kernel_before():
+    """The fast solver's module as it was at `BEFORE`, or None without history."""
+    return module_before()
+
+
+def band_analysis(roughness_module, system):
+    """The band-rms metrics' analysis of a run's profile (`metrics.profile_band_rms`)."""
+    from corrugation.solver.metrics import PROFILE_SAMPLES_PER_10MM
+
+    length = system.mesh.rail.length_m
+    n = int(np.ceil(length / 0.010 * PROFILE_SAMPLES_PER_10MM))
+    x = np.arange(n) * (length / n)
+    return roughness_module.grassie_band_rms(x, system.roughness(x))
+
+
+def static_solves(static_module, system):
+    """A run's two static solves: its start (`solve_fast`) and its smooth deflection,
+    from a fresh start (no `K` kept from the repeat before)."""
+    getattr(static_module, "_LAST_STIFFNESS", []).clear()
+    return [static_module.static_equilibrium(s)[0] for s in (system, system.smooth())]
+
+
+def outside_loop(cases, contact, repeats):
+    """Rows (label, part, before s, after s, identical) of a run's work outside the
+    time loop, `BEFORE_RUN`'s modules against today's, interleaved; None without history."""
+    from corrugation import roughness
+    from corrugation.solver import static
+
+    roughness_before = module_before(BEFORE_RUN, "src/corrugation/roughness.py")
+    static_before = module_before(BEFORE_RUN, "src/corrugation/solver/static.py")
+    if roughness_before is None or static_before is None:
+        return None
+    rows = []
+    for label, scenario, params in cases:
+        system, _, _ = converged_system(scenario, params, contact)
+        parts = (
+            ("band analysis", band_analysis, roughness_before, roughness),
+            ("two static solves", static_solves, static_before, static),
+        )
+        for part, call, before, after in parts:
+            best, result = {}, {}
+            for _ in range(repeats):
+                for name, module in (("before", before), ("after", after)):
+                    start = time.perf_counter()
+                    result[name] = call(module, system)
+                    wall = time.perf_counter() - start
+                    best[name] = min(best.get(name, wall), wall)
+            a, b = result["before"], result["after"]
+            same = a == b if isinstance(a, dict) else all(map(np.array_equal, a, b))
+            rows.append((label, part, best["before"], best["after"], same))
+    return rows
 
 
 def before_and_after(cases, contact, repeats, newmark_before):
@@ -197,6 +258,20 @@ def main() -> None:
         print(
             f"{label:<26}{n_steps:>7}{dof:>5}{1e3 * before:>13.1f}{1e3 * after:>12.1f}"
             f"{per_step:>14}{before / after:>7.2f}  {same}"
+        )
+    outside = outside_loop(cases, args.contact, max(3, args.repeats // 2))
+    if outside is None:
+        print(f"no git history with {BEFORE_RUN} here: the work outside the loop is not compared")
+        return
+    print(
+        f"a run's work outside the time loop, before ({BEFORE_RUN}) and after, best of "
+        f"{max(3, args.repeats // 2)} interleaved (identical: the results bit for bit)"
+    )
+    print(f"{'case':<26}{'part':<20}{'before [ms]':>12}{'after [ms]':>12}{'ratio':>7}  identical")
+    for label, part, before, after, same in outside:
+        print(
+            f"{label:<26}{part:<20}{1e3 * before:>12.1f}{1e3 * after:>12.1f}"
+            f"{before / after:>7.2f}  {same}"
         )
 
 
