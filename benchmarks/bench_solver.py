@@ -21,13 +21,18 @@ A run's work outside the time loop, before and after in the same run as well: th
 profile's band analysis (`roughness.grassie_band_rms`, the band-rms metrics) and the
 two static solves of a run (its system, then the same system smooth), with
 `roughness.py` and `solver/static.py` as they were at `BEFORE_RUN` (main before this
-work) read from git beside today's; their results must be the same bit for bit.
+work) read from git beside today's; their results must be the same bit for bit. And
+the whole run (`simulate`, metrics included) of the package at `BEFORE_RUN` (its `src/`
+from `git archive`) against today's, in child processes taking turns, in CPU time
+(a loaded machine's stolen turns left out), with every metric but `wall_s` compared.
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import importlib.util
+import json
 import os
 import statistics
 import subprocess
@@ -47,9 +52,8 @@ from corrugation.solver import newmark  # noqa: E402
 
 CANONICAL = Scenario(depth_mm=0.5, wavelength_m=0.2, axle_load_t=14.0, speed_kmh=100.0)
 HARDEST = Scenario(depth_mm=1.0, wavelength_m=0.05, axle_load_t=14.0, speed_kmh=200.0)
-BOTH_OPTIONS = ModelParameters.from_dict(
-    {"rail": {"theory": "timoshenko"}, "supports": {"model": "two_layer"}}
-)
+BOTH_OPTIONS_DICT = {"rail": {"theory": "timoshenko"}, "supports": {"model": "two_layer"}}
+BOTH_OPTIONS = ModelParameters.from_dict(BOTH_OPTIONS_DICT)
 CACHE_LOAD = (
     "import time; t=time.perf_counter(); from corrugation import Scenario, simulate; "
     "t1=time.perf_counter(); simulate(Scenario(0.5, 0.2, 14.0, 100.0), contact='{contact}'); "
@@ -103,6 +107,62 @@ def module_before(revision=BEFORE, source="src/corrugation/solver/newmark.py"):
 def kernel_before():
     """The fast solver's module as it was at `BEFORE`, or None without history."""
     return module_before()
+
+
+WHOLE_RUN = r"""
+import json, sys, time
+from corrugation import ModelParameters, Scenario, simulate
+cases, contact, repeats = json.loads(sys.argv[1])
+out = []
+for scenario, params in cases:
+    scenario = Scenario(**scenario)
+    params = ModelParameters.from_dict(params) if params else None
+    best = float("inf")
+    for _ in range(repeats + 1):  # the first call loads the kernels
+        start = time.process_time()  # CPU time: the turns a loaded machine takes away
+        metrics = simulate(scenario, contact=contact, params=params).metrics
+        best = min(best, time.process_time() - start) if _ else best
+    metrics.pop("wall_s")
+    out.append([best, metrics])
+print(json.dumps(out))
+"""
+
+
+def whole_run(cases, contact, repeats, turns=3):
+    """Rows (label, before s, after s, identical) of `simulate` of the package at
+    `BEFORE_RUN` and of today's (process CPU time), best over `turns` child processes
+    each; None without history."""
+    root = Path(__file__).resolve().parents[1]
+    before_root = Path(CACHE) / "before"
+    before_root.mkdir()
+    archive = subprocess.run(
+        ["git", "-C", str(root), "archive", BEFORE_RUN, "src"], capture_output=True
+    )
+    if archive.returncode != 0:
+        return None
+    subprocess.run(["tar", "-x", "-C", str(before_root)], input=archive.stdout, check=True)
+    spec = [[dataclasses.asdict(scenario), params] for _, scenario, params in cases]
+    trees = {"before": before_root / "src", "after": root / "src"}
+    best: dict = {}
+    for _ in range(turns):
+        for name, tree in trees.items():
+            env = dict(os.environ, PYTHONPATH=str(tree))
+            done = subprocess.run(
+                [sys.executable, "-c", WHOLE_RUN, json.dumps([spec, contact, repeats])],
+                capture_output=True, text=True, check=True, env=env,
+            )  # fmt: skip
+            for i, (wall, metrics) in enumerate(json.loads(done.stdout)):
+                old = best.get((name, i), (float("inf"), metrics))[0]
+                best[name, i] = (min(old, wall), metrics)
+    return [
+        (
+            label,
+            best["before", i][0],
+            best["after", i][0],
+            best["before", i][1] == best["after", i][1],
+        )
+        for i, (label, _, _) in enumerate(cases)
+    ]
 
 
 def band_analysis(roughness_module, system):
@@ -272,6 +332,22 @@ def main() -> None:
         print(
             f"{label:<26}{part:<20}{1e3 * before:>12.1f}{1e3 * after:>12.1f}"
             f"{before / after:>7.2f}  {same}"
+        )
+    run_cases = (
+        ("canonical", CANONICAL, None),
+        ("canonical, both options", CANONICAL, BOTH_OPTIONS_DICT),
+        ("hardest corner", HARDEST, None),
+    )
+    runs = whole_run(run_cases, args.contact, max(3, args.repeats // 2))
+    print(
+        f"the whole run (simulate, metrics included), the package at {BEFORE_RUN} and "
+        f"today's: CPU time, best of {max(3, args.repeats // 2)} in each of 3 child "
+        "processes taking turns (identical: every metric but wall_s)"
+    )
+    print(f"{'case':<26}{'before [ms]':>12}{'after [ms]':>12}{'ratio':>7}  identical")
+    for label, before, after, same in runs:
+        print(
+            f"{label:<26}{1e3 * before:>12.1f}{1e3 * after:>12.1f}{before / after:>7.2f}  {same}"
         )
 
 
