@@ -126,7 +126,7 @@ def synthesise(
     return np.fft.irfft(spectrum, n_samples)
 
 
-@functools.lru_cache(maxsize=8)
+@functools.lru_cache(maxsize=4)  # 24 n bytes each: 4.6 MB for a 48 m rail's profile
 def _trend_basis(n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """`(j, lhs, scale)` of `np.polyfit(j, ·, 1)` at `j = 0..n-1`, built as numpy builds
     them (the column-scaled Vandermonde matrix): they depend on `n` alone, and building
