@@ -4,7 +4,7 @@
 (orders of magnitude around the paper's values, not percent), so that a typo such as a
 support stiffness of 1e-300 is refused before any work instead of giving `ok` runs with
 a rail deflection of 1e16 mm. A new field of `ModelParameters` gets one line there
-(README, "When things go wrong", says how to read it). `SCENARIO_RANGES` does the same
+(docs/troubleshooting.md says how to read it). `SCENARIO_RANGES` does the same
 for the four study inputs, and `RESULT_BOUNDS` bounds what a run may return (a run
 beyond them is failed with the reason, `simulation.simulate`).
 """
