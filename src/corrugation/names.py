@@ -3,13 +3,15 @@
 Read by the CLI's units table (`cli.UNITS`), the figures' labels
 (`report.figures.QUANTITIES`, and through them the findings' words), and the config
 checks' input lists (`study.config`). The km/h <-> m/s factor lives here
-only (`KMH_PER_MS`). This module imports nothing of the package, so any module may
-read it.
+only (`KMH_PER_MS`). This module imports nothing of the package but the band tables of
+`corrugation.roughness` (which imports nothing of it), so any module may read it.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+
+from corrugation.roughness import force_band_outputs
 
 __all__ = [
     "KMH_PER_MS",
@@ -102,6 +104,13 @@ NAMES = {
             "µm", 1e6, f"roughness rms {lo}–{hi} mm", f"rms {lo}–{hi} mm", minimum=0.0
         )
         for lo, hi in ((10, 30), (30, 100), (100, 300), (300, 1000), (1000, 3000))
+    },
+    # the contact force's one-third-octave band levels (spectra.parquet), as outputs
+    **{
+        name: Name(
+            "dB", None, f"contact force level, {hz:g} Hz band", f"force {hz:g} Hz", response=True
+        )
+        for name, hz in force_band_outputs().items()
     },
     "dt_s": Name("s"),
     "elements_per_bay": Name("", None),

@@ -27,13 +27,17 @@ import pandas as pd
 
 __all__ = [
     "BAND_EDGE_FACTOR",
+    "FORCE_BANDS_HZ",
     "GRASSIE_BANDS_MM",
     "ISO3095_LIMIT_DB",
     "NOMINAL_BANDS_MM",
     "band_centre_m",
     "band_levels",
     "band_rms_m",
+    "force_band_centre_hz",
     "force_band_levels",
+    "force_band_output",
+    "force_band_outputs",
     "grassie_band_rms",
     "level_db",
     "nominal_band_index",
@@ -48,6 +52,13 @@ NOMINAL_BANDS_MM = (
 # band k's exact centre is 10^((33 - k)/10) mm (2000 -> 1995.3 mm)
 _FIRST_EXPONENT = 33
 BAND_EDGE_FACTOR = 10.0 ** (1.0 / 20.0)
+# One-third-octave bands of frequency a force spectrum covers: nominal centres (Hz) of
+# the exact centres 10^(n/10) Hz, n = 10 ... 33 (IEC 61260's nominal series).
+FORCE_BANDS_HZ = (
+    10, 12.5, 16, 20, 25, 31.5, 40, 50, 63, 80, 100, 125, 160, 200, 250, 315, 400, 500,
+    630, 800, 1000, 1250, 1600, 2000,
+)  # fmt: skip
+_FIRST_FORCE_EXPONENT = 10
 # ISO 3095:2013's limit spectrum (dB re 1 µm) per nominal band (mm).
 ISO3095_LIMIT_DB = {
     **dict.fromkeys((2000, 1600, 1250, 1000, 800, 630, 500, 400), 17.1),
@@ -79,6 +90,22 @@ def nominal_band_index(wavelength_mm: float) -> int | None:
         if min(abs(wavelength_mm - nominal) / nominal, abs(wavelength_mm - exact) / exact) < 0.02:
             return index
     return None
+
+
+def force_band_centre_hz(nominal_hz: float) -> float:
+    """The exact centre (Hz) of the force band of nominal centre `nominal_hz`."""
+    return 10.0 ** ((_FIRST_FORCE_EXPONENT + FORCE_BANDS_HZ.index(nominal_hz)) / 10.0)
+
+
+def force_band_output(nominal_hz: float) -> str:
+    """The study output of one force band's level: `contact_force_band_63hz_db`,
+    `contact_force_band_31p5hz_db` (a decimal point written `p`)."""
+    return f"contact_force_band_{nominal_hz:g}hz_db".replace(".", "p")
+
+
+def force_band_outputs() -> dict[str, float]:
+    """{output name: nominal centre Hz} of every force band (FORCE_BANDS_HZ)."""
+    return {force_band_output(nominal): nominal for nominal in FORCE_BANDS_HZ}
 
 
 def level_db(rms_m):
@@ -209,11 +236,12 @@ def force_band_levels(
     time_s, force_n, lowest_hz: float = 10.0, highest_hz: float = 2000.0
 ) -> pd.DataFrame:
     """One-third-octave band levels of a force history (dB re 1 N): the mean-removed
-    force's periodogram summed over each band `f_c 10^(±1/20)`, `f_c = 10^(n/10)` Hz
-    between `lowest_hz` and `highest_hz` (nominal 10 ... 2000 Hz), bands the record or
-    its sampling do not resolve left out. `force_n` (samples, wheels) is averaged over
-    its columns in mean square. Columns: `band_hz` (nominal), `centre_hz`, `rms_n`,
-    `level_db`."""
+    force's periodogram summed over each band `f_c 10^(±1/20)`, `f_c = 10^(n/10)` Hz,
+    of FORCE_BANDS_HZ between `lowest_hz` and `highest_hz`. A band is left out where the
+    record holds no bin of it or its upper edge lies above the Nyquist frequency
+    `1/(2 Δt)` (a coarse step does not resolve it). `force_n` (samples, wheels) is
+    averaged over its columns in mean square. Columns: `band_hz` (nominal),
+    `centre_hz`, `rms_n`, `level_db`."""
     t = np.asarray(time_s, dtype=float)
     force = np.asarray(force_n, dtype=float)
     force = force[:, None] if force.ndim == 1 else force
@@ -224,13 +252,13 @@ def force_band_levels(
     mean_square[0] = 0.0
     frequency = np.fft.rfftfreq(n, d=dt)
     rows = []
-    first, last = round(10 * math.log10(lowest_hz)), round(10 * math.log10(highest_hz))
-    for exponent in range(first, last + 1):
-        centre = 10.0 ** (exponent / 10.0)
+    for nominal in FORCE_BANDS_HZ:
+        if not lowest_hz <= nominal <= highest_hz:
+            continue
+        centre = force_band_centre_hz(nominal)
         inside = (frequency >= centre / BAND_EDGE_FACTOR) & (frequency < centre * BAND_EDGE_FACTOR)
-        if not inside.any() or centre * BAND_EDGE_FACTOR > frequency[-1]:
+        if not inside.any() or centre * BAND_EDGE_FACTOR > 0.5 / dt:
             continue
         rms = math.sqrt(float(mean_square[inside].sum()))
-        nominal = float(f"{centre:.2g}") if centre < 100 else float(f"{centre:.3g}")
-        rows.append((nominal, centre, rms, float(20.0 * np.log10(max(rms, 1e-300)))))
+        rows.append((float(nominal), centre, rms, float(20.0 * np.log10(max(rms, 1e-300)))))
     return pd.DataFrame(rows, columns=["band_hz", "centre_hz", "rms_n", "level_db"])

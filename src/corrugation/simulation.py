@@ -19,7 +19,7 @@ from corrugation.scenario import (
     validate_options,
 )
 from corrugation.solver.discretisation import DEFAULT_BUDGET, choose_discretisation, run_size
-from corrugation.solver.metrics import history_frame, metrics_from_history
+from corrugation.solver.metrics import contact_force_bands, history_frame, metrics_from_history
 from corrugation.solver.newmark import DivergenceError, solve_fast
 from corrugation.solver.reference import solve_reference
 from corrugation.solver.static import ConvergenceError, static_equilibrium
@@ -56,11 +56,14 @@ class SimulationError(RuntimeError):
 
 @dataclass(frozen=True)
 class SimulationResult:
-    """`metrics`: docs/model.md's "Outputs of one run"; `history`: a DataFrame when asked for."""
+    """`metrics`: docs/model.md's "Outputs of one run"; `history`: a DataFrame when asked
+    for; `force_bands`: the contact force's one-third-octave band levels after settling
+    (`solver.metrics.contact_force_bands`: band_hz, centre_hz, rms_n, level_db)."""
 
     scenario: Scenario
     metrics: dict
     history: pd.DataFrame | None = None
+    force_bands: pd.DataFrame | None = None
 
 
 def static_rail_deflection_m(system: TrackSystem) -> float:
@@ -136,6 +139,7 @@ def simulate(
         scenario=scenario,
         metrics=metrics,
         history=history_frame(result, system) if history else None,
+        force_bands=contact_force_bands(result, system),
     )
 
 

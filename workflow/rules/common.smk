@@ -97,6 +97,7 @@ RESULTS = f"results/{STUDY}"
 CACHE = "results/cache"
 N_SHARDS = shard_count(config, f"{RESULTS}/design.parquet")
 SHARDS = shard_paths(RESULTS, N_SHARDS)
+SPECTRA_SHARDS = [path.replace("/shard-", "/spectra-") for path in SHARDS]
 HISTORIES = {entry["name"]: entry for entry in config["histories"]}
 # A shard job needs its biggest run's memory plus the interpreter and the tables.
 SIMULATE_MEM_MB = int(SPEC.budget.max_memory_mb) + 1000
@@ -134,7 +135,9 @@ def pipeline_tables():
     study = made_from(config, "design")
     tables = {f"{RESULTS}/design.parquet": ("design", study)}
     tables |= {path: ("shard", study) for path in SHARDS}
-    tables[f"{RESULTS}/results.parquet"] = ("results", study)
+    tables |= {path: ("shard_spectra", study) for path in SPECTRA_SHARDS}
+    tables[f"{RESULTS}/results.parquet"] = ("results", made_from(config, "results"))
+    tables[f"{RESULTS}/spectra.parquet"] = ("spectra", made_from(config, "spectra"))
     for name in HISTORIES:
         tables[f"{RESULTS}/histories/{name}.parquet"] = (
             "history",
@@ -152,4 +155,5 @@ def history_paths():
 def final_targets():
     """The default target's inputs: the results, the histories and the report."""
     report_files = [f"{RESULTS}/report/report.html", f"{RESULTS}/report/report.pdf"]
-    return [f"{RESULTS}/results.parquet", *history_paths(), *report_files]
+    tables = [f"{RESULTS}/results.parquet", f"{RESULTS}/spectra.parquet"]
+    return [*tables, *history_paths(), *report_files]

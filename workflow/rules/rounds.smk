@@ -28,7 +28,8 @@ rule simulate_round:
     input:
         design=f"{ROUNDS_DIR}/round-{{round}}/design.parquet",
     output:
-        f"{ROUNDS_DIR}/round-{{round}}/runs/shard-{{shard}}.parquet",
+        shard=f"{ROUNDS_DIR}/round-{{round}}/runs/shard-{{shard}}.parquet",
+        spectra=f"{ROUNDS_DIR}/round-{{round}}/runs/spectra-{{shard}}.parquet",
     log:
         f"{ROUNDS_DIR}/round-{{round}}/logs/simulate/shard-{{shard}}.log",
     benchmark:
@@ -54,8 +55,10 @@ rule gather_round:
     input:
         design=f"{ROUNDS_DIR}/round-{{round}}/design.parquet",
         shards=round_shards,
+        spectra=round_spectra,
     output:
-        f"{ROUNDS_DIR}/round-{{round}}/results.parquet",
+        results=f"{ROUNDS_DIR}/round-{{round}}/results.parquet",
+        spectra=f"{ROUNDS_DIR}/round-{{round}}/spectra.parquet",
     log:
         f"{ROUNDS_DIR}/round-{{round}}/logs/gather.log",
     localrule: True
@@ -65,7 +68,9 @@ rule gather_round:
         model=config["model"],
         fixed=config["fixed"],
         variants={},
+        outputs=config["outputs"],
         made_from=round_shard_made_from,
+        spectra_made_from=round_shard_made_from,
     script:
         "../scripts/gather.py"
 

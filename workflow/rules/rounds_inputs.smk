@@ -23,6 +23,11 @@ def round_shards(wildcards):
     return shard_paths(f"{ROUNDS_DIR}/round-{k}", count)
 
 
+def round_spectra(wildcards):
+    """Every shard's spectra file of round k."""
+    return [path.replace("/shard-", "/spectra-") for path in round_shards(wildcards)]
+
+
 def round_results(wildcards):
     """Round 0 is the study's own results; round k >= 1 has a results table of its own."""
     k = int(wildcards.round)

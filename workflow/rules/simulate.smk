@@ -3,7 +3,8 @@ rule simulate:
     input:
         design=f"{RESULTS}/design.parquet",
     output:
-        f"{RESULTS}/runs/shard-{{shard}}.parquet",
+        shard=f"{RESULTS}/runs/shard-{{shard}}.parquet",
+        spectra=f"{RESULTS}/runs/spectra-{{shard}}.parquet",
     log:
         f"{RESULTS}/logs/simulate/shard-{{shard}}.log",
     benchmark:
@@ -25,12 +26,15 @@ rule simulate:
 
 
 rule gather:
-    """Every design row with its run's metrics and status (results.parquet)."""
+    """Every design row with its run's metrics and status (results.parquet), and each
+    run's contact-force band levels (spectra.parquet)."""
     input:
         design=f"{RESULTS}/design.parquet",
         shards=SHARDS,
+        spectra=SPECTRA_SHARDS,
     output:
-        f"{RESULTS}/results.parquet",
+        results=f"{RESULTS}/results.parquet",
+        spectra=f"{RESULTS}/spectra.parquet",
     log:
         f"{RESULTS}/logs/gather.log",
     localrule: True
@@ -40,7 +44,9 @@ rule gather:
         model=config["model"],
         fixed=config["fixed"],
         variants=variant_fixed(config),
+        outputs=config["outputs"],
         made_from=made_from(config, "results"),
+        spectra_made_from=made_from(config, "spectra"),
     script:
         "../scripts/gather.py"
 

@@ -13,7 +13,8 @@ with logged_job(snakemake.log[0], "simulate") as logger:  # noqa: F821 (snakemak
             model=snakemake.params.model,  # noqa: F821
             fixed=snakemake.params.fixed,  # noqa: F821
             cache_dir=snakemake.params.cache,  # noqa: F821
-            output=snakemake.output[0],  # noqa: F821
+            output=snakemake.output.shard,  # noqa: F821
+            spectra_output=snakemake.output.spectra,  # noqa: F821
             log=LineWriter(logger),
             variants=snakemake.params.variants,  # noqa: F821
             made_from=snakemake.params.made_from,  # noqa: F821

@@ -6,10 +6,10 @@ import numpy as np
 import pandas as pd
 
 from corrugation.model.system import SETTLING_DISTANCE_M, TrackSystem
-from corrugation.roughness import GRASSIE_BANDS_MM, grassie_band_rms
+from corrugation.roughness import GRASSIE_BANDS_MM, force_band_levels, grassie_band_rms
 from corrugation.solver.history import History
 
-__all__ = ["METRIC_NAMES", "history_frame", "metrics_from_history"]
+__all__ = ["METRIC_NAMES", "contact_force_bands", "history_frame", "metrics_from_history"]
 
 # The profile's rms in EN 13231-3's acceptance bands (Grassie, Saxon & Smith 1999).
 ROUGHNESS_RMS_NAMES = tuple(f"roughness_rms_{lo:g}_{hi:g}mm_um" for lo, hi, _ in GRASSIE_BANDS_MM)
@@ -81,6 +81,15 @@ def metrics_from_history(
         "n_steps": int(history.time_s.size - 1),
         "wall_s": float(wall_s),
     }
+
+
+def contact_force_bands(history: History, system: TrackSystem) -> pd.DataFrame:
+    """The contact force's one-third-octave band levels (dB re 1 N, the four wheels
+    averaged in mean square) after the settling distance
+    (`corrugation.roughness.force_band_levels`: bands above the step's Nyquist
+    frequency, or longer than the record, are left out)."""
+    keep = settled(history, system)
+    return force_band_levels(history.time_s[keep], history.contact_force_n[keep])
 
 
 def profile_band_rms(system: TrackSystem) -> dict[str, float]:

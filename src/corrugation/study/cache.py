@@ -1,7 +1,9 @@
 """The run cache: one small JSON file per finished run, keyed by its `run_id`.
 
 `results/cache/<run_id[:2]>/<run_id>.json` holds `{"schema_version", "kind": "run",
-"run_id", "metrics", "checksum"}`. Entries are written atomically (temporary file, fsync,
+"run_id", "metrics", "checksum"}`, and for a model with a contact-force spectrum
+(`models.MODEL_SPECTRA`) its band levels, `"spectrum": {"band_hz": [...], "level_db":
+[...]}` (spectra.parquet's rows of the run), which the checksum then covers too. Entries are written atomically (temporary file, fsync,
 rename), so a process killed mid-write leaves no entry rather than half of one.
 
 An entry checks itself: `checksum` is the sha256 of the canonical JSON of its run_id and
@@ -10,7 +12,10 @@ float, an int, a bool). An entry that is unreadable, of another schema version o
 another run, whose checksum does not match, or whose metrics are missing, extra,
 mistyped or non-finite is a miss (`RunCache.lookup` says why), and is overwritten by the
 recomputed run. Entries written before checksums existed (same schema version) are
-still read when their metrics pass the schema check, and gain a checksum then.
+still read when their metrics pass the schema check, and gain a checksum then. A cache
+opened with `spectra=True` (a study's shards) also wants the spectrum: an entry written
+before spectra existed is a miss, recomputed once; its run id is the same (the format
+is not changed: its run ids mean the same runs).
 
 The cache's format (`CACHE_FORMAT`, in `<root>/FORMAT`) says how its run ids were made.
 Format 2 hashes sampled inputs rounded to ten significant digits (`study.space`), so
@@ -41,6 +46,7 @@ __all__ = [
     "check_format",
     "checksum",
     "metrics_problem",
+    "spectrum_problem",
 ]
 
 CACHE_FORMAT = 2
@@ -96,10 +102,30 @@ def check_format(root: str | os.PathLike, write: bool = True) -> str | None:
     )
 
 
-def checksum(run_id: str, metrics: dict) -> str:
-    """sha256 (hex) of `{"metrics": ..., "run_id": ...}` as sorted-key JSON."""
-    text = json.dumps({"metrics": metrics, "run_id": run_id}, sort_keys=True)
+def checksum(run_id: str, metrics: dict, spectrum: dict | None = None) -> str:
+    """sha256 (hex) of `{"metrics": ..., "run_id": ...}` as sorted-key JSON, with
+    `"spectrum"` in it where the entry has one."""
+    content = {"metrics": metrics, "run_id": run_id}
+    if spectrum is not None:
+        content["spectrum"] = spectrum
+    text = json.dumps(content, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()
+
+
+def spectrum_problem(spectrum) -> str | None:
+    """Why `spectrum` is not `{"band_hz": [...], "level_db": [...]}` of equal-length
+    lists of finite numbers, or None."""
+    if not isinstance(spectrum, dict) or set(spectrum) != {"band_hz", "level_db"}:
+        return "spectrum is not {band_hz, level_db}"
+    bands, levels = spectrum["band_hz"], spectrum["level_db"]
+    if not isinstance(bands, list) or not isinstance(levels, list) or len(bands) != len(levels):
+        return "spectrum's band_hz and level_db are not lists of one length"
+    for value in (*bands, *levels):
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            return f"spectrum value {value!r} is not a number"
+        if not math.isfinite(value):
+            return f"spectrum value {value!r} is not finite"
+    return None
 
 
 def _type_problem(name: str, value, kind: str) -> str | None:
@@ -138,12 +164,19 @@ class RunCache:
     """The runs finished so far, shared by every study under `root`.
 
     `schema` ({metric name: dtype}, e.g. `models.metric_dtypes(model)`) is what every
-    entry must hold; without it, any finite numbers and bools are accepted.
+    entry must hold; without it, any finite numbers and bools are accepted. With
+    `spectra`, an entry must also hold its run's contact-force spectrum.
     """
 
-    def __init__(self, root: str | os.PathLike, schema: dict[str, str] | None = None):
+    def __init__(
+        self,
+        root: str | os.PathLike,
+        schema: dict[str, str] | None = None,
+        spectra: bool = False,
+    ):
         self.root = Path(root)
         self.schema = schema
+        self.spectra = spectra
 
     def path(self, run_id: str) -> Path:
         """Two-character fan-out keeps directories small at 10^5 entries."""
@@ -152,40 +185,62 @@ class RunCache:
     def lookup(self, run_id: str) -> tuple[dict | None, str | None]:
         """`(metrics, None)` for a valid entry; `(None, None)` when there is none;
         `(None, why)` for an entry that is bad (and will be overwritten)."""
+        metrics, _, why = self.lookup_run(run_id)
+        return metrics, why
+
+    def lookup_run(self, run_id: str) -> tuple[dict | None, dict | None, str | None]:
+        """`(metrics, spectrum, None)` for a valid entry (`spectrum` None where it has
+        none and the cache does not want one); `(None, None, None)` when there is none;
+        `(None, None, why)` for an entry that is bad (and will be overwritten)."""
         path = self.path(run_id)
         try:
             text = path.read_text()
         except FileNotFoundError:
-            return None, None
+            return None, None, None
         except (OSError, UnicodeDecodeError) as error:
-            return None, f"unreadable ({error})"
+            return None, None, f"unreadable ({error})"
         try:
             entry = json.loads(text)
         except ValueError:
-            return None, "not valid JSON (truncated?)"
-        if not isinstance(entry, dict):
-            return None, "not a JSON object"
-        if entry.get("schema_version") != SCHEMA_VERSION:
-            return None, f"schema version {entry.get('schema_version')!r}, not {SCHEMA_VERSION}"
-        if entry.get("kind") != "run" or entry.get("run_id") != run_id:
-            return None, f"holds run {entry.get('run_id')!r}, not {run_id}"
-        metrics = entry.get("metrics")
-        problem = metrics_problem(metrics, self.schema)
+            return None, None, "not valid JSON (truncated?)"
+        problem = self._entry_problem(run_id, entry)
         if problem is not None:
-            return None, problem
+            return None, None, problem
+        metrics, spectrum = entry["metrics"], entry.get("spectrum")
         if "checksum" not in entry:  # written before checksums: add one
-            self.put(run_id, metrics)
-        elif entry["checksum"] != checksum(run_id, metrics):
-            return None, "checksum does not match its content (edited or damaged)"
-        return metrics, None
+            self.put(run_id, metrics, spectrum)
+        elif entry["checksum"] != checksum(run_id, metrics, spectrum):
+            return None, None, "checksum does not match its content (edited or damaged)"
+        return metrics, spectrum, None
+
+    def _entry_problem(self, run_id: str, entry) -> str | None:
+        if not isinstance(entry, dict):
+            return "not a JSON object"
+        if entry.get("schema_version") != SCHEMA_VERSION:
+            return f"schema version {entry.get('schema_version')!r}, not {SCHEMA_VERSION}"
+        if entry.get("kind") != "run" or entry.get("run_id") != run_id:
+            return f"holds run {entry.get('run_id')!r}, not {run_id}"
+        problem = metrics_problem(entry.get("metrics"), self.schema)
+        if problem is not None:
+            return problem
+        if "spectrum" in entry:
+            return spectrum_problem(entry["spectrum"])
+        if self.spectra:
+            return "no contact-force spectrum (an entry of before spectra.parquet)"
+        return None
 
     def get(self, run_id: str) -> dict | None:
         """The metrics of a finished run, or None if it is not (validly) cached."""
         return self.lookup(run_id)[0]
 
-    def put(self, run_id: str, metrics: dict) -> None:
-        """Store a run's metrics (finite numbers and bools, of the schema) atomically."""
+    def put(self, run_id: str, metrics: dict, spectrum: dict | None = None) -> None:
+        """Store a run's metrics (finite numbers and bools, of the schema) and its
+        spectrum (`spectrum_problem`) atomically."""
         problem = metrics_problem(metrics, self.schema)
+        if problem is None and spectrum is not None:
+            problem = spectrum_problem(spectrum)
+        if problem is None and spectrum is None and self.spectra:
+            problem = "spectrum is missing"
         if problem is not None:
             raise ValueError(f"metric {problem} (run {run_id}); not cached")
         entry = {
@@ -193,8 +248,10 @@ class RunCache:
             "kind": "run",
             "run_id": run_id,
             "metrics": metrics,
-            "checksum": checksum(run_id, metrics),
+            "checksum": checksum(run_id, metrics, spectrum),
         }
+        if spectrum is not None:
+            entry["spectrum"] = spectrum
         with atomic_path(self.path(run_id)) as tmp:
             tmp.write_text(json.dumps(entry, sort_keys=True))
 

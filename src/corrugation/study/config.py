@@ -34,6 +34,13 @@ from corrugation.study.factors import (
     is_factor,
     split_row,
 )
+from corrugation.roughness import BAND_EDGE_FACTOR, force_band_centre_hz, force_band_outputs
+from corrugation.solver.discretisation import (
+    F_SYSTEM_HZ,
+    PAPER_DT_S,
+    STEPS_PER_PERIOD,
+    Discretisation,
+)
 from corrugation.study.models import MODEL_METRICS, NOT_OUTPUTS
 from corrugation.study.rounds import check_until
 from corrugation.study.settings import design_base, model_parameters, named_inputs
@@ -243,8 +250,11 @@ def _check_names(config: dict) -> None:
             f"model {model} ({allowed})"
         )
     metrics = [m for m in MODEL_METRICS[model] if m not in NOT_OUTPUTS]
+    bands = force_band_outputs() if model == "vehicle_track" else {}
     for output in config["outputs"]:
-        if output not in metrics:
+        if output in bands:
+            _check_band_output(config, output, bands[output])
+        elif output not in metrics:
             shown = ", ".join(metrics[:10]) + (
                 f", and {len(metrics) - 10} more (docs/model.md, Outputs of one run)"
                 if len(metrics) > 10
@@ -253,6 +263,37 @@ def _check_names(config: dict) -> None:
             raise ConfigError(
                 f"config outputs: {output!r} is not a metric of model {model}; allowed: {shown}"
             )
+
+
+def coarsest_nyquist_hz(discretisation) -> float:
+    """The lowest Nyquist frequency `1/(2 Δt)` any run under `discretisation` (a
+    `fixed.discretisation`) can have: `paper`'s fixed 5 ms step, `converged`'s step at
+    its least driving frequency F_SYSTEM_HZ, an explicit step's own."""
+    choice = as_discretisation(discretisation)
+    if isinstance(choice, Discretisation):
+        return 0.5 / choice.dt_target_s
+    if choice == "paper":
+        return 0.5 / PAPER_DT_S
+    return 0.5 * STEPS_PER_PERIOD * F_SYSTEM_HZ
+
+
+def _check_band_output(config: dict, output: str, nominal_hz: float) -> None:
+    """A contact-force band output: a band every run's step resolves (its upper edge
+    at or below the Nyquist frequency of the coarsest step the study can take)."""
+    settings = [config["fixed"], *(v["fixed"] for v in variant_configs(config).values())]
+    nyquist = min(coarsest_nyquist_hz(fixed["discretisation"]) for fixed in settings)
+    if force_band_centre_hz(nominal_hz) * BAND_EDGE_FACTOR <= nyquist:
+        return
+    resolved = [
+        name
+        for name, hz in force_band_outputs().items()
+        if force_band_centre_hz(hz) * BAND_EDGE_FACTOR <= nyquist
+    ]
+    shown = f"{resolved[0]} ... {resolved[-1]}" if resolved else "none"
+    raise ConfigError(
+        f"config outputs: {output!r} lies above the Nyquist frequency {nyquist:g} Hz of "
+        f"the study's coarsest time step, so its runs do not resolve it; allowed: {shown}"
+    )
 
 
 def _check_numbers(where: str, values) -> None:

@@ -17,10 +17,12 @@ from corrugation.study.io import (
     read_parquet_checked,
     write_parquet_atomic,
 )
-from corrugation.study.models import MODEL_METRICS
-from corrugation.study.shard_run import DESIGN_COLUMNS, STATUS_COLUMNS, _log
+from corrugation.roughness import force_band_centre_hz, force_band_outputs
+from corrugation.study.models import MODEL_METRICS, band_outputs
+from corrugation.study.shard_run import DESIGN_COLUMNS, SPECTRUM_COLUMNS, STATUS_COLUMNS, _log
+from corrugation.study.variants import VARIANT
 
-__all__ = ["ShardFileError", "footer_version", "gather", "read_shard"]
+__all__ = ["ShardFileError", "footer_version", "gather", "read_shard", "spectra_table"]
 
 
 class ShardFileError(RuntimeError):
@@ -37,17 +39,21 @@ def footer_version(path: str | os.PathLike) -> str | None:
     return meta.get(b"corrugation_schema_version", b"none").decode()
 
 
-def read_shard(path: str | os.PathLike, model: str) -> pd.DataFrame:
-    """A shard file, checked. A corrupt one is removed (`ShardFileError`) so that the
-    next run of the workflow recomputes it; a foreign version is refused, not removed."""
-    columns = ["run_id", *MODEL_METRICS[model], *STATUS_COLUMNS]
+def read_shard(path: str | os.PathLike, model: str, kind: str = "shard") -> pd.DataFrame:
+    """A shard file (or with `kind="shard_spectra"` a shard's spectra file), checked. A
+    corrupt one is removed (`ShardFileError`) so that the next run of the workflow
+    recomputes it; a foreign version is refused, not removed."""
+    if kind == "shard":
+        columns = ["run_id", *MODEL_METRICS[model], *STATUS_COLUMNS]
+    else:
+        columns = list(SPECTRUM_COLUMNS)
     version = footer_version(path)
     if version is not None and version != SCHEMA_VERSION:
-        return read_parquet_checked(path, "shard", columns)  # raises, naming the versions
+        return read_parquet_checked(path, kind, columns)  # raises, naming the versions
     try:
         if version is None:
             raise SchemaVersionError(f"{path}: unreadable Parquet footer")
-        return read_parquet_checked(path, "shard", columns)
+        return read_parquet_checked(path, kind, columns)
     except SchemaVersionError as error:
         Path(path).unlink(missing_ok=True)
         reason = " ".join(str(error).split())
@@ -66,11 +72,19 @@ def gather(
     fixed: dict | None = None,
     made_from: str | None = None,
     variants: dict[str, dict] | None = None,
+    spectra_paths: list[str] | None = None,
+    spectra_output: str | os.PathLike | None = None,
+    outputs: list[str] | None = None,
+    spectra_made_from: str | None = None,
 ) -> dict:
     """`results.parquet`: the design's rows with each run's metrics and status.
 
     With `fixed` (the study's, and `variants` for a study that has them), every row's
-    `run_id` is checked against its inputs."""
+    `run_id` is checked against its inputs. With `spectra_paths` (the shards' spectra
+    files) and `spectra_output`, `spectra.parquet` too (`spectra_table`), and each of
+    the study's `outputs` that is a contact-force band (`contact_force_band_63hz_db`)
+    becomes a column of results.parquet: the run's level in that band, NaN for a run
+    that failed or does not resolve it."""
     design = read_parquet_checked(design_path, "design", [*DESIGN_COLUMNS, "shard"])
     if fixed is not None:
         verify_run_ids(design, {"model": model, "fixed": fixed}, design_path, variants)
@@ -84,6 +98,15 @@ def gather(
             f"{len(missing)} runs of the design are in no shard file, e.g. {missing[0]}"
         )
     results = design.merge(runs, on="run_id", how="left", validate="many_to_one", sort=False)
+    if spectra_paths is not None:
+        spectra = pd.concat(
+            [read_shard(p, model, "shard_spectra") for p in spectra_paths], ignore_index=True
+        )
+        for name in band_outputs(outputs or []):
+            band = spectra.loc[spectra["band_hz"] == force_band_outputs()[name]]
+            results[name] = results["run_id"].map(band.set_index("run_id")["level_db"])
+        table = spectra_table(design, spectra)
+        write_parquet_atomic(table, spectra_output, "spectra", spectra_made_from)
     write_parquet_atomic(results, output, "results", made_from)
     counts = {
         "rows": len(results),
@@ -98,3 +121,15 @@ def gather(
     for row in runs.loc[runs["status"] == "failed"].itertuples():
         _log(log, f"failed: {row.run_id}: {row.error}")
     return counts
+
+
+def spectra_table(design: pd.DataFrame, spectra: pd.DataFrame) -> pd.DataFrame:
+    """`spectra.parquet`: one row per design row and band its run resolves, keyed by
+    `run_id`, with the design's keys (`design`, `design_index`, `sweep`, `variant`
+    where the study has variants), `band_hz` (nominal), `centre_hz` (exact) and
+    `level_db` (dB re 1 N). A run that failed has no rows."""
+    keys = [*DESIGN_COLUMNS, *([VARIANT] if VARIANT in design else [])]
+    table = design[keys].merge(spectra, on="run_id", how="inner", sort=False)
+    table.insert(table.columns.get_loc("band_hz") + 1, "centre_hz",
+                 table["band_hz"].map(force_band_centre_hz).astype("float64"))  # fmt: skip
+    return table.reset_index(drop=True)

@@ -17,6 +17,7 @@ from corrugation.scenario import ModelParameters
 from corrugation.simulation import MODEL_VERSION
 from corrugation.study.calibration.design import design_part
 from corrugation.study.factors import merged_overrides, split_row
+from corrugation.roughness import force_band_outputs
 from corrugation.study.io import SCHEMA_VERSION
 from corrugation.study.settings import model_parameters
 
@@ -135,13 +136,21 @@ ANALYSIS_KINDS = ("sobol", "sobol_convergence", "morris", "critical_speed", "cri
 
 def made_from(config: dict, kind: str, name: str | None = None) -> str:
     """A hash (16 hex) of what decides a table of `kind`: the design settings for the
-    design, shards and results (`name` unused); the model, fixed settings and the entry
-    `name` for a history; the design settings, outputs and `allow_incomplete_sobol` for
+    design, shards, results and spectra (`name` unused), with the contact-force band
+    outputs for the results where the study names any (it takes them from the spectra);
+    the model, fixed settings and the entry `name` for a history, every entry for the
+    history spectra; the design settings, outputs and `allow_incomplete_sobol` for
     the analysis tables; the whole config for the figures and the report. Every table
     carries it (`io.write_parquet_atomic`), and a table whose hash is not the current
     config's is rebuilt (`results_dir.check_results_dir`)."""
-    if kind in ("design", "shard", "results"):
+    if kind in ("design", "shard", "results", "spectra"):
         parts = {"design": design_settings(config)}
+        bands = [o for o in config.get("outputs") or [] if o in force_band_outputs()]
+        if kind == "results" and bands:  # the band levels it takes from spectra.parquet
+            parts["band_outputs"] = bands
+    elif kind == "history_spectra":
+        parts = {"model": config["model"], "fixed": config["fixed"],
+                 "histories": config.get("histories") or []}  # fmt: skip
     elif kind == "history":
         entry = next(e for e in config["histories"] if e["name"] == name)
         parts = {"model": config["model"], "fixed": config["fixed"], "entry": entry}

@@ -30,13 +30,13 @@ SCHEMA_VERSION = "1"
 TABLE_KINDS = {
     kind: SCHEMA_VERSION
     for kind in (
-        "design", "shard", "results", "history",
+        "design", "shard", "shard_spectra", "results", "spectra", "history",
         "sobol", "sobol_convergence", "sobol_round", "sobol_rounds", "variance_share",
         "morris", "robust", "surrogate",
         "critical_speed", "critical_speed_fit",
         "calibration_samples", "calibration_evaluations", "calibration_parameters",
         "calibration_targets", "calibration_summary", "calibration_verdict",
-        "track_receptance", "track_models",
+        "track_receptance", "track_models", "history_spectra",
         "paper_comparison", "paper_dt_sweep", "paper_supports", "paper_speed_line",
         "paper_critical_speed", "paper_aliasing",
     )

@@ -13,6 +13,7 @@ import pandas as pd
 
 from corrugation import ModelParameters, Scenario, simulate
 from corrugation.names import MODEL_INPUTS
+from corrugation.roughness import force_band_outputs
 from corrugation.solver.metrics import METRIC_NAMES
 from corrugation.study.factors import is_factor
 from corrugation.study.variants import as_discretisation
@@ -21,9 +22,12 @@ __all__ = [
     "ISHIGAMI_A",
     "ISHIGAMI_B",
     "MODEL_METRICS",
+    "MODEL_SPECTRA",
     "NOT_OUTPUTS",
+    "band_outputs",
     "design_inputs",
     "evaluate",
+    "evaluate_run",
     "ishigami",
     "ishigami_indices",
     "metric_dtypes",
@@ -31,6 +35,8 @@ __all__ = [
 
 # What one run returns: every metric of the simulator, or the Ishigami function's `y`.
 MODEL_METRICS = {"vehicle_track": METRIC_NAMES, "ishigami": ("y", "wall_s")}
+# The models whose runs give a contact-force spectrum (spectra.parquet).
+MODEL_SPECTRA = {"vehicle_track": True, "ishigami": False}
 # Timing is not a result: it changes from run to run.
 NOT_OUTPUTS = ("wall_s",)
 
@@ -56,6 +62,12 @@ def ishigami_indices(a: float = ISHIGAMI_A, b: float = ISHIGAMI_B) -> dict[str, 
     }
 
 
+def band_outputs(outputs) -> list[str]:
+    """The contact-force band outputs among `outputs` (`contact_force_band_63hz_db`):
+    results.parquet takes their values from the run's spectrum, not its metrics."""
+    return [name for name in outputs if name in force_band_outputs()]
+
+
 def metric_dtypes(model: str) -> dict[str, str]:
     """Column types of a model's metrics; nullable where a failed run leaves a gap."""
     special = {"contact_loss": "boolean", "elements_per_bay": "Int64", "n_steps": "Int64"}
@@ -75,10 +87,19 @@ def evaluate(
 ) -> dict:
     """The metrics of one run (plain Python numbers), or an exception. `budget` is the
     study's (`run_budget`): a run the config checks let through within it is run."""
+    return evaluate_run(model, inputs, fixed, params, budget)[0]
+
+
+def evaluate_run(
+    model: str, inputs: dict, fixed: dict, params: ModelParameters, budget: dict | None = None
+) -> tuple[dict, dict | None]:
+    """`(metrics, spectrum)` of one run: `evaluate`'s metrics and, for a model of
+    MODEL_SPECTRA, the contact force's band levels as `{"band_hz": [...], "level_db":
+    [...]}` (the bands the run resolves); None for the others."""
     start = time.perf_counter()
     if model == "ishigami":
         y = ishigami(inputs["x1"], inputs["x2"], inputs["x3"])
-        return {"y": float(y), "wall_s": time.perf_counter() - start}
+        return {"y": float(y), "wall_s": time.perf_counter() - start}, None
     result = simulate(
         Scenario(**inputs),
         discretisation=as_discretisation(fixed["discretisation"]),
@@ -86,7 +107,12 @@ def evaluate(
         params=params,
         budget=run_budget(budget),
     )
-    return dict(result.metrics)
+    bands = result.force_bands
+    spectrum = {
+        "band_hz": [float(b) for b in bands["band_hz"]],
+        "level_db": [float(v) for v in bands["level_db"]],
+    }
+    return dict(result.metrics), spectrum
 
 
 def design_inputs(design: pd.DataFrame, model: str) -> list[str]:

@@ -12,7 +12,8 @@ __all__ = ["PIPELINE_TABLES", "check_results_dir"]
 
 # ever read, refused or removed by `check_results_dir`; anything else there is the user's.
 PIPELINE_TABLES = re.compile(
-    r"(design|results)\.parquet|runs/shard-\d{5,}\.parquet|(histories|analysis)/[^/]+\.parquet"
+    r"(design|results|spectra)\.parquet|runs/(shard|spectra)-\d{5,}\.parquet"
+    r"|(histories|analysis)/[^/]+\.parquet"
 )
 
 

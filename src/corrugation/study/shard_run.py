@@ -19,13 +19,29 @@ from corrugation.study.design import verify_run_ids
 from corrugation.study.factors import is_factor, row_parameters, split_row
 from corrugation.study.faults import FAULT_ENV, apply_faults, parse_faults
 from corrugation.study.io import read_parquet_checked, write_parquet_atomic
-from corrugation.study.models import MODEL_METRICS, design_inputs, evaluate, metric_dtypes
+from corrugation.study.models import (
+    MODEL_METRICS,
+    MODEL_SPECTRA,
+    design_inputs,
+    evaluate_run,
+    metric_dtypes,
+)
 from corrugation.study.variants import VARIANT
 
-__all__ = ["DESIGN_COLUMNS", "STATUS_COLUMNS", "StorageError", "cached_run", "run_shard"]
+__all__ = [
+    "DESIGN_COLUMNS",
+    "SPECTRUM_COLUMNS",
+    "STATUS_COLUMNS",
+    "StorageError",
+    "cached_run",
+    "run_shard",
+    "spectrum_frame",
+]
 
 DESIGN_COLUMNS = ("run_id", "design", "design_index", "sweep")
 STATUS_COLUMNS = ("status", "error", "cached")
+# A shard's spectra file (kind "shard_spectra"): one row per run and resolved band.
+SPECTRUM_COLUMNS = ("run_id", "band_hz", "level_db")
 
 
 class StorageError(OSError):
@@ -58,6 +74,18 @@ def _shard_frame(records: list[dict], model: str) -> pd.DataFrame:
     return frame.astype(types)
 
 
+def spectrum_frame(spectra: dict[str, dict]) -> pd.DataFrame:
+    """{run_id: `{"band_hz": [...], "level_db": [...]}`} as the long table of
+    SPECTRUM_COLUMNS, runs in their order, bands as each run gives them."""
+    rows = [
+        (run_id, band, level)
+        for run_id, spectrum in spectra.items()
+        for band, level in zip(spectrum["band_hz"], spectrum["level_db"], strict=True)
+    ]
+    frame = pd.DataFrame(rows, columns=list(SPECTRUM_COLUMNS))
+    return frame.astype({"run_id": "str", "band_hz": "float64", "level_db": "float64"})
+
+
 def run_shard(
     design_path: str | os.PathLike,
     shard: int,
@@ -69,6 +97,7 @@ def run_shard(
     variants: dict[str, dict] | None = None,
     made_from: str | None = None,
     budget: dict | None = None,
+    spectra_output: str | os.PathLike | None = None,
 ) -> dict:
     """Run the distinct runs of one shard, reusing and filling the run cache.
 
@@ -77,7 +106,9 @@ def run_shard(
     were checked against it, not against `simulate`'s default).
 
     Writes `runs/shard-NNNNN.parquet` (kind "shard"): `run_id`, the metrics, `status`,
-    `error`, `cached`. Returns counts: runs, computed, reused, failed. A file that cannot
+    `error`, `cached`; and with `spectra_output` `runs/spectra-NNNNN.parquet` (kind
+    "shard_spectra"): the contact-force band levels of its successful runs, cached
+    ones included (`spectrum_frame`; empty for a model without spectra). Returns counts: runs, computed, reused, failed. A file that cannot
     be written (a full disk) raises `StorageError`; the runs finished before it are in
     the cache, and a rerun reuses them.
     """
@@ -89,10 +120,13 @@ def run_shard(
     faults = parse_faults(os.environ.get(FAULT_ENV, ""), MODEL_INPUTS[model])
     counts = {"runs": len(rows), "computed": 0, "reused": 0, "failed": 0}
     try:
-        cache = RunCache(cache_dir, metric_dtypes(model))
+        cache = RunCache(cache_dir, metric_dtypes(model), spectra=MODEL_SPECTRA[model])
         settings = (fixed, variants or {}, budget)
-        records = _run_rows(rows, model, settings, cache, faults, counts, log)
+        records, spectra = _run_rows(rows, model, settings, cache, faults, counts, log)
         write_parquet_atomic(_shard_frame(records, model), output, "shard", made_from)
+        if spectra_output is not None:
+            frame = spectrum_frame(spectra)
+            write_parquet_atomic(frame, spectra_output, "shard_spectra", made_from)
     except OSError as error:
         raise StorageError(
             f"shard {shard}: cannot write ({error}); the {counts['computed']} runs it "
@@ -103,10 +137,10 @@ def run_shard(
     return counts
 
 
-def _run_rows(rows, model, settings, cache, faults, counts, log) -> list[dict]:
+def _run_rows(rows, model, settings, cache, faults, counts, log) -> tuple[list, dict]:
     study_fixed, variants, budget = settings
     names = list(rows.columns[1:])
-    records = []
+    records, spectra = [], {}
     params_of: dict[tuple, ModelParameters] = {}
     for i, (run_id, *values) in enumerate(rows.itertuples(index=False, name=None), start=1):
         pairs = zip(names, values, strict=True)
@@ -118,39 +152,44 @@ def _run_rows(rows, model, settings, cache, faults, counts, log) -> list[dict]:
         if key not in params_of:
             params_of[key] = row_parameters(fixed.get("params"), overrides)
         params = params_of[key]
-        record, outcome = _one_run(
+        record, outcome, spectrum = _one_run(
             run_id, inputs, model, fixed, params, cache, faults, log, budget
         )
         counts[outcome] += 1
         records.append(record)
+        if spectrum is not None:
+            spectra[run_id] = spectrum
         status = record["error"] if outcome == "failed" else f"{record['wall_s']:.3f} s"
         where = "" if variant is None else f"{variant} "
         _log(log, f"[{i}/{len(rows)}] {run_id} {where}{_describe(row)} {outcome}: {status}")
-    return records
+    return records, spectra
 
 
 def _one_run(
     run_id, inputs, model, fixed, params, cache, faults, log=None, budget=None
-) -> tuple[dict, str]:
-    cached, bad = cache.lookup(run_id)
+) -> tuple[dict, str, dict | None]:
+    cached, spectrum, bad = cache.lookup_run(run_id)
     if cached is not None:
-        return {"run_id": run_id, **cached, "status": "ok", "error": "", "cached": True}, "reused"
+        record = {"run_id": run_id, **cached, "status": "ok", "error": "", "cached": True}
+        return record, "reused", spectrum
     if bad is not None:
         _log(log, f"cache entry {cache.path(run_id)} is bad ({bad}): recomputing it")
     try:
         apply_faults(faults, inputs)
-        metrics = evaluate(model, inputs, fixed, params, budget)
+        metrics, spectrum = evaluate_run(model, inputs, fixed, params, budget)
         problem = metrics_problem(metrics, cache.schema)
         if problem is not None:
             raise ValueError(f"metric {problem}")
     except Exception as error:  # any failure of one run is data, not the end of the shard
         message = f"{type(error).__name__}: {error}".replace("\n", " ")
-        return {"run_id": run_id, "status": "failed", "error": message, "cached": False}, "failed"
-    cache.put(run_id, metrics)
-    return {"run_id": run_id, **metrics, "status": "ok", "error": "", "cached": False}, "computed"
+        record = {"run_id": run_id, "status": "failed", "error": message, "cached": False}
+        return record, "failed", None
+    cache.put(run_id, metrics, spectrum)
+    record = {"run_id": run_id, **metrics, "status": "ok", "error": "", "cached": False}
+    return record, "computed", spectrum
 
 
 def cached_run(run_id, inputs, model, fixed, params, cache, budget=None) -> tuple[dict, str]:
     """One run as a shard runs it, through `cache` (a `RunCache`): the shard-table
     record and what happened (`computed`, `reused` or `failed`)."""
-    return _one_run(run_id, inputs, model, fixed, params, cache, [], budget=budget)
+    return _one_run(run_id, inputs, model, fixed, params, cache, [], budget=budget)[:2]
