@@ -3,8 +3,9 @@
 `results/cache/<run_id[:2]>/<run_id>.json` holds `{"schema_version", "kind": "run",
 "run_id", "metrics", "checksum"}`, and for a model with a contact-force spectrum
 (`models.MODEL_SPECTRA`) its band levels, `"spectrum": {"band_hz": [...], "level_db":
-[...]}` (spectra.parquet's rows of the run), which the checksum then covers too. Entries are written atomically (temporary file, fsync,
-rename), so a process killed mid-write leaves no entry rather than half of one.
+[...]}` (spectra.parquet's rows of the run), which the checksum then covers too.
+Entries are written atomically (temporary file, fsync, rename), so a process killed
+mid-write leaves no entry rather than half of one.
 
 An entry checks itself: `checksum` is the sha256 of the canonical JSON of its run_id and
 metrics, and the metrics must be exactly the model's names, each of its type (a finite

@@ -14,7 +14,14 @@ import math
 import re
 
 from corrugation.names import MODEL_INPUTS
+from corrugation.roughness import BAND_EDGE_FACTOR, force_band_centre_hz, force_band_outputs
 from corrugation.scenario import ModelParameters
+from corrugation.solver.discretisation import (
+    F_SYSTEM_HZ,
+    PAPER_DT_S,
+    STEPS_PER_PERIOD,
+    Discretisation,
+)
 from corrugation.study.budget import (
     corner_travel_m,
     design_row_count,
@@ -33,13 +40,6 @@ from corrugation.study.factors import (
     factor_value,
     is_factor,
     split_row,
-)
-from corrugation.roughness import BAND_EDGE_FACTOR, force_band_centre_hz, force_band_outputs
-from corrugation.solver.discretisation import (
-    F_SYSTEM_HZ,
-    PAPER_DT_S,
-    STEPS_PER_PERIOD,
-    Discretisation,
 )
 from corrugation.study.models import MODEL_METRICS, NOT_OUTPUTS
 from corrugation.study.rounds import check_until

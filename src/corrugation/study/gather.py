@@ -10,6 +10,7 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
+from corrugation.roughness import force_band_centre_hz, force_band_outputs
 from corrugation.study.design import verify_run_ids
 from corrugation.study.io import (
     SCHEMA_VERSION,
@@ -17,7 +18,6 @@ from corrugation.study.io import (
     read_parquet_checked,
     write_parquet_atomic,
 )
-from corrugation.roughness import force_band_centre_hz, force_band_outputs
 from corrugation.study.models import MODEL_METRICS, band_outputs
 from corrugation.study.shard_run import DESIGN_COLUMNS, SPECTRUM_COLUMNS, STATUS_COLUMNS, _log
 from corrugation.study.variants import VARIANT

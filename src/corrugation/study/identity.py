@@ -13,11 +13,11 @@ import json
 
 import numpy as np
 
+from corrugation.roughness import force_band_outputs
 from corrugation.scenario import ModelParameters
 from corrugation.simulation import MODEL_VERSION
 from corrugation.study.calibration.design import design_part
 from corrugation.study.factors import merged_overrides, split_row
-from corrugation.roughness import force_band_outputs
 from corrugation.study.io import SCHEMA_VERSION
 from corrugation.study.settings import model_parameters
 

@@ -108,7 +108,8 @@ def run_shard(
     Writes `runs/shard-NNNNN.parquet` (kind "shard"): `run_id`, the metrics, `status`,
     `error`, `cached`; and with `spectra_output` `runs/spectra-NNNNN.parquet` (kind
     "shard_spectra"): the contact-force band levels of its successful runs, cached
-    ones included (`spectrum_frame`; empty for a model without spectra). Returns counts: runs, computed, reused, failed. A file that cannot
+    ones included (`spectrum_frame`; empty for a model without spectra).
+    Returns counts: runs, computed, reused, failed. A file that cannot
     be written (a full disk) raises `StorageError`; the runs finished before it are in
     the cache, and a rerun reuses them.
     """
