@@ -61,16 +61,47 @@ def test_rail_seat_loads_sum_to_the_wheel_loads(model):
     assert force.sum() == pytest.approx(weight, rel=1e-6)
 
 
-# Measured: above a sleeper 0.938, at midspan 1.032 of P/(4β) at βa = 0.60 (k_s 1.1e7,
-# a = 0.6 m): the discrete support's own effect (about 1 - (βa)²/6 above a support),
-# which shrinks as the sleepers close up at the same track modulus.
-@pytest.mark.parametrize(
-    ("x", "low", "high"), [(24.0, 0.93, 0.95), (24.3, 1.02, 1.045)], ids=["sleeper", "midspan"]
-)
-def test_moment_under_an_isolated_wheel_is_winklers(x, low, high):
-    system = _system()
-    moment = _static_moments(system, [x], [x])[0]
-    assert low < moment / (P / (4.0 * _beta())) < high
+def _discrete_beam_moment(x_load: float, params=None, half_span_m: float = 12.0) -> float:
+    """The bending moment under a load `P` at `x_load` on an Euler-Bernoulli beam on
+    discrete springs `k_s` at the sleepers, by the force method and nothing of the
+    package's finite elements: a beam pinned `half_span_m` either side of the load
+    (`e^{-β 12 m} ~ 1e-5`: the ends do not matter), its influence functions in closed
+    form (Timoshenko & Young, simply supported beam), the sleeper reactions `R` from
+    `R_k / k_s + Σ_j g(x_k, x_j) R_j = P g(x_k, x_0)`, the moment by statics."""
+    params = ModelParameters.from_dict(params)
+    ei, a = params.rail.bending_stiffness_n_m2, params.rail.sleeper_spacing_m
+    left, span = x_load - half_span_m, 2.0 * half_span_m
+    sleepers = np.arange(math.ceil(left / a), math.floor((left + span) / a) + 1) * a - left
+    sleepers = sleepers[(sleepers > 1e-9) & (sleepers < span - 1e-9)]
+    x0 = half_span_m
+
+    def deflection(x, xi):  # of a unit load at xi
+        x, xi = np.broadcast_arrays(np.asarray(x, float), np.asarray(xi, float))
+        near, far = np.minimum(x, xi), span - np.maximum(x, xi)
+        return far * near * (span**2 - far**2 - near**2) / (6.0 * ei * span)
+
+    def moment(x, xi):
+        return np.where(x <= xi, (span - xi) * x / span, xi * (span - x) / span)
+
+    flexibility = np.eye(sleepers.size) / params.supports.series_stiffness_n_per_m
+    flexibility += deflection(sleepers[:, None], sleepers[None, :])
+    reactions = np.linalg.solve(flexibility, P * deflection(sleepers, x0))
+    return float(P * moment(x0, x0) - (reactions * moment(x0, sleepers)).sum())
+
+
+@pytest.mark.parametrize("x", [24.0, 24.1, 24.3], ids=["sleeper", "quarter", "midspan"])
+def test_moment_under_an_isolated_wheel_is_the_discretely_supported_beams(x):
+    """The mesh's moment is the discrete-support beam's, to 1e-6: above a sleeper it is
+    0.94 of Winkler's `P/(4β)` (the sleeper's reaction sits under the load), at midspan
+    1.03, at βa = 0.60 (k_s 1.1e7 N/m, a = 0.6 m). That is the support, not the mesh
+    (test_moment_is_the_same_on_a_finer_mesh); Winkler's continuous beam is the mean."""
+    moment = _static_moments(_system(), [x], [x])[0]
+    assert moment == pytest.approx(_discrete_beam_moment(x), rel=1e-6)
+
+
+def test_moment_at_midspan_is_winklers():
+    moment = _static_moments(_system(), [24.3], [24.3])[0]
+    assert moment == pytest.approx(P / (4.0 * _beta()), rel=0.05)
 
 
 def test_moment_averaged_over_a_bay_and_on_close_sleepers_is_winklers():
