@@ -28,8 +28,11 @@ outputs:
   - rail_seat_load_max_kN
   - rail_bending_stress_max_MPa
   - roughness_rms_30_100mm_um
+  - contact_force_band_63hz_db
+  - contact_force_band_1000hz_db
 designs:
   sobol: {n: 8, second_order: false, seed: 20261214}
+  surrogate: {method: pce, n: 128, seed: 20261214, degree: 3}
 histories:
   - {name: corrugated_0.2m, depth_mm: 0.5, wavelength_m: 0.2, axle_load_t: 14.875, speed_kmh: 100.0}
 shard_size: 16

@@ -148,6 +148,23 @@ rule track:
         "../scripts/track.py"
 
 
+rule history_spectra:
+    """The roughness and contact-force band levels of each history run."""
+    input:
+        unpack(history_spectra_inputs),
+    output:
+        f"{ANALYSIS_DIR}/history_spectra.parquet",
+    log:
+        f"{ANALYSIS_LOGS}/history_spectra.log",
+    localrule: True
+    conda:
+        "../envs/study.yaml"
+    params:
+        made_from=made_from(config, "history_spectra"),
+    script:
+        "../scripts/history_spectra.py"
+
+
 rule paper:
     """A paper check's tables: the claims, the Δt and support sweeps, what its figures draw."""
     input:

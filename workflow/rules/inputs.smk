@@ -2,6 +2,7 @@
 # config, apart from common.smk so that those two stages can be included without the
 # config checks and the results-directory scan (tests/workflow/test_report_rules.py
 # does). Kept out of the rule files, which `snakemake --lint` wants free of functions.
+from corrugation.study.history_spectra import shows_roughness
 from corrugation.study.identity import made_from
 from corrugation.study.paper import PAPER_KINDS
 from corrugation.study.rounds import round_stops
@@ -63,6 +64,8 @@ def analysis_tables():
         tables |= {kind: f"{ANALYSIS_DIR}/{kind}.parquet" for kind in TRACK_KINDS}
     if config.get("paper_check"):  # rule paper
         tables |= {kind: f"{ANALYSIS_DIR}/{kind}.parquet" for kind in PAPER_KINDS}
+    if config.get("histories") and shows_roughness(config):  # rule history_spectra
+        tables["history_spectra"] = f"{ANALYSIS_DIR}/history_spectra.parquet"
     return tables
 
 
@@ -133,6 +136,11 @@ def report_histories():
     """The history tables the figures draw, by name."""
     names = [entry["name"] for entry in config.get("histories") or []]
     return {name: f"{REPORT_STUDY}/histories/{name}.parquet" for name in names}
+
+
+def history_spectra_inputs(wildcards):
+    """The history tables whose spectra rule history_spectra takes, by name."""
+    return report_histories()
 
 
 def figures_inputs(wildcards):

@@ -30,6 +30,8 @@ from corrugation.report.figures.histories import history_figures
 from corrugation.report.figures.oat import oat_figures
 from corrugation.report.figures.robust import FIGURE_KINDS as ROBUST_FIGURE_KINDS
 from corrugation.report.figures.robust import robust_figures
+from corrugation.report.figures.roughness import FIGURE_KINDS as ROUGHNESS_FIGURE_KINDS
+from corrugation.report.figures.roughness import roughness_figures
 from corrugation.report.figures.rounds import ROUNDS_FIGURE_KINDS, rounds_figure
 from corrugation.report.figures.sensitivity import morris_figure, sobol_figures
 from corrugation.report.figures.style import (
@@ -137,6 +139,7 @@ FIGURE_KINDS = {
 }
 FIGURE_KINDS.update(CALIBRATION_FIGURE_KINDS)
 FIGURE_KINDS.update(ROBUST_FIGURE_KINDS)
+FIGURE_KINDS.update(ROUGHNESS_FIGURE_KINDS)
 
 # The parts of a study's config the figures read (workflow/rules/report.smk passes them).
 FIGURE_KEYS = ("model", "outputs", "base", "designs", "histories", "variants", "fixed",
@@ -146,6 +149,7 @@ FIGURE_ORDER = [
     "history_rail_under_wheel",
     "history_rail_mid",
     "history_contact_force",
+    *ROUGHNESS_FIGURE_KINDS,
     "oat_",
     "critical_speed",
     "grid_",
@@ -203,6 +207,7 @@ def study_figures(
     with mpl.rc_context(STYLE):
         return [
             *history_figures(list(config.get("histories") or []), histories),
+            *roughness_figures(tables),
             *oat_figures(results, outputs, dict(config.get("base") or {})),
             *critical_speed_figure(critical, fit, other),
             *grid_figures(results, outputs, factors, critical, fit),

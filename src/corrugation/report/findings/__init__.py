@@ -7,9 +7,10 @@ a design says nothing about it. A study kind adds its own sentences by appending
 finder (same signature, returning `[]` when its tables are absent) to `FINDERS`, or by
 passing ready sentences to `findings(..., extra=[...])` (`write_report`'s
 `extra_findings`). One module per topic: `paper` (a paper check), `calibration` (its
-verdict), `variance_share`, `sensitivity`, `critical_speed`, `runs` (contact loss and
-failed runs); `words` names quantities with their units. Every sentence the report
-generates is written here: the notes of the report's tables quote these modules.
+verdict), `variance_share`, `sensitivity`, `roughness` (a roughness study's),
+`critical_speed`, `runs` (contact loss and failed runs); `words` names quantities with
+their units. Every sentence the report generates is written here: the notes of the
+report's tables quote these modules.
 
 The rules the sentences apply, each stated where it is used:
 
@@ -36,6 +37,11 @@ from corrugation.report.findings.critical_speed import POOR_FIT_SHARE, critical_
 from corrugation.report.findings.paper import paper_findings
 from corrugation.report.findings.ranking import ranking_findings
 from corrugation.report.findings.robust import robust_findings, surrogate_findings
+from corrugation.report.findings.roughness import (
+    acceptance_findings,
+    seed_share_findings,
+    spectrum_findings,
+)
 from corrugation.report.findings.rounds import rounds_findings
 from corrugation.report.findings.runs import CLEAR_SPLIT, contact_loss_findings, run_findings
 from corrugation.report.findings.sensitivity import (
@@ -57,6 +63,7 @@ __all__ = [
     "TOPIC_TITLES",
     "Finder",
     "Finding",
+    "acceptance_findings",
     "calibration_findings",
     "contact_loss_findings",
     "critical_speed_findings",
@@ -68,7 +75,9 @@ __all__ = [
     "ranking_findings",
     "reading_rules",
     "run_findings",
+    "seed_share_findings",
     "sobol_findings",
+    "spectrum_findings",
     "suggested_n",
     "variance_share_findings",
 ]
@@ -77,6 +86,7 @@ TOPIC_TITLES = {
     "paper": "The paper, checked",
     "sensitivity": "Which parameters drive which output",
     "critical_speed": "Critical speeds",
+    "roughness": "Roughness: the rail, and what its realisation carries",
     "contact_loss": "Contact loss",
     "runs": "Runs",
 }
@@ -92,6 +102,9 @@ FINDERS: list[Finder] = [
     morris_findings,
     robust_findings,
     surrogate_findings,
+    seed_share_findings,
+    acceptance_findings,
+    spectrum_findings,
     critical_speed_findings,
     contact_loss_findings,
     run_findings,

@@ -1,0 +1,107 @@
+"""Findings of a roughness study (`study.history_spectra.shows_roughness`): how far the
+rail's profile lies above the acceptance limits and the ISO 3095 limit, and how much of
+each output's variance the roughness's random realisation (`profile.seed`) carries
+against its level (`profile.level_offset_db`) and the other inputs (the Sobol' and
+surrogate tables' ST). A study on a harmonic rail says nothing here."""
+
+from __future__ import annotations
+
+import pandas as pd
+
+from corrugation.report.findings import words as w
+from corrugation.report.findings.base import Finding
+from corrugation.roughness import GRASSIE_BANDS_MM
+from corrugation.study.history_spectra import shows_roughness
+
+__all__ = ["SEED", "LEVEL", "acceptance_findings", "seed_share_findings", "spectrum_findings"]
+
+SEED = "profile.seed"
+LEVEL = "profile.level_offset_db"
+TOPIC = "roughness"
+
+
+def acceptance_findings(config: dict, results: pd.DataFrame, tables: dict) -> list[Finding]:
+    """Per EN 13231-3 band the study's runs' profile rms against the band's limit (the
+    `roughness_rms_*` metrics every run has), where the profile exceeds it anywhere."""
+    if not shows_roughness(config) or results is None or results.empty:
+        return []
+    ok = results[results["status"] == "ok"] if "status" in results else results
+    out = []
+    for lo, hi, limit in GRASSIE_BANDS_MM:
+        column = f"roughness_rms_{lo:g}_{hi:g}mm_um"
+        if column not in ok or ok[column].dropna().empty:
+            continue
+        ratio = ok[column].dropna().drop_duplicates() / limit
+        if ratio.max() < 1.0:
+            continue
+        text = (
+            f"The rail's {lo:g}–{hi:g} mm band rms is {ratio.min():.2g}–{ratio.max():.2g}x "
+            f"its {limit:g} µm acceptance limit (EN 13231-3) over the study's runs (median "
+            f"{ratio.median():.2g}x); {100 * (ratio >= 1.0).mean():.0f} % of them exceed it."
+        )
+        out.append(Finding(TOPIC, text, column))
+    return out
+
+
+def spectrum_findings(config: dict, results: pd.DataFrame, tables: dict) -> list[Finding]:
+    """Per history run, the band where its profile lies furthest above (or closest
+    below) the ISO 3095 limit (needs `history_spectra`)."""
+    table = tables.get("history_spectra")
+    if table is None or table.empty:
+        return []
+    rows = table[(table["spectrum"] == "roughness") & table["limit_db"].notna()]
+    out = []
+    for name, bands in rows.groupby("history", sort=False):
+        margin = bands["level_db"] - bands["limit_db"]
+        worst = bands.loc[margin.idxmax()]
+        above = int((margin > 0).sum())
+        text = (
+            f"History {name}: the profile lies {abs(margin.max()):.1f} dB "
+            f"{'above' if margin.max() > 0 else 'below'} the ISO 3095 limit at its worst "
+            f"band ({worst['band']:g} mm), and above it in {above} of {len(bands)} bands."
+        )
+        out.append(Finding(TOPIC, text))
+    return out
+
+
+def _st(table: pd.DataFrame, output: str, parameter: str) -> tuple[float, float] | None:
+    rows = table[
+        (table["output"] == output) & (table["index"] == "ST") & (table["parameter"] == parameter)
+    ]
+    if rows.empty:
+        return None
+    return float(rows["value"].iloc[0]), float(rows["conf_95"].iloc[0])
+
+
+def seed_share_findings(config: dict, results: pd.DataFrame, tables: dict) -> list[Finding]:
+    """Per output and estimator (Sobol', PCE surrogate), the total index of the
+    roughness's realisation against its level and the largest other input."""
+    if SEED not in (config.get("parameters") or {}):
+        return []
+    out = []
+    for kind, label in (("sobol", "Sobol'"), ("surrogate", "the PCE")):
+        table = tables.get(kind)
+        if table is None or table.empty:
+            continue
+        for output in config["outputs"]:
+            seed = _st(table, output, SEED)
+            if seed is None:
+                continue
+            level = _st(table, output, LEVEL)
+            st = table[(table["output"] == output) & (table["index"] == "ST")]
+            other = st[~st["parameter"].isin([SEED, LEVEL])].sort_values("value")
+            fit = ""
+            if kind == "surrogate" and "q2" in st and len(st):
+                fit = f", Q² = {float(st['q2'].iloc[0]):.2f}"
+            text = (
+                f"By {label}{fit}, the roughness's random realisation carries "
+                f"ST = {w.plus_minus(*seed)} of the {w.name(output)}'s variance"
+            )
+            if level is not None:
+                text += f", its level ST = {w.plus_minus(*level)}"
+            if not other.empty:
+                top = other.iloc[-1]
+                share = w.plus_minus(top["value"], top["conf_95"])
+                text += f", the {w.name(top['parameter'])} ST = {share}"
+            out.append(Finding(TOPIC, text + ".", output))
+    return out
