@@ -17,7 +17,13 @@ def test_the_roughness_study_is_valid_and_varies_seed_and_level():
     validate(config, str(ROOT / "workflow" / "schemas" / "config.schema.yaml"))
     check_config(config)
     design = build_design(config)
-    assert design["run_id"].nunique() == len(design) == 64
+    sobol, pce = config["designs"]["sobol"]["n"], config["designs"]["surrogate"]["n"]
+    assert len(design) == sobol * (6 + 2) + pce
+    # the two designs share their seed, so their first point (one run) is the same
+    assert design.groupby("design")["run_id"].nunique().to_dict() == {
+        "sobol": sobol * (6 + 2),
+        "surrogate": pce,
+    }
     assert design["profile.seed"].between(0, 1000).all()
     assert design["profile.level_offset_db"].between(-10, 10).all()
     assert config["fixed"]["params"]["profile"]["kind"] == "spectrum"
