@@ -43,6 +43,8 @@ def test_the_seed_share_is_said_against_the_level_and_the_largest_other_input():
     surrogate = _sobol(0.02).assign(q2=0.93, method="pce")
     (finding,) = seed_share_findings(ROUGH, pd.DataFrame(), {"surrogate": surrogate})
     assert finding.text.startswith("By the PCE, Q² = 0.93") and "ST = 0.02" in finding.text
+    assert "the PCE leaves 0.07 unexplained" in finding.text
+    assert longest_sentence_words(finding.text) <= MAX_SENTENCE_WORDS
     assert seed_share_findings(HARMONIC, pd.DataFrame(), {"sobol": _sobol()}) == []
 
 

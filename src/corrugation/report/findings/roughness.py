@@ -75,7 +75,10 @@ def _st(table: pd.DataFrame, output: str, parameter: str) -> tuple[float, float]
 
 def seed_share_findings(config: dict, results: pd.DataFrame, tables: dict) -> list[Finding]:
     """Per output and estimator (Sobol', PCE surrogate), the total index of the
-    roughness's realisation against its level and the largest other input."""
+    roughness's realisation against its level and the largest other input. The PCE's
+    seed index is a lower bound: a new seed is a new random phase set, no smooth
+    function of the seed, so what of it a polynomial cannot fit lands in `1 − Q²`,
+    which the sentence gives as the upper bound."""
     if SEED not in (config.get("parameters") or {}):
         return []
     out = []
@@ -103,5 +106,12 @@ def seed_share_findings(config: dict, results: pd.DataFrame, tables: dict) -> li
                 top = other.iloc[-1]
                 share = w.plus_minus(top["value"], top["conf_95"])
                 text += f", the {w.name(top['parameter'])} ST = {share}"
+            if kind == "surrogate" and "q2" in st and len(st):
+                # a random phase set is no smooth function of the seed: a PCE cannot fit
+                # its effect, which then sits in the unexplained share instead
+                text += (
+                    f"; the PCE leaves {max(0.0, 1.0 - float(st['q2'].iloc[0])):.2f} "
+                    "unexplained, the bound on the realisation's share it cannot fit"
+                )
             out.append(Finding(TOPIC, text + ".", output))
     return out
