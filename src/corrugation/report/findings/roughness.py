@@ -26,12 +26,13 @@ def acceptance_findings(config: dict, results: pd.DataFrame, tables: dict) -> li
     if not shows_roughness(config) or results is None or results.empty:
         return []
     ok = results[results["status"] == "ok"] if "status" in results else results
+    ok = ok.drop_duplicates("run_id") if "run_id" in ok else ok  # each run once
     out = []
     for lo, hi, limit in GRASSIE_BANDS_MM:
         column = f"roughness_rms_{lo:g}_{hi:g}mm_um"
         if column not in ok or ok[column].dropna().empty:
             continue
-        ratio = ok[column].dropna().drop_duplicates() / limit
+        ratio = ok[column].dropna() / limit
         if ratio.max() < 1.0:
             continue
         text = (
