@@ -36,15 +36,17 @@ def _sobol(seed=0.12, level=0.3, speed=0.6):
 
 def test_the_seed_share_is_said_against_the_level_and_the_largest_other_input():
     (finding,) = seed_share_findings(ROUGH, pd.DataFrame(), {"sobol": _sobol()})
-    assert "random realisation carries ST = 0.12 ± 0.05" in finding.text
-    assert "its level ST = 0.30 ± 0.05" in finding.text
-    assert "train speed v ST = 0.60 ± 0.05" in finding.text
+    assert "random realisation carries ST = 0.12 ± 0.05 by Sobol' of the" in finding.text
+    assert "its level 0.30 ± 0.05" in finding.text
+    assert "train speed v 0.60 ± 0.05" in finding.text
     assert longest_sentence_words(finding.text) <= MAX_SENTENCE_WORDS
     surrogate = _sobol(0.02).assign(q2=0.93, method="pce")
-    (finding,) = seed_share_findings(ROUGH, pd.DataFrame(), {"surrogate": surrogate})
-    assert finding.text.startswith("By the PCE, Q² = 0.93") and "ST = 0.02" in finding.text
-    assert "the PCE leaves 0.07 unexplained" in finding.text
+    tables = {"sobol": _sobol(), "surrogate": surrogate}
+    (finding,) = seed_share_findings(ROUGH, pd.DataFrame(), tables)
+    assert "ST = 0.12 ± 0.05 by Sobol' and 0.02 ± 0.05 by the PCE (1 − Q² = 0.07)" in finding.text
     assert longest_sentence_words(finding.text) <= MAX_SENTENCE_WORDS
+    (finding,) = seed_share_findings(ROUGH, pd.DataFrame(), {"surrogate": surrogate})
+    assert "ST = 0.02 ± 0.05 by the PCE (1 − Q² = 0.07)" in finding.text
     assert seed_share_findings(HARMONIC, pd.DataFrame(), {"sobol": _sobol()}) == []
 
 

@@ -74,45 +74,51 @@ def _st(table: pd.DataFrame, output: str, parameter: str) -> tuple[float, float]
     return float(rows["value"].iloc[0]), float(rows["conf_95"].iloc[0])
 
 
+def _estimate(tables: dict, kind: str, output: str) -> dict | None:
+    """{seed, level, other: (name, ST, conf), q2} of one output from the `sobol` or
+    `surrogate` table; None where the table or the seed's row is absent."""
+    table = tables.get(kind)
+    if table is None or table.empty or _st(table, output, SEED) is None:
+        return None
+    st = table[(table["output"] == output) & (table["index"] == "ST")]
+    other = st[~st["parameter"].isin([SEED, LEVEL])].sort_values("value")
+    top = other.iloc[-1] if not other.empty else None
+    return {
+        "seed": _st(table, output, SEED),
+        "level": _st(table, output, LEVEL),
+        "other": None if top is None else (top["parameter"], top["value"], top["conf_95"]),
+        "q2": float(st["q2"].iloc[0]) if "q2" in st else None,
+    }
+
+
 def seed_share_findings(config: dict, results: pd.DataFrame, tables: dict) -> list[Finding]:
-    """Per output and estimator (Sobol', PCE surrogate), the total index of the
-    roughness's realisation against its level and the largest other input. The PCE's
-    seed index is a lower bound: a new seed is a new random phase set, no smooth
-    function of the seed, so what of it a polynomial cannot fit lands in `1 − Q²`,
-    which the sentence gives as the upper bound."""
+    """Per output, the total index of the roughness's realisation by Sobol' and by the
+    PCE surrogate, against its level and the largest other input. The PCE's seed index
+    is a lower bound: a new seed is a new random phase set, no smooth function of the
+    seed, so what of it a polynomial cannot fit lands in `1 − Q²`, which the sentence
+    gives as the upper bound."""
     if SEED not in (config.get("parameters") or {}):
         return []
     out = []
-    for kind, label in (("sobol", "Sobol'"), ("surrogate", "the PCE")):
-        table = tables.get(kind)
-        if table is None or table.empty:
+    for output in config["outputs"]:
+        sobol, pce = _estimate(tables, "sobol", output), _estimate(tables, "surrogate", output)
+        first = sobol or pce
+        if first is None:
             continue
-        for output in config["outputs"]:
-            seed = _st(table, output, SEED)
-            if seed is None:
-                continue
-            level = _st(table, output, LEVEL)
-            st = table[(table["output"] == output) & (table["index"] == "ST")]
-            other = st[~st["parameter"].isin([SEED, LEVEL])].sort_values("value")
-            fit = ""
-            if kind == "surrogate" and "q2" in st and len(st):
-                fit = f", Q² = {float(st['q2'].iloc[0]):.2f}"
-            text = (
-                f"By {label}{fit}, the roughness's random realisation carries "
-                f"ST = {w.plus_minus(*seed)} of the {w.name(output)}'s variance"
-            )
-            if level is not None:
-                text += f", its level ST = {w.plus_minus(*level)}"
-            if not other.empty:
-                top = other.iloc[-1]
-                share = w.plus_minus(top["value"], top["conf_95"])
-                text += f", the {w.name(top['parameter'])} ST = {share}"
-            if kind == "surrogate" and "q2" in st and len(st):
-                # a random phase set is no smooth function of the seed: a PCE cannot fit
-                # its effect, which then sits in the unexplained share instead
-                text += (
-                    f"; the PCE leaves {max(0.0, 1.0 - float(st['q2'].iloc[0])):.2f} "
-                    "unexplained, the bound on the realisation's share it cannot fit"
-                )
-            out.append(Finding(TOPIC, text + ".", output))
+        parts = []
+        if sobol is not None:
+            parts.append(f"{w.plus_minus(*sobol['seed'])} by Sobol'")
+        if pce is not None:
+            bound = max(0.0, 1.0 - pce["q2"])
+            parts.append(f"{w.plus_minus(*pce['seed'])} by the PCE (1 − Q² = {bound:.2f})")
+        text = (
+            f"The roughness's random realisation carries ST = {' and '.join(parts)} of the "
+            f"{w.name(output)}'s variance"
+        )
+        if first["level"] is not None:
+            text += f"; its level {w.plus_minus(*first['level'])}"
+        if first["other"] is not None:
+            name, value, conf = first["other"]
+            text += f", the {w.name(name)} {w.plus_minus(value, conf)}"
+        out.append(Finding(TOPIC, text + ".", output))
     return out

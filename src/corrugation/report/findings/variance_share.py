@@ -15,11 +15,20 @@ def _pct(x: float) -> str:
     return f"{100 * min(max(x, 0.0), 1.0):.0f} %"
 
 
+def _group_words(group: str) -> str:
+    """What the factors of `group` ("a.b, c.d") are: the roughness's (all `profile.*`),
+    or the track's and the vehicle's."""
+    factors = [name.strip() for name in group.split(",")]
+    if all(name.startswith("profile.") for name in factors):
+        return "the roughness parameters"
+    return "the track and vehicle parameters"
+
+
 def track_share_sentences(shares: pd.DataFrame) -> list[str]:
     """One sentence per output: how much of its variance the model parameters varied
     as factors (the `group`) explain, against the scenario inputs."""
     return [
-        f"Of the variance of {row.output}, the track and vehicle parameters ({row.group}) "
+        f"Of the variance of {row.output}, {_group_words(row.group)} ({row.group}) "
         f"explain {_pct(row.group_s1)} on their own (ΣS1) and take part in at most "
         f"{_pct(row.group_st)} (ΣST); the scenario inputs {_pct(row.rest_s1)} and "
         f"{_pct(row.rest_st)}."
