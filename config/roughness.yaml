@@ -5,8 +5,14 @@
 # and synthesised with the random phases of profile.seed (its whole part, 0-999): the
 # total-order index of the seed is the share of each output's variance the realisation
 # carries. Every run with a background takes 96,256 steps (it resolves the 12.5 mm band),
-# ~5-20x a harmonic run, so the Sobol' design is small (N = 8, 64 runs): within the cost
-# of the default study, its indices are a first look (wide intervals), not a verdict.
+# ~5-20x a harmonic run, so the designs are small: a Sobol' design of N = 8 (64 runs;
+# pick-freeze, so a seed that is no smooth input is estimated without bias, but with
+# wide intervals on the other inputs) and a sparse PCE of degree 3 on 128 runs of its
+# own (tight intervals; its seed index is a lower bound, 1 - Q2 the upper one). 191
+# distinct runs, 2,241 s of CPU on two cores shared with other jobs (load ~12).
+# Found (README, "Real roughness"): the seed's ST is 0.00 (+-0.01) by Sobol' and <= 0.01
+# by the PCE for every output; the level's ST is 0.00-0.01 for the maxima, 0.06-0.08
+# (Sobol') / 0.21-0.39 (PCE) for the 63 and 1000 Hz contact-force bands.
 study: roughness
 model: vehicle_track
 fixed:
