@@ -29,7 +29,9 @@ def results_of(workdir, study="ish") -> pd.DataFrame:
 
 
 def shard_files(workdir, study="ish") -> dict[str, bytes]:
-    return {p.name: p.read_bytes() for p in (workdir.results(study) / "runs").glob("*.parquet")}
+    """The shard files of the study (not their spectra files beside them), by name."""
+    runs = workdir.results(study) / "runs"
+    return {p.name: p.read_bytes() for p in runs.glob("shard-*.parquet")}
 
 
 def cache_entries(workdir) -> dict[str, dict]:
@@ -218,7 +220,7 @@ def test_a_full_disk_loses_nothing_finished(workdir, tmp_path, how):
         shutil.rmtree(results_dir)
         shutil.copytree(saved, results_dir)
 
-    before_shards = {p.name for p in (saved / "ish" / "runs").glob("*.parquet")}
+    before_shards = {p.name for p in (saved / "ish" / "runs").glob("shard-*.parquet")}
     in_finished_shards = set()
     for name in before_shards:
         in_finished_shards |= set(
