@@ -14,7 +14,7 @@ from corrugation.study.cache import CacheFormatError, check_format
 from corrugation.study.design import verify_run_ids
 from corrugation.study.io import SchemaVersionError, read_parquet_checked
 from corrugation.study.results_dir import check_results_dir
-from corrugation.study.shards import shard_count, shard_paths
+from corrugation.study.shards import shard_count, shard_paths, spectra_paths
 from corrugation.study.variants import variant_fixed
 
 
@@ -97,7 +97,7 @@ RESULTS = f"results/{STUDY}"
 CACHE = "results/cache"
 N_SHARDS = shard_count(config, f"{RESULTS}/design.parquet")
 SHARDS = shard_paths(RESULTS, N_SHARDS)
-SPECTRA_SHARDS = [path.replace("/shard-", "/spectra-") for path in SHARDS]
+SPECTRA_SHARDS = spectra_paths(RESULTS, N_SHARDS)
 HISTORIES = {entry["name"]: entry for entry in config["histories"]}
 # A shard job needs its biggest run's memory plus the interpreter and the tables.
 SIMULATE_MEM_MB = int(SPEC.budget.max_memory_mb) + 1000

@@ -25,7 +25,11 @@ def round_shards(wildcards):
 
 def round_spectra(wildcards):
     """Every shard's spectra file of round k."""
-    return [path.replace("/shard-", "/spectra-") for path in round_shards(wildcards)]
+    k = int(wildcards.round)
+    count = shard_count(
+        round_config(config, k), f"{ROUNDS_DIR}/round-{k}/design.parquet"
+    )
+    return spectra_paths(f"{ROUNDS_DIR}/round-{k}", count)
 
 
 def round_results(wildcards):

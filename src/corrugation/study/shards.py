@@ -29,6 +29,7 @@ __all__ = [
     "shard_name",
     "shard_paths",
     "sharded_design",
+    "spectra_paths",
     "write_design",
 ]
 
@@ -117,3 +118,8 @@ def shard_name(shard: int) -> str:
 def shard_paths(results_dir: str | Path, n_shards: int) -> list[str]:
     """`results/<study>/runs/shard-NNNNN.parquet` for every shard."""
     return [str(Path(results_dir, "runs", f"{shard_name(i)}.parquet")) for i in range(n_shards)]
+
+
+def spectra_paths(results_dir: str | Path, n_shards: int) -> list[str]:
+    """`results/<study>/runs/spectra-NNNNN.parquet` (each shard's spectra) for every shard."""
+    return [str(Path(results_dir, "runs", f"spectra-{i:05d}.parquet")) for i in range(n_shards)]
