@@ -73,7 +73,13 @@ def test_kill_mid_study_then_resume(make_workdir):
 
     workdir.run("--unlock")
     plan = workdir.run("-n", "results/ish/results.parquet").output
-    planned = {line.split("/")[-1] for line in plan.splitlines() if "output: " in line}
+    # a simulate job's output line names its shard and its spectra file
+    planned = {
+        path.split("/")[-1]
+        for line in plan.splitlines()
+        if "output: " in line
+        for path in line.split("output: ", 1)[1].split(", ")
+    }
     # a shard whose file was renamed into place just before the kill, but whose job
     # Snakemake had not yet seen finish, is incomplete to Snakemake and runs again
     kept = {name: data for name, data in finished.items() if name not in planned}
