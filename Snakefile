@@ -34,7 +34,7 @@ if workflow.is_main_process:
     try:
         remade = checked_results(RESULTS, pipeline_tables())
         if f"{RESULTS}/design.parquet" not in remade:
-            checked_design(f"{RESULTS}/design.parquet", config)
+            checked_design(f"{RESULTS}/design.parquet", SPEC)
         checked_cache(CACHE)
     except ConfigError as error:
         raise ConfigError(str(error)) from None

@@ -30,7 +30,7 @@ from corrugation.study.design import build_design
 from corrugation.study.paper import paper_tables
 from corrugation.study.sensitivity import sobol_table, variance_share_table
 from corrugation.study.space import from_unit, unit_problem
-from corrugation.study.variants import study_grid_factors
+from corrugation.study.spec import study_grid_factors
 
 REPO = Path(__file__).resolve().parents[2]
 MAX_WORDS = 60

@@ -23,7 +23,7 @@ from corrugation.study.identity import canonical_json, run_settings
 from corrugation.study.schema import format_schema_error
 from corrugation.study.shard_run import run_shard
 from corrugation.study.shards import write_design
-from corrugation.study.variants import study_grid_factors, variant_fixed
+from corrugation.study.spec import study_grid_factors, variant_fixed
 
 REPO = Path(__file__).resolve().parents[2]
 SCHEMA = REPO / "workflow" / "schemas" / "config.schema.yaml"

@@ -177,7 +177,6 @@ rule paper:
     conda:
         "../envs/study.yaml"
     params:
-        variants=config.get("variants") or {},
         made_from=made_from(config, "paper_comparison"),
     script:
         "../scripts/paper.py"

@@ -17,7 +17,6 @@ rule calibrate:
         mem_mb=SIMULATE_MEM_MB,
         runtime=SIMULATE_RUNTIME_MIN,
     params:
-        study=calibration_study,
         cache=CACHE,
         made_from=made_from(config, "calibration_samples"),
     script:

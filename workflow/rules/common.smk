@@ -15,7 +15,7 @@ from corrugation.study.design import verify_run_ids
 from corrugation.study.io import SchemaVersionError, read_parquet_checked
 from corrugation.study.results_dir import check_results_dir
 from corrugation.study.shards import shard_count, shard_paths, spectra_paths
-from corrugation.study.variants import variant_fixed
+from corrugation.study.spec import variant_fixed
 
 
 def is_dry_run():
@@ -52,7 +52,7 @@ def checked_results(results_dir, expected):
     return [*damaged, *stale]
 
 
-def checked_design(path, config):
+def checked_design(path, spec):
     """Refuse, once and here, a design whose run ids are not the hash of its rows'
     inputs and settings (a hand-edited design.parquet with its footer intact): each
     shard job would refuse it too, three times. Nothing to check before it is made."""
@@ -60,7 +60,8 @@ def checked_design(path, config):
         return
     try:
         design = read_parquet_checked(path, "design")
-        verify_run_ids(design, config, path, variant_fixed(config))
+        fixed = spec.raw["fixed"]  # the raw section, as the simulate jobs' params carry it
+        verify_run_ids(design, spec.model, fixed, path, variant_fixed(spec))
     except (ValueError, OSError) as error:
         raise ConfigError(str(error)) from None
 
@@ -95,7 +96,7 @@ config = SPEC.raw
 STUDY = SPEC.study
 RESULTS = f"results/{STUDY}"
 CACHE = "results/cache"
-N_SHARDS = shard_count(config, f"{RESULTS}/design.parquet")
+N_SHARDS = shard_count(SPEC, f"{RESULTS}/design.parquet")
 SHARDS = shard_paths(RESULTS, N_SHARDS)
 SPECTRA_SHARDS = spectra_paths(RESULTS, N_SHARDS)
 HISTORIES = {entry["name"]: entry for entry in config["histories"]}

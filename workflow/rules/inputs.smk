@@ -4,11 +4,14 @@
 # does). Kept out of the rule files, which `snakemake --lint` wants free of functions.
 from corrugation.study.history_spectra import shows_roughness
 from corrugation.study.identity import made_from
+from corrugation.study.load import load_study
 from corrugation.study.paper import PAPER_KINDS
 from corrugation.study.rounds import round_stops
 from corrugation.study.sensitivity import track_factors
-from corrugation.study.variants import study_designs, study_grid_factors
+from corrugation.study.spec import study_designs, study_grid_factors
 
+if "SPEC" not in globals():  # included without common.smk (test_report_rules.py)
+    SPEC = load_study(config)
 ANALYSIS_RESULTS = f"results/{config['study']}/results.parquet"
 ANALYSIS_DIR = f"results/{config['study']}/analysis"
 ANALYSIS_LOGS = f"results/{config['study']}/logs"
@@ -21,25 +24,24 @@ CALIBRATION_KINDS = (
     "calibration_summary",
 )
 TRACK_KINDS = ("track_receptance", "track_models")
-# The parts of the config the figures draw from (corrugation.report.figures.FIGURE_KEYS).
-FIGURE_KEYS = ("model", "outputs", "base", "designs", "histories", "variants", "fixed",
-               "calibration")  # fmt: skip
 
 
 def report_made_from(wildcards):
     """The config hash of the figures and the report (`identity.made_from`): a params
-    value, so that Snakemake remakes them when any key of the config changes."""
+    value, so that Snakemake remakes them when any key of the config changes (their
+    scripts read the whole study: `load_study(snakemake.config)`)."""
     return made_from(config, "report")
 
 
 def analysis_design(name):
-    """The settings of design `name`, or {} when the study does not run it."""
-    return study_designs(config).get(name, {})
+    """The typed settings of design `name` (`spec.Designs`), or None when the study
+    does not run it."""
+    return getattr(study_designs(SPEC), name)
 
 
 def analysis_tables():
     """The analysis tables this study makes, by kind (docs/pipeline.md)."""
-    designs = study_designs(config)
+    designs = study_designs(SPEC).names()
     tables = {}
     if "sobol" in designs:
         tables["sobol"] = f"{ANALYSIS_DIR}/sobol.parquet"
@@ -50,19 +52,19 @@ def analysis_tables():
             tables["sobol_rounds"] = f"{ANALYSIS_DIR}/sobol_rounds.parquet"
     if "morris" in designs:
         tables["morris"] = f"{ANALYSIS_DIR}/morris.parquet"
-    if config.get("robust_indices") and {"sobol", "surrogate"} & set(designs):
+    if SPEC.robust_indices and {"sobol", "surrogate"} & set(designs):
         tables["robust"] = f"{ANALYSIS_DIR}/robust.parquet"
     if "surrogate" in designs:
         tables["surrogate"] = f"{ANALYSIS_DIR}/surrogate.parquet"
     if "grid" in designs:
         tables["critical_speed"] = f"{ANALYSIS_DIR}/critical_speed.parquet"
         tables["critical_speed_fit"] = f"{ANALYSIS_DIR}/critical_speed_fit.parquet"
-    if "calibration" in config:  # rule calibrate, workflow/rules/calibration.smk
+    if SPEC.calibration is not None:  # rule calibrate, workflow/rules/calibration.smk
         tables |= {kind: f"{ANALYSIS_DIR}/{kind}.parquet" for kind in CALIBRATION_KINDS}
         tables["calibration_verdict"] = f"{ANALYSIS_DIR}/calibration_verdict.parquet"
-    if config["model"] == "vehicle_track":  # rule track
+    if SPEC.model == "vehicle_track":  # rule track
         tables |= {kind: f"{ANALYSIS_DIR}/{kind}.parquet" for kind in TRACK_KINDS}
-    if config.get("paper_check"):  # rule paper
+    if SPEC.paper_check:  # rule paper
         tables |= {kind: f"{ANALYSIS_DIR}/{kind}.parquet" for kind in PAPER_KINDS}
     if config.get("histories") and shows_roughness(config):  # rule history_spectra
         tables["history_spectra"] = f"{ANALYSIS_DIR}/history_spectra.parquet"
@@ -72,13 +74,13 @@ def analysis_tables():
 def has_variance_share():
     """Whether the Sobol' study varies model parameters and scenario inputs both: then
     rule variance_share gives each group's share of the variance."""
-    return bool(track_factors(list(config["parameters"])))
+    return bool(track_factors(list(SPEC.parameters)))
 
 
 def first_variant(wildcards):
     """The study's first variant (what the generic figures and the track tables show),
     or None without variants."""
-    return next(iter(config.get("variants") or {}), None)
+    return next(iter(SPEC.variants), None)
 
 
 def study_fixed_params(wildcards):
@@ -89,44 +91,34 @@ def base_axle_load_t(wildcards):
     return config["base"]["axle_load_t"]
 
 
-def figures_study(wildcards):
-    """The parts of the config the figures draw from (FIGURE_KEYS)."""
-    return {key: config[key] for key in FIGURE_KEYS if key in config}
-
-
-def report_study(wildcards):
-    """The config the report prints in its Configuration section and reads its seeds,
-    inputs and study name from: all of it."""
-    return config
-
-
 def sobol_second_order(wildcards):
-    return bool(analysis_design("sobol").get("second_order", False))
+    return bool(analysis_design("sobol").second_order)
 
 
 def sobol_seed(wildcards):
-    return analysis_design("sobol").get("seed")
+    return analysis_design("sobol").seed
 
 
 def robust_seed(wildcards):
-    return (analysis_design("sobol") or analysis_design("surrogate")).get("seed")
+    return (analysis_design("sobol") or analysis_design("surrogate")).seed
 
 
 def surrogate_design(wildcards):
-    return analysis_design("surrogate")
+    """The surrogate's settings as a plain dict (a params value Snakemake compares)."""
+    return dict(config["designs"].get("surrogate") or {})
 
 
 def morris_levels(wildcards):
-    return analysis_design("morris").get("levels")
+    return analysis_design("morris").levels
 
 
 def morris_seed(wildcards):
-    return analysis_design("morris").get("seed")
+    return analysis_design("morris").seed
 
 
 def grid_factors(wildcards):
     """Every variant's grid factors, then `variant` (one speed line per variant)."""
-    return study_grid_factors(config)
+    return study_grid_factors(SPEC)
 
 
 REPORT_STUDY = f"results/{config['study']}"
@@ -134,7 +126,7 @@ REPORT_STUDY = f"results/{config['study']}"
 
 def report_histories():
     """The history tables the figures draw, by name."""
-    names = [entry["name"] for entry in config.get("histories") or []]
+    names = [entry.name for entry in SPEC.histories]
     return {name: f"{REPORT_STUDY}/histories/{name}.parquet" for name in names}
 
 
@@ -156,19 +148,12 @@ def report_inputs(wildcards):
     return {"results": ANALYSIS_RESULTS, "figures": f"{REPORT_STUDY}/figures", **tables}
 
 
-def calibration_study(wildcards):
-    """What the refinement needs to run the targets as the design runs them (the same
-    run_id, so the same cache entries): the model, the fixed settings, the calibration.
-    """
-    return {key: config[key] for key in ("model", "fixed", "calibration")}
-
-
 def calibration_target_count(wildcards):
-    return len(config["calibration"]["targets"])
+    return len(SPEC.calibration.targets)
 
 
 def calibration_tolerance_pct(wildcards):
-    return config["calibration"]["tolerance_pct"]
+    return SPEC.calibration.tolerance_pct
 
 
 def final_round():
@@ -187,7 +172,8 @@ def rounds_until_stop(wildcards):
 
 def sobol_until():
     """Whether the study's Sobol' design samples until resolved (designs.sobol.until)."""
-    return "until" in analysis_design("sobol")
+    sobol = analysis_design("sobol")
+    return sobol is not None and sobol.until is not None
 
 
 def sobol_results(wildcards):

@@ -22,7 +22,6 @@ rule figures:
     conda:
         "../envs/report.yaml"
     params:
-        study=figures_study,
         made_from=report_made_from,
     script:
         "../scripts/figures.py"
@@ -56,7 +55,6 @@ rule report:
     conda:
         "../envs/report.yaml"
     params:
-        study=report_study,
         made_from=report_made_from,
     script:
         "../scripts/report.py"

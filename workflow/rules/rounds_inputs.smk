@@ -1,25 +1,23 @@
 # Paths and input functions of the Sobol' rounds (rounds.smk), apart from the rule file,
 # which `snakemake --lint` wants free of functions.
 from corrugation.study.identity import design_settings
-from corrugation.study.rounds import round_config, until_settings
+from corrugation.study.rounds import round_spec, until_settings
 
 
 def round_design_settings(wildcards):
-    """The design settings of Sobol' round k (`rounds.round_config`)."""
-    return design_settings(round_config(config, int(wildcards.round)))
+    """The design settings of Sobol' round k (`rounds.round_spec`)."""
+    return design_settings(round_spec(SPEC, int(wildcards.round)).raw)
 
 
 def round_shard_made_from(wildcards):
     """The config hash of round k's shards and results."""
-    return made_from(round_config(config, int(wildcards.round)), "design")
+    return made_from(round_spec(SPEC, int(wildcards.round)).raw, "design")
 
 
 def round_shards(wildcards):
     """Every shard file of round k (its count from its config alone, as the study's)."""
     k = int(wildcards.round)
-    count = shard_count(
-        round_config(config, k), f"{ROUNDS_DIR}/round-{k}/design.parquet"
-    )
+    count = shard_count(round_spec(SPEC, k), f"{ROUNDS_DIR}/round-{k}/design.parquet")
     return shard_paths(f"{ROUNDS_DIR}/round-{k}", count)
 
 

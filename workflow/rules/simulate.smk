@@ -18,7 +18,7 @@ rule simulate:
         shard=shard_number,
         model=config["model"],
         fixed=config["fixed"],
-        variants=variant_fixed(config),
+        variants=variant_fixed(SPEC),
         cache=CACHE,
         made_from=made_from(config, "shard"),
     script:
@@ -43,7 +43,7 @@ rule gather:
     params:
         model=config["model"],
         fixed=config["fixed"],
-        variants=variant_fixed(config),
+        variants=variant_fixed(SPEC),
         outputs=config["outputs"],
         made_from=made_from(config, "results"),
         spectra_made_from=made_from(config, "spectra"),

@@ -1,10 +1,18 @@
-"""rule design: the design table of the study."""
+"""rules design and design_round: the design table of the study, or of a Sobol' round.
+
+The study is rebuilt from the config (`load_study`); `params.settings`, the part of it
+that decides the design (`identity.design_settings`), is what Snakemake compares."""
 
 from corrugation.study.joblog import logged_job
+from corrugation.study.load import load_study
+from corrugation.study.rounds import round_spec
 from corrugation.study.shards import write_design
 
 with logged_job(snakemake.log[0], "design") as logger:  # noqa: F821 (snakemake is injected)
-    table = write_design(snakemake.params.settings, snakemake.output[0])  # noqa: F821
+    spec = load_study(snakemake.config)  # noqa: F821
+    if "round" in snakemake.wildcards.keys():  # noqa: F821
+        spec = round_spec(spec, int(snakemake.wildcards.round))  # noqa: F821
+    table = write_design(spec, snakemake.output[0])  # noqa: F821
     counts = table.groupby("design", sort=False).size().to_dict()
     logger.info(
         "%d rows, %d distinct runs, %d shards: %s",

@@ -1,12 +1,13 @@
 """rule paper: the paper check's tables (study.paper.PAPER_KINDS) from results.parquet."""
 
 from corrugation.study.joblog import logged_job
+from corrugation.study.load import load_study
 from corrugation.study.paper import write_paper_tables
 
 with logged_job(snakemake.log[0], "paper"):  # noqa: F821 (snakemake is injected)
     write_paper_tables(
         snakemake.input.results,  # noqa: F821
         dict(snakemake.output.items()),  # noqa: F821
-        variants=snakemake.params.variants,  # noqa: F821
+        variants=load_study(snakemake.config).variants,  # noqa: F821
         made_from=snakemake.params.made_from,  # noqa: F821
     )

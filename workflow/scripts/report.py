@@ -4,11 +4,12 @@ import logging
 
 from corrugation.report import write_report
 from corrugation.study.joblog import logged_job
+from corrugation.study.load import load_study
 
 inputs = dict(snakemake.input.items())  # noqa: F821 (snakemake is injected)
 with logged_job(snakemake.log[0], "report"):  # noqa: F821 (snakemake is injected)
     content = write_report(
-        snakemake.params.study,  # noqa: F821
+        load_study(snakemake.config),  # noqa: F821 (params.made_from hashes all of it)
         inputs["results"],
         {k.removeprefix("table_"): v for k, v in inputs.items() if k.startswith("table_")},
         inputs["figures"],

@@ -11,6 +11,7 @@ from corrugation.report.findings import Finding
 from corrugation.report.html import write_html
 from corrugation.report.pdf import write_pdf
 from corrugation.study.io import atomic_path
+from corrugation.study.spec import StudySpec
 
 __all__ = ["write_report", "write_report_tables"]
 
@@ -29,7 +30,7 @@ def write_report_tables(content: ReportContent, out_dir: str | os.PathLike) -> l
 
 
 def write_report(
-    config: dict,
+    spec: StudySpec,
     results_path: str | os.PathLike,
     table_paths: dict[str, str | os.PathLike],
     figure_dir: str | os.PathLike | None,
@@ -42,7 +43,7 @@ def write_report(
 
     The report opens with its findings (`corrugation.report.findings`): the generated
     ones, then `extra_findings` (a study kind's own sentences)."""
-    content = read_content(config, results_path, table_paths, figure_dir, extra_findings)
+    content = read_content(spec, results_path, table_paths, figure_dir, extra_findings)
     write_html(content, html_path)
     write_pdf(content, pdf_path)
     if tables_dir is not None:

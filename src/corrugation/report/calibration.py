@@ -15,6 +15,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Rectangle
 
 from corrugation.study.factors import factor_label
+from corrugation.study.spec import Calibration, ranges
 
 __all__ = ["FIGURE_KINDS", "calibration_figures", "calibration_tables"]
 
@@ -35,11 +36,10 @@ def _axis(name: str) -> str:
     return f"{label} [{unit}]"
 
 
-def calibration_figures(config: dict, tables: dict[str, pd.DataFrame]) -> list:
+def calibration_figures(calibration: Calibration | None, tables: dict[str, pd.DataFrame]) -> list:
     """`[("calibration_misfit_map", Figure)]` when the study has a calibration."""
-    if "calibration_samples" not in tables or "calibration" not in config:
+    if "calibration_samples" not in tables or calibration is None:
         return []
-    section = config["calibration"]
     samples, params = tables["calibration_samples"], tables["calibration_parameters"]
     ranked = list(params.sort_values("influence", ascending=False)["parameter"])
     if len(ranked) < 2:
@@ -53,7 +53,7 @@ def calibration_figures(config: dict, tables: dict[str, pd.DataFrame]) -> list:
         ok[x], ok[y], c=pct, cmap="viridis_r", norm=LogNorm(pct.min(), pct.max()), s=22
     )
     fig.colorbar(dots, ax=ax, label="misfit (relative RMS) [%]")
-    best = ok.nsmallest(section["best"], "misfit")
+    best = ok.nsmallest(calibration.best, "misfit")
     ax.scatter(best[x], best[y], s=70, facecolors="none", edgecolors="black", linewidths=0.9,
                label=f"best {len(best)} samples")  # fmt: skip
     evaluations = tables.get("calibration_evaluations")
@@ -68,7 +68,7 @@ def calibration_figures(config: dict, tables: dict[str, pd.DataFrame]) -> list:
                    marker="D", s=50, color="tab:orange", zorder=5, clip_on=False,
                    label="optimum (plausible)")  # fmt: skip
     _plausible_box(ax, by_name, x, y)
-    box = section["parameters"]
+    box = ranges(calibration.parameters)
     for name, setter in ((x, ax.set_xscale), (y, ax.set_yscale)):
         if box[name].get("distribution", "uniform") == "loguniform":
             setter("log")
@@ -76,7 +76,7 @@ def calibration_figures(config: dict, tables: dict[str, pd.DataFrame]) -> list:
     ax.set_ylim(box[y]["min"], box[y]["max"])
     ax.set_xlabel(_axis(x))
     ax.set_ylabel(_axis(y))
-    ax.set_title(f"misfit of {len(ok)} samples over {len(section['targets'])} targets")
+    ax.set_title(f"misfit of {len(ok)} samples over {len(calibration.targets)} targets")
     fig.legend(loc="outside lower center", ncols=3)
     return [("calibration_misfit_map", fig)]
 

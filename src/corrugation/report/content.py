@@ -10,7 +10,7 @@ import datetime as dt
 import json
 import os
 import platform
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
@@ -27,6 +27,7 @@ from corrugation.report.findings.calibration import calibration_sentences
 from corrugation.report.findings.paper import VERDICT_RULE, paper_sentences
 from corrugation.report.findings.variance_share import track_share_sentences
 from corrugation.study.io import read_parquet_checked
+from corrugation.study.spec import Calibration, Designs, StudySpec
 
 __all__ = [
     "VERSIONED_PACKAGES",
@@ -113,8 +114,8 @@ def format_table(frame: pd.DataFrame, digits: int = 4) -> pd.DataFrame:
     return frame.map(cell) if not frame.empty else frame.astype(str)
 
 
-def _input_columns(results: pd.DataFrame, config: dict) -> list[str]:
-    names = [*config.get("parameters", {}), *config.get("base", {}), *KNOWN_INPUTS]
+def _input_columns(results: pd.DataFrame, spec: StudySpec) -> list[str]:
+    names = [*spec.parameters, *spec.given_base, *KNOWN_INPUTS]
     factors = [c for c in results.columns if "." in c]  # model-parameter factors
     return [name for name in dict.fromkeys([*names, *factors]) if name in results.columns]
 
@@ -146,25 +147,24 @@ def run_statistics(results: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def failed_runs_table(results: pd.DataFrame, config: dict) -> pd.DataFrame:
+def failed_runs_table(results: pd.DataFrame, spec: StudySpec) -> pd.DataFrame:
     """The failed runs: id, design, position in it, inputs and the error message."""
     failed = results[results["status"] != "ok"]
-    columns = ["run_id", "design", "design_index", *_input_columns(results, config), "error"]
+    columns = ["run_id", "design", "design_index", *_input_columns(results, spec), "error"]
     return failed[[c for c in columns if c in failed.columns]].reset_index(drop=True)
 
 
-def study_seeds(config: dict) -> pd.DataFrame:
+def study_seeds(designs: Designs) -> pd.DataFrame:
     """Every seed that fixes the study's numbers: samplers and bootstrap intervals."""
-    designs = config.get("designs", {})
     rows = []
-    if "sobol" in designs:
-        seed = designs["sobol"].get("seed")
+    if designs.sobol:
+        seed = designs.sobol.seed
         rows += [
             {"what": "Sobol' sample (SALib.sample.sobol, scrambled)", "seed": seed},
             {"what": "Sobol' bootstrap confidence intervals", "seed": seed},
         ]
-    if "morris" in designs:
-        seed = designs["morris"].get("seed")
+    if designs.morris:
+        seed = designs.morris.seed
         rows += [
             {"what": "Morris trajectories (SALib.sample.morris)", "seed": seed},
             {"what": "Morris bootstrap confidence interval of μ*", "seed": seed},
@@ -186,9 +186,10 @@ def package_versions() -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def config_yaml(config: dict) -> str:
-    """The study's config as YAML, in its own key order (via JSON: plain types only)."""
-    plain = json.loads(json.dumps(config, default=str))
+def config_yaml(raw: Mapping) -> str:
+    """The study's validated config (`StudySpec.raw`) as YAML, in its own key order (via
+    JSON: plain types only): the report prints the dict itself, as the study gave it."""
+    plain = json.loads(json.dumps(raw, default=str))
     return yaml.safe_dump(plain, sort_keys=False, allow_unicode=True)
 
 
@@ -348,20 +349,22 @@ def _figure_entries(figure_dir: str | os.PathLike | None) -> list[FigureEntry]:
     return entries
 
 
-def _calibration_entries(config: dict, tables: dict[str, pd.DataFrame]) -> list[TableEntry]:
-    if "calibration_verdict" not in tables or "calibration" not in config:
+def _calibration_entries(
+    calibration: Calibration | None, tables: dict[str, pd.DataFrame]
+) -> list[TableEntry]:
+    if "calibration_verdict" not in tables or calibration is None:
         return []
     verdict = calibration_sentences(
         tables["calibration_verdict"], tables["calibration_parameters"]
     )
     return [
         TableEntry(e["key"], e["title"], format_table(e["frame"]), e["note"])
-        for e in calibration_tables(config["calibration"]["best"], tables, verdict)
+        for e in calibration_tables(calibration.best, tables, verdict)
     ]
 
 
 def collect_content(
-    config: dict,
+    spec: StudySpec,
     results: pd.DataFrame,
     tables: dict[str, pd.DataFrame],
     figure_dir: str | os.PathLike | None,
@@ -369,11 +372,11 @@ def collect_content(
 ) -> ReportContent:
     """Everything the report shows, from the tables in memory and the figures on disk;
     `extra_findings` follow the generated ones (`corrugation.report.findings`)."""
-    failed = failed_runs_table(results, config)
+    failed = failed_runs_table(results, spec)
     now = dt.datetime.now(dt.UTC).strftime("%Y-%m-%d %H:%M UTC")
     return ReportContent(
-        study=str(config.get("study", "")),
-        model=str(config.get("model", "")),
+        study=spec.study,
+        model=spec.model,
         generated_utc=now,
         summary=TableEntry(
             "run_statistics",
@@ -388,17 +391,17 @@ def collect_content(
         tables=[
             *paper_check(tables),
             *_analysis_tables(tables),
-            *_calibration_entries(config, tables),
+            *_calibration_entries(spec.calibration, tables),
         ],
-        seeds=TableEntry("seeds", "Seeds", format_table(study_seeds(config))),
+        seeds=TableEntry("seeds", "Seeds", format_table(study_seeds(spec.designs))),
         versions=TableEntry("versions", "Versions", format_table(package_versions())),
-        config_yaml=config_yaml(config),
-        findings=findings(config, results, tables, extra_findings),
+        config_yaml=config_yaml(spec.raw),
+        findings=findings(spec, results, tables, extra_findings),
     )
 
 
 def read_content(
-    config: dict,
+    spec: StudySpec,
     results_path: str | os.PathLike,
     table_paths: dict[str, str | os.PathLike],
     figure_dir: str | os.PathLike | None,
@@ -407,4 +410,4 @@ def read_content(
     """`collect_content` from the files the pipeline wrote."""
     results = read_parquet_checked(results_path, "results")
     tables = {kind: read_parquet_checked(path, kind) for kind, path in table_paths.items()}
-    return collect_content(config, results, tables, figure_dir, extra_findings)
+    return collect_content(spec, results, tables, figure_dir, extra_findings)

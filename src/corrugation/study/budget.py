@@ -38,24 +38,24 @@ def travel_m(params: ModelParameters, source: str = "fixed.params") -> float:
         raise ConfigError(f"config {source}: {error}") from error
 
 
-def corner_travel_m(params: ModelParameters, where: str, corner: dict, config: dict) -> float:
+def corner_travel_m(params: ModelParameters, where: str, corner: dict, raw: dict) -> float:
     """`travel_m` of a box's corner; `ConfigError` naming the factors of `where` (e.g.
     `designs.grid.factors.rail.length_m = 20.0`) that leave no travel, not fixed.params."""
     try:
         return run_path_m(params)[1]
     except ValueError as error:
-        raise ConfigError(f"config {_travel_source(where, corner, config)}: {error}") from None
+        raise ConfigError(f"config {_travel_source(where, corner, raw)}: {error}") from None
 
 
-def _travel_source(where: str, corner: dict, config: dict) -> str:
+def _travel_source(where: str, corner: dict, raw: dict) -> str:
     """The factors of a corner that leave no travel on their own (all of those held
     apart from the study's values if none does alone); `fixed.params` if none is."""
-    fixed = model_parameters(config)
+    fixed = model_parameters(raw)
     moved = {n: v for n, v in corner.items() if is_factor(n) and v != factor_value(n, fixed)}
 
     def fails(name, value) -> bool:
         try:
-            run_path_m(row_parameters(config["fixed"]["params"], split_row({name: value})[1]))
+            run_path_m(row_parameters(raw["fixed"]["params"], split_row({name: value})[1]))
         except ValueError:
             return True
         return False
@@ -162,13 +162,13 @@ def _round_up(x: float) -> float:
     return math.ceil(x / scale - 1e-9) * scale
 
 
-def design_row_count(config: dict) -> int:
+def design_row_count(raw: dict) -> int:
     """Rows of the design, from the config alone (no sampling): an upper bound on its
     distinct runs."""
-    if config.get("variants"):
-        return sum(design_row_count(one) for one in variant_configs(config).values())
-    designs = config["designs"]
-    d = len(config["parameters"])
+    if raw.get("variants"):
+        return sum(design_row_count(one) for one in variant_configs(raw).values())
+    designs = raw["designs"]
+    d = len(raw["parameters"])
     rows = 0
     if "oat" in designs:
         rows += sum(len(values) for values in designs["oat"]["levels"].values())
@@ -180,18 +180,18 @@ def design_row_count(config: dict) -> int:
     if "morris" in designs:
         rows += designs["morris"]["trajectories"] * (d + 1)
     rows += designs.get("surrogate", {}).get("n", 0)
-    if "calibration" in config:
-        section = config["calibration"]
+    if "calibration" in raw:
+        section = raw["calibration"]
         rows += section["samples"] * len(section["targets"])
     return rows
 
 
-def refinement_run_count(config: dict) -> int:
+def refinement_run_count(raw: dict) -> int:
     """The most runs the calibration's refinement adds to its sample runs: each search
     (the box, and the plausible ranges if given) evaluates every target up to
     `max_evaluations` times, each with a Jacobian of one step per parameter, and the
     tables evaluate the best sample and each optimum once more."""
-    section = config.get("calibration")
+    section = raw.get("calibration")
     if not section:
         return 0
     searches = 2 if section.get("plausible") else 1

@@ -26,32 +26,32 @@ from corrugation.study.variants import as_discretisation
 __all__ = ["bounding_corners", "bounding_points", "corner_checker", "corner_problem"]
 
 
-def corner_problem(corner: dict, config: dict) -> tuple[str | None, ModelParameters | None]:
+def corner_problem(corner: dict, raw: dict) -> tuple[str | None, ModelParameters | None]:
     """(what is wrong with one corner's scenario and parameters, or None; its parameters)."""
     inputs, overrides = split_row(corner)
     try:
-        params = row_parameters(config["fixed"]["params"], overrides)
+        params = row_parameters(raw["fixed"]["params"], overrides)
         Scenario(**inputs).validate(params.vehicle)
     except ValueError as error:
         return str(error), None
     return None, params
 
 
-def bounding_corners(box: dict, config: dict) -> list[dict]:
+def bounding_corners(box: dict, raw: dict) -> list[dict]:
     """The corners of `box` ({input or factor: [values]}) that bound every run in it for
     the config checks (`bounding_points`): linear, not exponential, in its numeric
     model parameters."""
-    return bounding_points(box, config, corner_checker(config))
+    return bounding_points(box, raw, corner_checker(raw))
 
 
-def corner_checker(config: dict):
+def corner_checker(raw: dict):
     """`corner_problem` of a corner, each distinct corner checked once."""
     checked = {}
 
     def check(point: dict) -> tuple[str | None, ModelParameters | None]:
         key = tuple(point.items())
         if key not in checked:
-            checked[key] = corner_problem(point, config)
+            checked[key] = corner_problem(point, raw)
         return checked[key]
 
     return check
@@ -69,7 +69,7 @@ def _corners(box: dict) -> list[dict]:
     return [dict(zip(names, combo, strict=True)) for combo in itertools.product(*extremes)]
 
 
-def bounding_points(box: dict, config: dict, check) -> list[dict]:
+def bounding_points(box: dict, raw: dict, check) -> list[dict]:
     """The corners of a box that bound its runs, linear in its numeric model parameters.
 
     Every corner of the scenario inputs (at most 2^4) and every value of a string-valued
@@ -95,8 +95,8 @@ def bounding_points(box: dict, config: dict, check) -> list[dict]:
         flipped = {n: low | {n: hi} for n, (_, hi) in ends.items()}
         points.append(low)
         points.extend(flipped.values())
-        low_measures = _measures(low, config, check)
-        worse = {n: [_is_worse(_measures(p, config, check), low_measures, k)
+        low_measures = _measures(low, raw, check)
+        worse = {n: [_is_worse(_measures(p, raw, check), low_measures, k)
                      for k in range(len(_CHECK_KEYS))]
                  for n, p in flipped.items()}  # fmt: skip
         for k in range(len(_CHECK_KEYS)):
@@ -126,7 +126,7 @@ def _is_worse(measures: dict | None, reference: dict | None, check: int) -> bool
     return tuple(measures[k] for k in key) > tuple(reference[k] for k in key)
 
 
-def _measures(point: dict, config: dict, check) -> dict | None:
+def _measures(point: dict, raw: dict, check) -> dict | None:
     """What the checks of one corner measure, or None if the corner is refused."""
     problem, params = check(point)
     if problem is not None:
@@ -137,7 +137,7 @@ def _measures(point: dict, config: dict, check) -> dict | None:
         travel = run_path_m(params)[1]
     except ValueError:
         return None
-    cost = run_cost(inputs, as_discretisation(config["fixed"]["discretisation"]), params, travel)
+    cost = run_cost(inputs, as_discretisation(raw["fixed"]["discretisation"]), params, travel)
     rail, speed = params.rail, scenario.speed_m_per_s
     excitation = speed / scenario.wavelength_m if scenario.depth_m > 0 else 0.0
     shortest = shortest_wavelength_m(params.profile)

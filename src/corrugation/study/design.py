@@ -9,6 +9,7 @@ SALib samples the unit cube (`space.unit_problem`); `space.from_unit` maps the s
 from __future__ import annotations
 
 import itertools
+from collections.abc import Mapping
 
 import numpy as np
 import pandas as pd
@@ -21,11 +22,11 @@ from corrugation.study.factors import (
     factor_value,
     is_factor,
 )
-from corrugation.study.identity import run_ids, run_settings
-from corrugation.study.settings import design_base, model_parameters, study_inputs
+from corrugation.study.identity import run_ids, run_settings, settings_of
 from corrugation.study.space import from_unit, unit_problem
+from corrugation.study.spec import Calibration, StudySpec, ranges
 from corrugation.study.surrogate import surrogate_design
-from corrugation.study.variants import VARIANT, variant_configs
+from corrugation.study.variants import VARIANT
 
 __all__ = [
     "DESIGNS",
@@ -92,50 +93,45 @@ def morris_design(
     return _frame(from_unit(unit, parameters), base, names)
 
 
-def _design_frames(config: dict) -> dict[str, pd.DataFrame]:
-    names = study_inputs(config)
-    base, parameters, designs = design_base(config), config["parameters"], config["designs"]
+def _design_frames(spec: StudySpec) -> dict[str, pd.DataFrame]:
+    names, base, parameters = spec.inputs, dict(spec.base), ranges(spec.parameters)
+    designs = spec.designs
     builders = {
-        "oat": lambda d: oat_design(d["levels"], base, names),
-        "grid": lambda d: grid_design(d["factors"], base, names),
-        "sobol": lambda d: sobol_design(
-            parameters, base, names, d["n"], d["second_order"], d["seed"]
-        ),
+        "oat": lambda d: oat_design(d.levels, base, names),
+        "grid": lambda d: grid_design(d.factors, base, names),
+        "sobol": lambda d: sobol_design(parameters, base, names, d.n, d.second_order, d.seed),
         "morris": lambda d: morris_design(
-            parameters, base, names, d["trajectories"], d["levels"], d["seed"]
+            parameters, base, names, d.trajectories, d.levels, d.seed
         ),
-        "surrogate": lambda d: surrogate_design(
-            parameters, base, names, d["n"], d["seed"], _frame
-        ),
+        "surrogate": lambda d: surrogate_design(parameters, base, names, d.n, d.seed, _frame),
     }
-    frames = {name: builders[name](designs[name]) for name in DESIGNS if name in designs}
-    if "calibration" in config:
-        frames["calibration"] = calibration_design(config["calibration"], base, names)
+    frames = {name: builders[name](getattr(designs, name)) for name in designs.names()}
+    if spec.calibration is not None:
+        frames["calibration"] = calibration_design(spec.calibration, base, names)
     return frames
 
 
-def calibration_design(section: dict, base: dict, names: tuple) -> pd.DataFrame:
+def calibration_design(calibration: Calibration, base: dict, names: tuple) -> pd.DataFrame:
     """Every target scenario at every sample of the box (`study.calibration`):
     `design_index` the sample, `sweep` the target."""
-    rows = calibration_rows(section)
+    rows = calibration_rows(calibration)
     frame = _frame(rows, base, names)
     frame.insert(0, "sweep", rows["sweep"].astype(str))
     frame.insert(0, "design_index", rows["design_index"].to_numpy(np.int64))
     return frame
 
 
-def build_design(config: dict) -> pd.DataFrame:
+def build_design(spec: StudySpec) -> pd.DataFrame:
     """Every run of the study in design order: `run_id`, `design`, `design_index`,
     `sweep`, then the inputs, model-parameter factors last (no `shard` yet: see
     `shards.sharded_design`). With `variants`, each variant's rows in turn, after a
     `variant` column (`study.variants`)."""
-    configs = variant_configs(config)
-    if not configs:
-        return _one_design(config)
-    parts = {name: _one_design(one) for name, one in configs.items()}
+    if not spec.variants:
+        return _one_design(spec)
+    parts = {name: _one_design(one) for name, one in spec.variants.items()}
     factors = list(dict.fromkeys(c for part in parts.values() for c in part if is_factor(c)))
     for name, part in parts.items():
-        params = model_parameters(configs[name])
+        params = spec.variants[name].fixed.params
         for factor in factors:
             if factor not in part:  # held at this variant's value: its hash is unchanged
                 part[factor] = factor_value(factor, params)
@@ -145,11 +141,11 @@ def build_design(config: dict) -> pd.DataFrame:
     return table[first + factors].astype({VARIANT: str})
 
 
-def _one_design(config: dict) -> pd.DataFrame:
-    names = study_inputs(config)
-    settings = run_settings(config)
+def _one_design(spec: StudySpec) -> pd.DataFrame:
+    names = spec.inputs
+    settings = run_settings(spec)
     parts = []
-    for design, frame in _design_frames(config).items():
+    for design, frame in _design_frames(spec).items():
         if "sweep" not in frame:  # OAT rows name the parameter, calibration rows the target
             frame.insert(0, "sweep", "")
         if "design_index" not in frame:  # calibration rows: the sample
@@ -165,26 +161,26 @@ def _one_design(config: dict) -> pd.DataFrame:
 
 def verify_run_ids(
     table: pd.DataFrame,
-    config: dict,
+    model: str,
+    fixed: Mapping,
     where: str | object = "design",
-    variants: dict[str, dict] | None = None,
+    variants: Mapping[str, Mapping] | None = None,
 ) -> None:
     """Raise `ValueError` naming the first row whose `run_id` is not the hash of its
-    inputs and `run_settings(config)` (a hand-edited design would otherwise give one
-    run's numbers to another). `config` needs only `model` and `fixed`; the rows of a
-    design with a `variant` column are hashed with their variant's `fixed` from
-    `variants` ({name: fixed}, `study.variants.variant_fixed`)."""
-    names = [*MODEL_INPUTS[config["model"]], *(c for c in table.columns if is_factor(c))]
+    inputs and `settings_of(model, fixed)` (a hand-edited design would otherwise give
+    one run's numbers to another). `fixed` is the raw `fixed:` section a simulate job's
+    params carry; the rows of a design with a `variant` column are hashed with their
+    variant's `fixed` from `variants` ({name: fixed}, `study.variants.variant_fixed`)."""
+    names = [*MODEL_INPUTS[model], *(c for c in table.columns if is_factor(c))]
     expected = np.empty(len(table), dtype=object)
     if VARIANT in table and variants:
         labels = table[VARIANT].to_numpy(dtype=object)
         for name in dict.fromkeys(labels):
             at = np.flatnonzero(labels == name)
-            one = {"model": config["model"], "fixed": variants.get(name, config["fixed"])}
             rows = table.iloc[at][names].to_dict("records")
-            expected[at] = run_ids(rows, run_settings(one))
+            expected[at] = run_ids(rows, settings_of(model, variants.get(name, fixed)))
     else:
-        expected[:] = run_ids(table[names].to_dict("records"), run_settings(config))
+        expected[:] = run_ids(table[names].to_dict("records"), settings_of(model, fixed))
     found = table["run_id"].to_numpy(dtype=object)
     bad = np.flatnonzero(expected != found)
     if bad.size:

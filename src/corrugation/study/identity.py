@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import hashlib
 import json
+from collections.abc import Mapping
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -21,6 +23,9 @@ from corrugation.study.factors import merged_overrides, split_row
 from corrugation.study.io import SCHEMA_VERSION
 from corrugation.study.settings import model_parameters
 
+if TYPE_CHECKING:
+    from corrugation.study.spec import StudySpec
+
 __all__ = [
     "RUN_ID_CHARS",
     "canonical",
@@ -30,6 +35,7 @@ __all__ = [
     "run_id",
     "run_ids",
     "run_settings",
+    "settings_of",
 ]
 
 
@@ -58,22 +64,29 @@ def canonical_json(value, unknown=None) -> str:
 RUN_ID_CHARS = 16
 
 
-def run_settings(config: dict) -> dict:
-    """What every run of the study shares and its result depends on.
+def settings_of(model: str, fixed: Mapping) -> dict:
+    """What every run of a study of `model` with the validated `fixed:` section shares
+    and its result depends on (the raw section: it is hashed, as `StudySpec.raw` is).
 
     The model parameters enter in full (defaults included), so an override that
     restates a default hashes like no override at all.
     """
-    if config["model"] == "ishigami":
+    if model == "ishigami":
         return {"model": "ishigami"}
-    params = model_parameters(config).identity()
+    params = model_parameters({"fixed": fixed}).identity()
     return {
-        "model": config["model"],
+        "model": model,
         "model_version": MODEL_VERSION,
-        "discretisation": config["fixed"]["discretisation"],
-        "contact": config["fixed"]["contact"],
+        "discretisation": fixed["discretisation"],
+        "contact": fixed["contact"],
         "params": params,
     }
+
+
+def run_settings(spec: StudySpec) -> dict:
+    """`settings_of` a study: its model and its raw `fixed:` section (identity: what is
+    hashed is `spec.raw`'s bytes)."""
+    return settings_of(spec.model, spec.raw["fixed"])
 
 
 def run_id(inputs: dict, settings: dict) -> str:
@@ -115,8 +128,10 @@ def run_ids(rows: list[dict], settings: dict) -> list[str]:
 DESIGN_KEYS = ("model", "fixed", "parameters", "base", "designs", "shard_size", "variants")
 
 
-def design_settings(config: dict) -> dict:
-    """The part of the config that decides the design table (and so every shard)."""
+def design_settings(raw: Mapping) -> dict:
+    """The part of the validated config `raw` (`StudySpec.raw`) that decides the design
+    table (and so every shard): hashed, so read from the raw dict."""
+    config = raw
     settings = {key: config[key] for key in DESIGN_KEYS if key in config}
     if "until" in settings.get("designs", {}).get("sobol", {}):  # decides the rounds only
         sobol = {k: v for k, v in settings["designs"]["sobol"].items() if k != "until"}
@@ -134,7 +149,7 @@ ANALYSIS_KINDS = ("sobol", "sobol_convergence", "morris", "critical_speed", "cri
                   "sobol_round", "sobol_rounds")  # fmt: skip
 
 
-def made_from(config: dict, kind: str, name: str | None = None) -> str:
+def made_from(raw: Mapping, kind: str, name: str | None = None) -> str:
     """A hash (16 hex) of what decides a table of `kind`: the design settings for the
     design, shards, results and spectra (`name` unused), with the contact-force band
     outputs for the results where the study names any (it takes them from the spectra);
@@ -142,7 +157,9 @@ def made_from(config: dict, kind: str, name: str | None = None) -> str:
     history spectra; the design settings, outputs and `allow_incomplete_sobol` for
     the analysis tables; the whole config for the figures and the report. Every table
     carries it (`io.write_parquet_atomic`), and a table whose hash is not the current
-    config's is rebuilt (`results_dir.check_results_dir`)."""
+    config's is rebuilt (`results_dir.check_results_dir`). `raw` is the validated config
+    (`StudySpec.raw`): the hash is of its bytes, so it reads the dict, not the spec."""
+    config = raw
     if kind in ("design", "shard", "results", "spectra"):
         parts = {"design": design_settings(config)}
         bands = [o for o in config.get("outputs") or [] if o in force_band_outputs()]

@@ -14,13 +14,16 @@ from __future__ import annotations
 import logging
 import math
 import os
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
 
+from corrugation.solver.discretisation import Discretisation
 from corrugation.study.critical_speed import critical_speed_table
 from corrugation.study.io import read_parquet_checked, write_parquet_atomic
+from corrugation.study.spec import StudySpec
 from corrugation.study.variants import VARIANT
 
 __all__ = [
@@ -245,10 +248,10 @@ def _paper_at(speeds: pd.Series) -> np.ndarray:
     return speeds.map(lookup).to_numpy(float)
 
 
-def dt_sweep_table(results: pd.DataFrame, config: dict) -> pd.DataFrame:
+def dt_sweep_table(results: pd.DataFrame, variants: Mapping[str, StudySpec]) -> pd.DataFrame:
     """Fig. 5's cases against the time step: each explicit-step variant, then
     `converged_linear` (the converged step and mesh) as the end point."""
-    names = [n for n, s in (config.get("variants") or {}).items() if _explicit_step(s)]
+    names = [n for n, v in variants.items() if isinstance(v.fixed.discretisation, Discretisation)]
     parts = []
     for name in [*names, "converged_linear"]:
         rows = _fig5_rows(_variant_rows(results, name)).drop_duplicates("run_id")
@@ -260,16 +263,13 @@ def dt_sweep_table(results: pd.DataFrame, config: dict) -> pd.DataFrame:
     return frame.reset_index(drop=True)
 
 
-def _explicit_step(spec: dict | None) -> bool:
-    return isinstance(((spec or {}).get("fixed") or {}).get("discretisation"), dict)
-
-
-def support_sweep_table(results: pd.DataFrame, config: dict) -> pd.DataFrame:
+def support_sweep_table(results: pd.DataFrame, variants: Mapping[str, StudySpec]) -> pd.DataFrame:
     """Fig. 5's cases against each support factor a variant varies on its grid, the
     other support values at the study's (docs/model.md's unless `fixed.params` says)."""
     parts = []
-    for name, spec in (config.get("variants") or {}).items():
-        factors = (((spec or {}).get("designs") or {}).get("grid") or {}).get("factors", {})
+    for name, variant in variants.items():
+        grid = variant.designs.grid
+        factors = grid.factors if grid else {}
         for factor in (f for f in factors if f.startswith("supports.")):
             rows = _fig5_rows(_variant_rows(results, name)).drop_duplicates("run_id")
             parts.append(
@@ -340,14 +340,16 @@ PAPER_KINDS = (
 )
 
 
-def paper_tables(results: pd.DataFrame, config: dict) -> dict[str, pd.DataFrame]:
+def paper_tables(
+    results: pd.DataFrame, variants: Mapping[str, StudySpec]
+) -> dict[str, pd.DataFrame]:
     """Every paper table by kind (`PAPER_KINDS`): the comparison, the Δt and support
     sweeps the report shows, and the speed curve, critical speeds and the paper's
     discretisation against the converged one that the figures and findings read."""
     return {
         "paper_comparison": comparison_table(results),
-        "paper_dt_sweep": dt_sweep_table(results, config),
-        "paper_supports": support_sweep_table(results, config),
+        "paper_dt_sweep": dt_sweep_table(results, variants),
+        "paper_supports": support_sweep_table(results, variants),
         "paper_speed_line": speed_line_table(results),
         "paper_critical_speed": critical_speed_lines(results),
         "paper_aliasing": aliasing_table(results),
@@ -358,12 +360,13 @@ def write_paper_tables(
     results_path: str | os.PathLike,
     paths: dict[str, str | os.PathLike],
     *,
-    variants: dict,
+    variants: Mapping[str, StudySpec],
     made_from: str | None = None,
 ) -> None:
-    """Read the results table, write every paper table to `paths[kind]`."""
+    """Read the results table, write every paper table to `paths[kind]`; `variants`
+    is the study's, resolved (`StudySpec.variants`)."""
     results = read_parquet_checked(results_path, "results")
-    tables = paper_tables(results, {"variants": variants})
+    tables = paper_tables(results, variants)
     for kind in PAPER_KINDS:
         write_parquet_atomic(tables[kind], paths[kind], kind, made_from)
     log.info("the paper, checked:\n%s", tables["paper_comparison"].to_string(index=False))

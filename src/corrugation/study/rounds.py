@@ -28,6 +28,7 @@ import pandas as pd
 
 from corrugation.study.io import read_footer, read_parquet_checked, write_parquet_atomic
 from corrugation.study.sensitivity import log_failures, sobol_block_size, sobol_table
+from corrugation.study.spec import StudySpec, study_spec
 
 __all__ = [
     "MAX_SUGGESTED_N",
@@ -41,7 +42,7 @@ __all__ = [
     "output_status",
     "overlapping_neighbours",
     "round_n",
-    "round_config",
+    "round_spec",
     "round_stops",
     "rounds_frame",
     "suggested_n",
@@ -248,17 +249,19 @@ def until_settings(sobol: dict, outputs: list[str]) -> dict:
     return UNTIL_DEFAULTS | {"outputs": list(outputs)} | dict(sobol["until"])
 
 
-def round_config(config: dict, k: int) -> dict:
+def round_spec(spec: StudySpec, k: int) -> StudySpec:
     """The study of round `k`: the Sobol' design alone at `n 2^k` base samples (its first
-    `n 2^(k-1)` base samples are round `k - 1`'s runs), and nothing else to run."""
-    made = copy.deepcopy(config)
+    `n 2^(k-1)` base samples are round `k - 1`'s runs), and nothing else to run. Its
+    `raw` is the study's with those changes (what its design's `made_from` hashes)."""
+    made = copy.deepcopy(dict(spec.raw))
     sobol = made["designs"]["sobol"]
     sobol.pop("until", None)
     sobol["n"] = round_n(sobol["n"], k)
     made["designs"] = {"sobol": sobol}
-    for key in ("calibration", "histories", "variants"):
+    for key in ("calibration", "variants"):
         made.pop(key, None)
-    return made
+    made["histories"] = []  # in no design hash (`identity.DESIGN_KEYS`)
+    return study_spec(made)
 
 
 def judge_round(

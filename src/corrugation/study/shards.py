@@ -21,6 +21,7 @@ from corrugation.study.design import _design_frames, build_design
 from corrugation.study.factors import is_factor, row_parameters, split_row
 from corrugation.study.identity import canonical_json, made_from
 from corrugation.study.io import read_footer, write_parquet_atomic
+from corrugation.study.spec import StudySpec
 
 __all__ = [
     "assign_shards",
@@ -47,49 +48,49 @@ def assign_shards(run_ids: pd.Series, shard_size: int) -> np.ndarray:
     return (codes // shard_size).astype(np.int64)
 
 
-def sharded_design(config: dict) -> pd.DataFrame:
+def sharded_design(spec: StudySpec) -> pd.DataFrame:
     """The design table of docs/pipeline.md, `shard` column included."""
-    table = build_design(config)
-    table["shard"] = assign_shards(table["run_id"], config["shard_size"])
+    table = build_design(spec)
+    table["shard"] = assign_shards(table["run_id"], spec.shard_size)
     return table
 
 
-def write_design(config: dict, output: str | Path) -> pd.DataFrame:
+def write_design(spec: StudySpec, output: str | Path) -> pd.DataFrame:
     """`design.parquet` (kind "design"): one row per run, `shard` included."""
-    table = sharded_design(config)
+    table = sharded_design(spec)
     n_shards = int(table["shard"].max()) + 1
     write_parquet_atomic(
-        table, output, "design", made_from(config, "design"), {"n_shards": str(n_shards)}
+        table, output, "design", made_from(spec.raw, "design"), {"n_shards": str(n_shards)}
     )
     return table
 
 
-def count_distinct_runs(config: dict) -> int:
+def count_distinct_runs(spec: StudySpec) -> int:
     """Distinct runs of the design: distinct input rows (-0.0 as 0.0), as the run_ids
     would be, but without hashing every row. A study with variants is built and its
     run_ids counted (variants may share runs; such studies are small)."""
-    if config.get("variants"):
-        return int(build_design(config)["run_id"].nunique())
+    if spec.variants:
+        return int(build_design(spec)["run_id"].nunique())
     # every column but `sweep` is an input of the run (whatever the model's inputs are)
-    frames = [f.drop(columns="sweep", errors="ignore") for f in _design_frames(config).values()]
+    frames = [f.drop(columns="sweep", errors="ignore") for f in _design_frames(spec).values()]
     inputs = pd.concat(frames, ignore_index=True)
     numeric = inputs.select_dtypes("number").columns
     inputs[numeric] = inputs[numeric].astype(np.float64) + 0.0
-    inputs = _parameters_as_run_sees_them(inputs, config)
+    inputs = _parameters_as_run_sees_them(inputs, spec)
     return int((~inputs.duplicated()).sum())
 
 
-def _parameters_as_run_sees_them(inputs: pd.DataFrame, config: dict) -> pd.DataFrame:
+def _parameters_as_run_sees_them(inputs: pd.DataFrame, spec: StudySpec) -> pd.DataFrame:
     """`inputs` with its option-field factors (e.g. `supports.sleeper_mass_kg`, which a
     single-layer support ignores) replaced by what `run_id` hashes of them: the
     parameters' `identity`, built once per distinct set of factor values. Rows that
     differ only in a field their option ignores are then one run, as their run_ids are."""
     factors = [c for c in inputs.columns if is_factor(c)]
-    if config["model"] != "vehicle_track" or not any(map(_is_option_field, factors)):
+    if spec.model != "vehicle_track" or not any(map(_is_option_field, factors)):
         return inputs
     keys = {}
     for row in inputs[factors].drop_duplicates().to_dict("records"):
-        params = row_parameters(config["fixed"]["params"], split_row(row)[1])
+        params = row_parameters(spec.fixed.overrides, split_row(row)[1])
         keys[tuple(row.values())] = canonical_json(params.identity())
     identity = [keys[row] for row in inputs[factors].itertuples(index=False, name=None)]
     return inputs.drop(columns=factors).assign(_identity=identity)
@@ -100,14 +101,14 @@ def _is_option_field(name: str) -> bool:
     return any(g == group and field in fields for (g, _, _), fields in OPTION_FIELDS.items())
 
 
-def shard_count(config: dict, design_path: str | Path | None = None) -> int:
+def shard_count(spec: StudySpec, design_path: str | Path | None = None) -> int:
     """How many simulate jobs the study has, from its config alone: the count stored in
     `design_path` if that design was made from this config, else counted."""
     if design_path is not None and Path(design_path).exists():
         footer = read_footer(design_path) or {}
-        if footer.get("made_from") == made_from(config, "design") and "n_shards" in footer:
+        if footer.get("made_from") == made_from(spec.raw, "design") and "n_shards" in footer:
             return int(footer["n_shards"])
-    return shard_count_for(count_distinct_runs(config), config["shard_size"])
+    return shard_count_for(count_distinct_runs(spec), spec.shard_size)
 
 
 def shard_name(shard: int) -> str:

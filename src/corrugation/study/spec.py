@@ -11,14 +11,17 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
+import pandas as pd
+
 from corrugation.names import MODEL_INPUTS
 from corrugation.scenario import ModelParameters
 from corrugation.solver.discretisation import Discretisation
 from corrugation.study.settings import design_base, model_parameters, study_inputs
-from corrugation.study.variants import as_discretisation, variant_configs
+from corrugation.study.variants import VARIANT, as_discretisation, variant_configs
 
 __all__ = [
     "Budget",
+    "Calibration",
     "Designs",
     "Fixed",
     "GridDesign",
@@ -28,7 +31,13 @@ __all__ = [
     "Range",
     "SobolDesign",
     "StudySpec",
+    "SurrogateDesign",
+    "primary_variant",
+    "ranges",
+    "study_designs",
+    "study_grid_factors",
     "study_spec",
+    "variant_fixed",
 ]
 
 
@@ -45,6 +54,7 @@ class Fixed:
     discretisation: str | Discretisation  # "converged", "paper" or an explicit step
     contact: str  # "linear" or "hertz"
     params: ModelParameters  # `fixed.params` applied to the default model's values
+    overrides: Mapping[str, Mapping] = field(default_factory=dict)  # `fixed.params` as given
 
 
 @dataclass(frozen=True)
@@ -54,6 +64,15 @@ class Range:
     min: float
     max: float
     distribution: str = "uniform"  # or "loguniform"
+
+
+def ranges(parameters: Mapping[str, Range]) -> dict[str, dict]:
+    """`parameters` as the sampling and analysis functions take them (`study.space`,
+    SALib): {name: {"min", "max", "distribution"}}."""
+    return {
+        name: {"min": r.min, "max": r.max, "distribution": r.distribution}
+        for name, r in parameters.items()
+    }
 
 
 @dataclass(frozen=True)
@@ -123,6 +142,21 @@ class Budget:
 
 
 @dataclass(frozen=True)
+class Calibration:
+    """The `calibration:` section: a box over model parameters, the reported targets,
+    and how the box is sampled and the best sample refined (`study.calibration`)."""
+
+    parameters: Mapping[str, Range]  # the box, `group.field` -> its range
+    targets: tuple[Mapping, ...]  # each a scenario, an `output` and its reported `value`
+    samples: int
+    seed: int
+    best: int  # how many of the best samples the report lists
+    max_evaluations: int
+    tolerance_pct: float
+    plausible: Mapping[str, Mapping]  # `group.field` -> {min, max, source}
+
+
+@dataclass(frozen=True)
 class StudySpec:
     """A validated, checked study. `raw` is the validated config dict (defaults
     filled), which the run ids and table hashes are computed from; every other field
@@ -133,21 +167,24 @@ class StudySpec:
     fixed: Fixed
     parameters: Mapping[str, Range]
     base: Mapping[str, object]  # every input, factors the config omits at `fixed.params`
+    given_base: Mapping[str, object]  # `base:` as the config gives it (what the report shows)
     inputs: tuple[str, ...]  # the design's input columns (`settings.study_inputs`)
     outputs: tuple[str, ...]
     designs: Designs
     histories: tuple[History, ...]
-    calibration: Mapping | None  # the validated `calibration:` section, or None
+    calibration: Calibration | None
     variants: Mapping[str, StudySpec]  # each resolved into a study of its own
     shard_size: int
     allow_incomplete_sobol: bool
     paper_check: bool
+    robust_indices: bool
     budget: Budget
     raw: Mapping = field(repr=False, compare=False)
 
 
 def study_spec(config: dict) -> StudySpec:
-    """The `StudySpec` of a config that has passed the schema and the checks."""
+    """The `StudySpec` of a config that has passed the schema and the checks: the one
+    reader of the raw dict after the checks (construction; `raw` keeps it for hashing)."""
     variants = {name: study_spec(one) for name, one in variant_configs(config).items()}
     fixed = config["fixed"]
     designs = config["designs"]
@@ -156,15 +193,14 @@ def study_spec(config: dict) -> StudySpec:
         study=config["study"],
         model=config["model"],
         fixed=Fixed(
-            as_discretisation(fixed["discretisation"]), fixed["contact"], model_parameters(config)
+            as_discretisation(fixed["discretisation"]),
+            fixed["contact"],
+            model_parameters(config),
+            _frozen({group: _frozen(v or {}) for group, v in (fixed.get("params") or {}).items()}),
         ),
-        parameters=_frozen(
-            {
-                n: Range(s["min"], s["max"], s.get("distribution", "uniform"))
-                for n, s in config["parameters"].items()
-            }  # fmt: skip
-        ),
+        parameters=_ranges(config["parameters"]),
         base=_frozen(design_base(config)),
+        given_base=_frozen(config["base"]),
         inputs=study_inputs(config),
         outputs=tuple(config["outputs"]),
         designs=_designs(designs),
@@ -172,13 +208,38 @@ def study_spec(config: dict) -> StudySpec:
             History(e["name"], _frozen({n: e[n] for n in MODEL_INPUTS[config["model"]]}))
             for e in config["histories"]
         ),
-        calibration=config.get("calibration"),
+        calibration=_calibration(config.get("calibration")),
         variants=_frozen(variants),
         shard_size=config["shard_size"],
         allow_incomplete_sobol=config["allow_incomplete_sobol"],
         paper_check=bool(config.get("paper_check", False)),
+        robust_indices=bool(config.get("robust_indices", False)),
         budget=Budget(budget["max_steps"], budget["max_memory_mb"], budget["max_runs"]),
         raw=config,
+    )
+
+
+def _ranges(section: Mapping) -> Mapping[str, Range]:
+    return _frozen(
+        {
+            n: Range(s["min"], s["max"], s.get("distribution", "uniform"))
+            for n, s in section.items()
+        }
+    )
+
+
+def _calibration(section: Mapping | None) -> Calibration | None:
+    if section is None:
+        return None
+    return Calibration(
+        parameters=_ranges(section["parameters"]),
+        targets=tuple(_frozen(t) for t in section["targets"]),
+        samples=section["samples"],
+        seed=section["seed"],
+        best=section["best"],
+        max_evaluations=section["max_evaluations"],
+        tolerance_pct=section["tolerance_pct"],
+        plausible=_frozen(section.get("plausible") or {}),
     )
 
 
@@ -204,3 +265,49 @@ def _designs(designs: dict) -> Designs:
         if surrogate
         else None,
     )
+
+
+# ---------------------------------------------------------------- what a study with variants runs
+
+
+def variant_fixed(spec: StudySpec) -> dict[str, dict]:
+    """{variant name: its raw `fixed:` settings}, what a simulate job's params carry
+    per row (plain dicts: Snakemake's params trigger compares them, `run_id` hashes
+    them)."""
+    return {name: dict(one.raw["fixed"]) for name, one in spec.variants.items()}
+
+
+def study_designs(spec: StudySpec) -> Designs:
+    """Every design the study runs (a variant's design if the study's lacks it)."""
+    studies = list(spec.variants.values()) or [spec]
+    found = {}
+    for one in studies:
+        for name in one.designs.names():
+            found.setdefault(name, getattr(one.designs, name))
+    return Designs(**found)
+
+
+def study_grid_factors(spec: StudySpec) -> list[str]:
+    """The grid factors of every variant (in config order), then `variant` if any."""
+    studies = list(spec.variants.values()) or [spec]
+    grids = [one.designs.grid.factors if one.designs.grid else {} for one in studies]
+    names = list(dict.fromkeys(name for grid in grids for name in grid))
+    return [*names, VARIANT] if spec.variants else names
+
+
+def primary_variant(
+    spec: StudySpec, results: pd.DataFrame, tables: dict[str, pd.DataFrame]
+) -> tuple[pd.DataFrame, dict[str, pd.DataFrame]]:
+    """The rows and tables of the study's first variant (all of them without variants):
+    what the generic figures draw, since they show one setting at a time."""
+    if not spec.variants or VARIANT not in results:
+        return results, tables
+    first = next(iter(spec.variants))
+
+    def pick(frame: pd.DataFrame) -> pd.DataFrame:
+        if VARIANT not in frame:
+            return frame
+        keep = frame[frame[VARIANT] == first].drop(columns=VARIANT)
+        return keep.reset_index(drop=True)
+
+    return pick(results), {kind: pick(frame) for kind, frame in tables.items()}

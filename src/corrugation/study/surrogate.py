@@ -57,20 +57,20 @@ def pce_term_count(num_vars: int, degree: int) -> int:
     return math.comb(num_vars + degree, degree)
 
 
-def check_surrogate(section: dict, parameters: dict) -> None:
+def check_surrogate(raw: dict, parameters: dict) -> None:
     """Raise `ConfigError` (one line) for a `designs.surrogate` the fit cannot use."""
     where = "config designs.surrogate"
-    if section["method"] not in METHODS:
-        raise ConfigError(f"{where}.method = {section['method']!r}; allowed: {', '.join(METHODS)}")
+    if raw["method"] not in METHODS:
+        raise ConfigError(f"{where}.method = {raw['method']!r}; allowed: {', '.join(METHODS)}")
     if not parameters:
         raise ConfigError(f"{where} samples the ranges of `parameters`, but none are given")
-    degree, (lo, hi) = section["degree"], DEGREE_RANGE
+    degree, (lo, hi) = raw["degree"], DEGREE_RANGE
     if not lo <= degree <= hi:
         raise ConfigError(f"{where}.degree = {degree} must be in [{lo}, {hi}]")
     terms = pce_term_count(len(parameters), degree)
-    if section["n"] < terms:
+    if raw["n"] < terms:
         raise ConfigError(
-            f"{where}.n = {section['n']} is below the {terms} terms of a degree-{degree} "
+            f"{where}.n = {raw['n']} is below the {terms} terms of a degree-{degree} "
             f"PCE in {len(parameters)} parameters; give n >= {terms} or a lower degree"
         )
 

@@ -48,7 +48,7 @@ from corrugation.report.paper_figures import PAPER_FIGURE_KINDS, paper_figures
 from corrugation.report.track_figures import TRACK_FIGURE_KINDS, track_figures
 from corrugation.study.critical_speed import grid_other_factors
 from corrugation.study.io import read_parquet_checked
-from corrugation.study.variants import primary_variant
+from corrugation.study.spec import StudySpec, primary_variant
 
 __all__ = [
     "FIGURE_FORMATS",
@@ -189,41 +189,40 @@ def figure_sort_key(name: str) -> tuple[int, str]:
 
 
 def study_figures(
-    config: dict,
+    spec: StudySpec,
     results: pd.DataFrame,
     tables: dict[str, pd.DataFrame],
     histories: dict[str, pd.DataFrame],
 ) -> list[tuple[str, Figure]]:
     """Every figure the study's data supports; `tables` is keyed by kind (`sobol`, ...).
-    `config` holds the parts of the study the figures draw from (`FIGURE_KEYS`). A study
-    with variants draws its first variant here, and all of them in the paper figures
+    A study with variants draws its first variant here, and all of them in the paper figures
     (`report.paper_figures`) when it is a `paper_check` study."""
     every_tables = tables
-    results, tables = primary_variant(config, results, tables)
-    outputs = list(config["outputs"])
-    factors = list(config.get("designs", {}).get("grid", {}).get("factors", {}))
+    results, tables = primary_variant(spec, results, tables)
+    outputs = list(spec.outputs)
+    factors = list(spec.designs.grid.factors) if spec.designs.grid else []
     critical, fit = tables.get("critical_speed"), tables.get("critical_speed_fit")
     other = grid_other_factors(factors) if factors else []
     with mpl.rc_context(STYLE):
         return [
-            *history_figures(list(config.get("histories") or []), histories),
+            *history_figures([{"name": h.name, **h.inputs} for h in spec.histories], histories),
             *roughness_figures(tables),
-            *oat_figures(results, outputs, dict(config.get("base") or {})),
+            *oat_figures(results, outputs, dict(spec.given_base)),
             *critical_speed_figure(critical, fit, other),
             *grid_figures(results, outputs, factors, critical, fit),
             *contact_loss_figures(results, factors),
             *sobol_figures(tables.get("sobol"), tables.get("sobol_convergence")),
-            *robust_figures(config, tables),
+            *robust_figures(spec.outputs, tables),
             *rounds_figure(tables.get("sobol_rounds")),
             *morris_figure(tables.get("morris")),
-            *calibration_figures(config, tables),
-            *paper_figures(every_tables, (config.get("fixed") or {}).get("params")),
-            *track_figures(config.get("model"), results, tables),
+            *calibration_figures(spec.calibration, tables),
+            *paper_figures(every_tables, dict(spec.fixed.overrides)),
+            *track_figures(spec.model, results, tables),
         ]
 
 
 def make_figures(
-    config: dict,
+    spec: StudySpec,
     results_path: str | os.PathLike,
     table_paths: dict[str, str | os.PathLike],
     history_paths: dict[str, str | os.PathLike],
@@ -235,6 +234,6 @@ def make_figures(
     histories = {name: read_parquet_checked(p, "history") for name, p in history_paths.items()}
     Path(out_dir).mkdir(parents=True, exist_ok=True)
     written = []
-    for name, fig in study_figures(config, results, tables, histories):
+    for name, fig in study_figures(spec, results, tables, histories):
         written += write_figure(fig, out_dir, name)
     return written

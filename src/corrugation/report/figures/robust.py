@@ -3,6 +3,8 @@ estimator and parameter, each scaled to its own largest value so the rankings co
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
@@ -60,9 +62,9 @@ def _robust_bars(tables: dict[str, pd.DataFrame], outputs: list[str]) -> Figure:
     return fig
 
 
-def robust_figures(config: dict, tables: dict[str, pd.DataFrame]) -> list:
+def robust_figures(outputs: Sequence[str], tables: dict[str, pd.DataFrame]) -> list:
     """The comparison figure, when a robust or surrogate table exists."""
     if all(tables.get(kind) is None for kind in ("robust", "surrogate")):
         return []
-    outputs = [o for o in config["outputs"] if _estimates(tables, o)]
+    outputs = [o for o in outputs if _estimates(tables, o)]
     return [("robust_indices", _robust_bars(tables, outputs))] if outputs else []

@@ -1,6 +1,6 @@
 """What a study found, in sentences generated from its analysis tables.
 
-`findings(config, results, tables)` runs every function of `FINDERS` over the study's
+`findings(spec, results, tables)` runs every function of `FINDERS` over the study's
 results table and analysis tables (`docs/pipeline.md`) and returns their `Finding`s in
 order. Each finder says nothing when its table or metric is absent, so a study without
 a design says nothing about it. A study kind adds its own sentences by appending a
@@ -54,6 +54,7 @@ from corrugation.report.findings.sensitivity import (
     suggested_n,
 )
 from corrugation.report.findings.variance_share import variance_share_findings
+from corrugation.study.spec import StudySpec
 
 __all__ = [
     "FINDERS",
@@ -112,14 +113,14 @@ FINDERS: list[Finder] = [
 
 
 def findings(
-    config: dict,
+    spec: StudySpec,
     results: pd.DataFrame,
     tables: dict[str, pd.DataFrame],
     extra: Iterable[Finding | str] = (),
 ) -> list[Finding]:
     """Every finder's sentences in `FINDERS` order, then `extra` (a `str` goes under
     the topic "study")."""
-    out = [finding for finder in FINDERS for finding in finder(config, results, tables)]
+    out = [finding for finder in FINDERS for finding in finder(spec, results, tables)]
     out += [e if isinstance(e, Finding) else Finding("study", str(e)) for e in extra]
     return out
 

@@ -10,6 +10,7 @@ import pandas as pd
 
 from corrugation.report.findings.base import Finding
 from corrugation.study.factors import factor_label
+from corrugation.study.spec import StudySpec
 
 __all__ = ["calibration_findings", "calibration_sentences"]
 
@@ -89,7 +90,7 @@ def calibration_sentences(verdict: pd.DataFrame, params: pd.DataFrame) -> list[s
     return sentences + _plausibility_sentences(row, params)
 
 
-def calibration_findings(config: dict, results: pd.DataFrame, tables: dict) -> list[Finding]:
+def calibration_findings(spec: StudySpec, results: pd.DataFrame, tables: dict) -> list[Finding]:
     """The verdict as findings under "calibration" (nothing without its table)."""
     verdict, params = tables.get("calibration_verdict"), tables.get("calibration_parameters")
     if verdict is None or params is None or verdict.empty:

@@ -6,6 +6,7 @@ import pandas as pd
 
 from corrugation.report.findings import words as w
 from corrugation.report.findings.base import MAX_SENTENCE_WORDS, Finding, longest_sentence_words
+from corrugation.study.spec import StudySpec
 
 __all__ = [
     "MAX_GROUPS_IN_WORDS",
@@ -21,8 +22,9 @@ MAX_GROUPS_IN_WORDS = 3
 MAX_MAXIMA_IN_WORDS = 4
 
 
-def _grid_speeds(config: dict, results: pd.DataFrame) -> tuple[float, float]:
-    speeds = config.get("designs", {}).get("grid", {}).get("factors", {}).get("speed_kmh")
+def _grid_speeds(spec: StudySpec, results: pd.DataFrame) -> tuple[float, float]:
+    grid = spec.designs.grid
+    speeds = grid.factors.get("speed_kmh") if grid else None
     if not speeds:
         speeds = results.loc[results["design"] == "grid", "speed_kmh"]
     return float(min(speeds)), float(max(speeds))
@@ -92,7 +94,7 @@ def _lines(critical: pd.DataFrame, other: list[str], fits: pd.DataFrame | None):
             yield output, values, line.sort_values("wavelength_m"), _fit_rows(fits, output, values)
 
 
-def _line_span(config: dict, results: pd.DataFrame, values: dict) -> tuple[float, float]:
+def _line_span(spec: StudySpec, results: pd.DataFrame, values: dict) -> tuple[float, float]:
     """The speeds a speed line's grid spans: its own rows' (a variant may have its own
     grid), or the study's grid where the results hold none of its rows."""
     rows = results[results["design"] == "grid"] if "design" in results else results.iloc[:0]
@@ -100,7 +102,7 @@ def _line_span(config: dict, results: pd.DataFrame, values: dict) -> tuple[float
         if factor in rows:
             rows = rows[rows[factor] == value]
     if rows.empty or "speed_kmh" not in rows:
-        return _grid_speeds(config, results)
+        return _grid_speeds(spec, results)
     return float(rows["speed_kmh"].min()), float(rows["speed_kmh"].max())
 
 
@@ -207,7 +209,7 @@ def _in_tables(lines: list, varying: list[str], spans: list) -> list[Finding]:
     return out
 
 
-def critical_speed_findings(config: dict, results: pd.DataFrame, tables: dict) -> list[Finding]:
+def critical_speed_findings(spec: StudySpec, results: pd.DataFrame, tables: dict) -> list[Finding]:
     """The critical speed per wavelength and f_res, per output and level of any further
     grid factor: in sentences for a few short speed lines (outputs and levels with the
     same numbers share one), as one compact table per output for many."""
@@ -218,7 +220,7 @@ def critical_speed_findings(config: dict, results: pd.DataFrame, tables: dict) -
     fixed |= {"resonance_frequency_hz", "on_edge", "n_speeds"}
     other = [c for c in critical.columns if c not in fixed]
     lines = list(_lines(critical, other, tables.get("critical_speed_fit")))
-    spans = [_line_span(config, results, values) for _, values, _, _ in lines]
+    spans = [_line_span(spec, results, values) for _, values, _, _ in lines]
     varying = _varying(critical, other)
     n_groups = len({tuple(str(v[f]) for f in varying) for _, v, _, _ in lines})
     longest = max(int((~line["on_edge"].astype(bool)).sum()) for _, _, line, _ in lines)

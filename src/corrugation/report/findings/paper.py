@@ -17,6 +17,7 @@ from corrugation.study.paper import (
     RESPONSE,
     TOLERANCE,
 )
+from corrugation.study.spec import StudySpec
 
 __all__ = ["VERDICT_RULE", "paper_findings", "paper_sentences"]
 
@@ -218,7 +219,7 @@ def paper_sentences(tables: dict[str, pd.DataFrame]) -> list[str]:
     return sentences
 
 
-def paper_findings(config: dict, results: pd.DataFrame, tables: dict) -> list[Finding]:
+def paper_findings(spec: StudySpec, results: pd.DataFrame, tables: dict) -> list[Finding]:
     """A paper check's sentences under "paper" (nothing without its comparison)."""
     if "paper_comparison" not in tables:
         return []

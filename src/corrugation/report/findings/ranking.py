@@ -9,6 +9,7 @@ from corrugation.report.findings import words as w
 from corrugation.report.findings.base import Finding
 from corrugation.study.ranking import Judged, Verdict, verdicts
 from corrugation.study.rounds import UNTIL_DEFAULTS
+from corrugation.study.spec import SobolDesign, StudySpec
 from corrugation.study.surrogate import Q2_TRUSTED
 
 __all__ = ["ranked_elsewhere", "ranking_findings", "ranking_words", "tie_width"]
@@ -17,10 +18,10 @@ ESTIMATOR_WORDS = {"sobol": "Sobol' ST", "surrogate": "the PCE surrogate's ST"}
 TABLE_WORDS = {"sobol": "Sobol' ST", "surrogate": "PCE ST"}
 
 
-def tie_width(sobol_section: dict) -> float:
+def tie_width(sobol: SobolDesign | None) -> float:
     """The half-width within which overlapping neighbours count as tied: the `until`
     width when the study samples until ranked, else the rounds' default."""
-    until = sobol_section.get("until") or {}
+    until = (sobol.until if sobol else None) or {}
     return float(until.get("width", UNTIL_DEFAULTS["width"]))
 
 
@@ -91,7 +92,7 @@ def _table(found: list[Verdict]) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def _study_verdicts(config: dict, tables: dict) -> list[Verdict]:
+def _study_verdicts(spec: StudySpec, tables: dict) -> list[Verdict]:
     """Every output's verdict, when the study has both a Sobol' and a surrogate table
     (with one estimator alone, its own findings say whether it ranks)."""
     sobol, surrogate = tables.get("sobol"), tables.get("surrogate")
@@ -106,24 +107,24 @@ def _study_verdicts(config: dict, tables: dict) -> list[Verdict]:
         surrogate,
         num_vars=num_vars,
         second_order=bool((sobol["index"] == "S2").any()),
-        width=tie_width(config.get("designs", {}).get("sobol") or {}),
+        width=tie_width(spec.designs.sobol),
     )
     return [v for v in found if v.judged]
 
 
-def ranked_elsewhere(config: dict, tables: dict) -> dict[str, str]:
+def ranked_elsewhere(spec: StudySpec, tables: dict) -> dict[str, str]:
     """Outputs that an estimator other than Sobol' ranks: output -> its words."""
     return {
         v.output: ESTIMATOR_WORDS[v.chosen.estimator]
-        for v in _study_verdicts(config, tables)
+        for v in _study_verdicts(spec, tables)
         if v.chosen is not None and v.chosen.estimator != "sobol"
     }
 
 
-def ranking_findings(config: dict, results: pd.DataFrame, tables: dict) -> list[Finding]:
+def ranking_findings(spec: StudySpec, results: pd.DataFrame, tables: dict) -> list[Finding]:
     """The verdict of every output, when the study has both a Sobol' and a surrogate
     table: one table (output, estimator, ranking, runs) and one sentence per output."""
-    found = _study_verdicts(config, tables)
+    found = _study_verdicts(spec, tables)
     if not found:
         return []
     ranked = sum(v.chosen is not None for v in found)

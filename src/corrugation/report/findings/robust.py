@@ -22,6 +22,7 @@ import pandas as pd
 from corrugation.report.findings import words as w
 from corrugation.report.findings.base import Finding
 from corrugation.report.findings.sensitivity import NEGLIGIBLE_ST
+from corrugation.study.spec import StudySpec
 from corrugation.study.surrogate import Q2_TRUSTED
 
 __all__ = [
@@ -93,19 +94,19 @@ def _robust_output(output: str, robust: pd.DataFrame, sobol: pd.DataFrame) -> Fi
 
 
 def robust_findings(
-    config: dict, results: pd.DataFrame, tables: dict[str, pd.DataFrame]
+    spec: StudySpec, results: pd.DataFrame, tables: dict[str, pd.DataFrame]
 ) -> list[Finding]:
     """Per output, whether the δ ranking agrees with the Sobol' ST ranking, and if not,
     which to believe (needs `robust` and `sobol`)."""
     robust, sobol = tables.get("robust"), tables.get("sobol")
     if robust is None or sobol is None or robust.empty:
         return []
-    found = [_robust_output(output, robust, sobol) for output in config["outputs"]]
+    found = [_robust_output(output, robust, sobol) for output in spec.outputs]
     return [f for f in found if f is not None]
 
 
 def surrogate_findings(
-    config: dict, results: pd.DataFrame, tables: dict[str, pd.DataFrame]
+    spec: StudySpec, results: pd.DataFrame, tables: dict[str, pd.DataFrame]
 ) -> list[Finding]:
     """Per output, the PCE's ranking by ST where its Q² earns trust, else that it is
     untrusted (needs `surrogate`)."""
@@ -113,7 +114,7 @@ def surrogate_findings(
     if surrogate is None:
         return []
     out = []
-    for output in config["outputs"]:
+    for output in spec.outputs:
         rows = surrogate[(surrogate["output"] == output) & (surrogate["index"] == "ST")]
         if rows.empty:
             continue

@@ -7,6 +7,7 @@ import pandas as pd
 
 from corrugation.report.findings import words as w
 from corrugation.report.findings.base import Finding
+from corrugation.study.spec import StudySpec
 
 __all__ = ["rounds_findings"]
 
@@ -16,12 +17,12 @@ STOPPED = {
 }
 
 
-def rounds_findings(config: dict, results: pd.DataFrame, tables: dict) -> list[Finding]:
+def rounds_findings(spec: StudySpec, results: pd.DataFrame, tables: dict) -> list[Finding]:
     """One sentence per listed output, and one on why the rounds stopped."""
     rounds = tables.get("sobol_rounds")
     if rounds is None or rounds.empty:
         return []
-    runs_per_sample = _runs_per_sample(config)
+    runs_per_sample = _runs_per_sample(spec)
     last = rounds[rounds["round"] == rounds["round"].max()]
     out = []
     for output in dict.fromkeys(rounds["output"]):
@@ -53,7 +54,6 @@ def rounds_findings(config: dict, results: pd.DataFrame, tables: dict) -> list[F
     return out
 
 
-def _runs_per_sample(config: dict) -> int:
-    sobol = config["designs"]["sobol"]
-    d = len(config["parameters"])
-    return 2 * d + 2 if sobol.get("second_order") else d + 2
+def _runs_per_sample(spec: StudySpec) -> int:
+    d = len(spec.parameters)
+    return 2 * d + 2 if spec.designs.sobol.second_order else d + 2

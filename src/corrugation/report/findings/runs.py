@@ -7,6 +7,7 @@ import pandas as pd
 
 from corrugation.report.findings import words as w
 from corrugation.report.findings.base import Finding
+from corrugation.study.spec import StudySpec
 
 __all__ = ["CLEAR_SPLIT", "contact_loss_findings", "run_findings"]
 
@@ -15,11 +16,11 @@ MAX_LISTED_RUNS = 3
 MAX_ERROR_CHARS = 90
 
 
-def _input_names(config: dict, results: pd.DataFrame) -> list[str]:
-    designs = config.get("designs", {})
-    names = [*config.get("parameters", {}), *config.get("base", {})]
-    names += [*designs.get("grid", {}).get("factors", {})]
-    names += [*designs.get("oat", {}).get("levels", {})]
+def _input_names(spec: StudySpec, results: pd.DataFrame) -> list[str]:
+    designs = spec.designs
+    names = [*spec.parameters, *spec.given_base]
+    names += [*(designs.grid.factors if designs.grid else {})]
+    names += [*(designs.oat.levels if designs.oat else {})]
     names += [c for c in results.columns if "." in c]
     numeric = []
     for name in dict.fromkeys(names):
@@ -76,7 +77,7 @@ def _where(rows: pd.DataFrame, flag: np.ndarray, names: list[str], what: str) ->
     return f"No single input bounds them; they are most frequent at {region} ({what} in {counts})."
 
 
-def contact_loss_findings(config: dict, results: pd.DataFrame, tables: dict) -> list[Finding]:
+def contact_loss_findings(spec: StudySpec, results: pd.DataFrame, tables: dict) -> list[Finding]:
     """The share of successful runs that lose contact, by design, and where in the inputs."""
     if "contact_loss" not in results.columns:
         return []
@@ -97,7 +98,7 @@ def contact_loss_findings(config: dict, results: pd.DataFrame, tables: dict) -> 
         f"A wheel loses contact in {int(lost.sum())} of {len(ok)} successful runs "
         f"({w.percent(int(lost.sum()), len(ok))}; {designs})."
     )
-    where = _where(ok, lost, _input_names(config, ok), "contact is lost")
+    where = _where(ok, lost, _input_names(spec, ok), "contact is lost")
     return [Finding("contact_loss", f"{text} {where}".strip())]
 
 
@@ -105,7 +106,7 @@ def _run_inputs(row: pd.Series, names: list[str]) -> str:
     return ", ".join(f"{w.name(n)} = {w.with_unit(w.fmt(float(row[n])), n)}" for n in names)
 
 
-def run_findings(config: dict, results: pd.DataFrame, tables: dict) -> list[Finding]:
+def run_findings(spec: StudySpec, results: pd.DataFrame, tables: dict) -> list[Finding]:
     """How many runs failed, in which designs, with which errors and where in the inputs."""
     unique = results.drop_duplicates("run_id") if "run_id" in results.columns else results
     failed_mask = (unique["status"] != "ok").to_numpy()
@@ -118,20 +119,20 @@ def run_findings(config: dict, results: pd.DataFrame, tables: dict) -> list[Find
     errors = errors.fillna("").astype(str).str.slice(0, MAX_ERROR_CHARS)
     messages = w.join([f"“{e}” ({k}×)" for e, k in errors.value_counts().items()])
     text = f"{n_failed} of {n} runs failed ({w.percent(n_failed, n)}; {designs}): {messages}."
-    names = _input_names(config, unique)
+    names = _input_names(spec, unique)
     if n_failed <= MAX_LISTED_RUNS:
         listed = "; ".join(_run_inputs(row, names) for _, row in failed.iterrows())
         text += f" Their inputs: {listed}."
     else:
         text += " " + _where(unique, failed_mask, names, "runs fail")
     out = [Finding("runs", text.strip(), warning=True)]
-    out += _dropped_samples(config, tables)
+    out += _dropped_samples(spec, tables)
     return out
 
 
-def _dropped_samples(config: dict, tables: dict) -> list[Finding]:
+def _dropped_samples(spec: StudySpec, tables: dict) -> list[Finding]:
     sobol = tables.get("sobol")
-    planned = config.get("designs", {}).get("sobol", {}).get("n")
+    planned = spec.designs.sobol.n if spec.designs.sobol else None
     if sobol is None or sobol.empty or not planned:
         return []
     used = int(sobol["n"].min())

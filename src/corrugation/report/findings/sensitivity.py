@@ -17,6 +17,7 @@ from corrugation.study.rounds import (  # the ranking rule the rounds stop by, s
     suggested_n,
 )
 from corrugation.study.sensitivity import sobol_block_size
+from corrugation.study.spec import StudySpec
 
 __all__ = [
     "INTERACTION_MIN",
@@ -225,13 +226,13 @@ def _sobol_interactions(sobol: pd.DataFrame, output: str, major: pd.DataFrame) -
     return [Finding("sensitivity", text + ".", output)]
 
 
-def sobol_findings(config: dict, results: pd.DataFrame, tables: dict) -> list[Finding]:
+def sobol_findings(spec: StudySpec, results: pd.DataFrame, tables: dict) -> list[Finding]:
     """Per output: the ST ranking, interactions and the too-wide-interval warning."""
     sobol = tables.get("sobol")
     if sobol is None or sobol.empty:
         return []
-    width = tie_width(config.get("designs", {}).get("sobol") or {})
-    elsewhere = ranked_elsewhere(config, tables)
+    width = tie_width(spec.designs.sobol)
+    elsewhere = ranked_elsewhere(spec, tables)
     out = []
     for output in dict.fromkeys(sobol["output"]):
         out += _sobol_output(sobol, output, width, elsewhere.get(output, ""))
@@ -314,7 +315,7 @@ def _morris_output(morris: pd.DataFrame, output: str) -> list[Finding]:
     return out
 
 
-def morris_findings(config: dict, results: pd.DataFrame, tables: dict) -> list[Finding]:
+def morris_findings(spec: StudySpec, results: pd.DataFrame, tables: dict) -> list[Finding]:
     """Per output, when the study has no Sobol' indices: the μ* ranking, σ and the warning."""
     morris = tables.get("morris")
     if morris is None or morris.empty or tables.get("sobol") is not None:

@@ -7,6 +7,7 @@ from __future__ import annotations
 import pandas as pd
 
 from corrugation.report.findings.base import Finding
+from corrugation.study.spec import StudySpec
 
 __all__ = ["track_share_sentences", "variance_share_findings"]
 
@@ -36,7 +37,7 @@ def track_share_sentences(shares: pd.DataFrame) -> list[str]:
     ]
 
 
-def variance_share_findings(config: dict, results: pd.DataFrame, tables: dict) -> list[Finding]:
+def variance_share_findings(spec: StudySpec, results: pd.DataFrame, tables: dict) -> list[Finding]:
     """The share sentences under "variance share" (nothing without the table)."""
     shares = tables.get("variance_share")
     if shares is None or shares.empty:

@@ -22,12 +22,12 @@ __all__ = ["TARGET_MAGNITUDE", "check_calibration"]
 TARGET_MAGNITUDE = (1e-6, 1e6)
 
 
-def check_calibration(config: dict) -> None:
+def check_calibration(raw: dict) -> None:
     """`ConfigError` (one line naming the key) for what the schema cannot check."""
-    section = config["calibration"]
-    if config["model"] != "vehicle_track":
+    section = raw["calibration"]
+    if raw["model"] != "vehicle_track":
         raise ConfigError(
-            f"config calibration: model {config['model']} has no model parameters to "
+            f"config calibration: model {raw['model']} has no model parameters to "
             "calibrate; use model vehicle_track"
         )
     box = section["parameters"]
@@ -36,7 +36,7 @@ def check_calibration(config: dict) -> None:
     targets = section["targets"]
     names = [t["name"] for t in targets]
     for i, target in enumerate(targets):
-        _check_target(f"calibration.targets[{i}] ({target['name']})", target, names, config)
+        _check_target(f"calibration.targets[{i}] ({target['name']})", target, names, raw)
     if len(targets) < len(box):
         raise ConfigError(
             f"config calibration.targets: {len(targets)} target(s) cannot determine "
@@ -66,7 +66,7 @@ def check_calibration(config: dict) -> None:
                 f"{where} = [{spec['min']}, {spec['max']}] does not meet the box "
                 f"[{box[name]['min']}, {box[name]['max']}]"
             )
-    _check_corners(config)
+    _check_corners(raw)
 
 
 def _check_box_entry(where: str, name: str, spec: dict) -> None:
@@ -84,7 +84,7 @@ def _check_box_entry(where: str, name: str, spec: dict) -> None:
         raise ConfigError(f"config {where}.distribution: allowed: {', '.join(DISTRIBUTIONS)}")
 
 
-def _check_target(where: str, target: dict, names: list[str], config: dict) -> None:
+def _check_target(where: str, target: dict, names: list[str], raw: dict) -> None:
     if names.count(target["name"]) > 1:
         raise ConfigError(f"config {where}: name {target['name']!r} is used twice")
     metrics = [m for m in MODEL_METRICS["vehicle_track"] if m not in NOT_OUTPUTS]
@@ -121,30 +121,30 @@ def _check_target(where: str, target: dict, names: list[str], config: dict) -> N
         )
 
 
-def _check_corners(config: dict) -> None:
+def _check_corners(raw: dict) -> None:
     """Every target at the corners of the box that bound its runs (`bounding_corners`:
     1 + n + 4 of them for n parameters, not 2^n): a valid run within the budget."""
-    section = config["calibration"]
+    section = raw["calibration"]
     box = section["parameters"]
-    discretisation = config["fixed"]["discretisation"]
+    discretisation = raw["fixed"]["discretisation"]
     for i, target in enumerate(section["targets"]):
         where = f"config calibration.targets[{i}] ({target['name']})"
         inputs = target_inputs(target)
         levels = {n: [v] for n, v in inputs.items()}
         levels |= {n: [float(s["min"]), float(s["max"])] for n, s in box.items()}
-        for point in bounding_corners(levels, config):
+        for point in bounding_corners(levels, raw):
             corner = {n: point[n] for n in box}
             _, overrides = split_row(corner)
             try:
-                params = row_parameters(config["fixed"]["params"], overrides)
+                params = row_parameters(raw["fixed"]["params"], overrides)
             except ValueError as error:
                 raise ConfigError(f"config calibration.parameters: {error}") from None
-            travel = corner_travel_m(params, "calibration.parameters", corner, config)
+            travel = corner_travel_m(params, "calibration.parameters", corner, raw)
             try:
                 Scenario(**inputs).validate(params.vehicle)
             except ValueError as error:
                 raise ConfigError(f"{where}: {error}") from None
-            problem = over_budget(inputs, discretisation, params, config["budget"], travel)
+            problem = over_budget(inputs, discretisation, params, raw["budget"], travel)
             if problem is not None:
                 at = ", ".join(f"{k} = {v:g}" for k, v in corner.items())
                 raise ConfigError(f"{where} at the box corner {at}: {problem}")

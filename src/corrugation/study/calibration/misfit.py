@@ -9,6 +9,7 @@ import pandas as pd
 
 from corrugation.study.calibration.design import DESIGN
 from corrugation.study.space import to_unit
+from corrugation.study.spec import Calibration
 
 __all__ = ["influence", "misfit", "relative_residuals", "sample_misfits", "target_matrix"]
 
@@ -23,29 +24,29 @@ def misfit(residuals: np.ndarray) -> np.ndarray:
     return np.sqrt(np.mean(np.square(residuals), axis=-1))
 
 
-def target_matrix(results: pd.DataFrame, section: dict) -> pd.DataFrame:
+def target_matrix(results: pd.DataFrame, calibration: Calibration) -> pd.DataFrame:
     """The model's value of each target (columns) at each sample (rows, by
     `design_index`); NaN where the run failed."""
     rows = results[results["design"] == DESIGN]
     columns = {}
-    for target in section["targets"]:
+    for target in calibration.targets:
         mine = rows[rows["sweep"] == target["name"]].set_index("design_index")
         value = mine[target["output"]].astype(float)
         columns[target["name"]] = value.where(mine["status"] == "ok")
     return pd.DataFrame(columns).sort_index()
 
 
-def sample_misfits(results: pd.DataFrame, section: dict) -> pd.DataFrame:
+def sample_misfits(results: pd.DataFrame, calibration: Calibration) -> pd.DataFrame:
     """One row per sample: `design_index`, the parameters, `misfit`, `rank` (1 = best),
     and `plausible` (inside every `plausible` range)."""
-    box = section["parameters"]
-    values = target_matrix(results, section)
-    reported = np.array([t["value"] for t in section["targets"]], float)
+    box = calibration.parameters
+    values = target_matrix(results, calibration)
+    reported = np.array([t["value"] for t in calibration.targets], float)
     rows = results[results["design"] == DESIGN].drop_duplicates("design_index")
     frame = rows.set_index("design_index").loc[values.index, list(box)].reset_index()
     frame["misfit"] = misfit(relative_residuals(values.to_numpy(), reported))
     frame["rank"] = frame["misfit"].rank(method="first", na_option="bottom").astype("int64")
-    frame["plausible"] = _inside(frame, section.get("plausible", {}))
+    frame["plausible"] = _inside(frame, calibration.plausible)
     return frame
 
 

@@ -16,6 +16,7 @@ from corrugation.study.factors import row_parameters, split_row
 from corrugation.study.identity import run_id, run_settings
 from corrugation.study.shard_run import cached_run
 from corrugation.study.space import from_unit, to_unit
+from corrugation.study.spec import StudySpec
 
 __all__ = ["DIFF_STEP", "FAILED_RESIDUAL", "CachedTargets", "refine"]
 
@@ -31,13 +32,14 @@ FAILED_RESIDUAL = 10.0
 class CachedTargets:
     """The targets at one parameter point, each an ordinary run through the run cache."""
 
-    def __init__(self, study: dict, cache_dir):
-        self.section = study["calibration"]
-        self.fixed = study["fixed"]
-        self.budget = study.get("budget")
-        self.settings = run_settings(study)
+    def __init__(self, spec: StudySpec, cache_dir):
+        self.targets = spec.calibration.targets
+        # the raw `fixed:` section, as a simulate job's params carry it (`shard_run`)
+        self.fixed = spec.raw["fixed"]
+        self.budget = None  # no check of its own: the config checks keep the box in budget
+        self.settings = run_settings(spec)
         self.cache = RunCache(cache_dir)
-        self.reported = np.array([t["value"] for t in self.section["targets"]], float)
+        self.reported = np.array([t["value"] for t in self.targets], float)
         self.counts = {"computed": 0, "reused": 0, "failed": 0}
 
     def values(self, point: dict) -> np.ndarray:
@@ -45,7 +47,7 @@ class CachedTargets:
         _, overrides = split_row(point)
         params = row_parameters(self.fixed.get("params"), overrides)
         values = []
-        for target in self.section["targets"]:
+        for target in self.targets:
             inputs = target_inputs(target)
             key = run_id(inputs | point, self.settings)
             record, outcome = cached_run(

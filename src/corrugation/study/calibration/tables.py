@@ -14,6 +14,7 @@ from corrugation.study.calibration.misfit import influence, misfit, sample_misfi
 from corrugation.study.calibration.refinement import CachedTargets, refine
 from corrugation.study.factors import factor_label
 from corrugation.study.io import read_parquet_checked, write_parquet_atomic
+from corrugation.study.spec import Calibration, StudySpec, ranges
 
 __all__ = ["TABLES", "calibrate", "write_calibration_tables"]
 
@@ -32,11 +33,11 @@ SEARCHES = ("box", "plausible")
 LOG = logging.getLogger("corrugation.calibration")
 
 
-def calibrate(study: dict, results: pd.DataFrame, cache_dir) -> dict:
+def calibrate(spec: StudySpec, results: pd.DataFrame, cache_dir) -> dict:
     """Every table of the calibration (`TABLES`), from the gathered sample runs and the
     refinements (run through the cache)."""
-    section = study["calibration"]
-    box = section["parameters"]
+    section = spec.calibration
+    box = ranges(section.parameters)
     samples = sample_misfits(results, section)
     if not np.isfinite(samples["misfit"]).any():
         if target_matrix(results, section).isna().any(axis=1).all():
@@ -45,8 +46,8 @@ def calibrate(study: dict, results: pd.DataFrame, cache_dir) -> dict:
             "no calibration sample has a finite misfit though its runs succeeded: a "
             "target's value is too small against the model's (calibration.targets)"
         )
-    targets = CachedTargets(study, cache_dir)
-    plausible = section.get("plausible", {})
+    targets = CachedTargets(spec, cache_dir)
+    plausible = section.plausible
     searches = {"box": {name: (spec["min"], spec["max"]) for name, spec in box.items()}}
     if plausible:
         searches["plausible"] = {
@@ -61,7 +62,7 @@ def calibrate(study: dict, results: pd.DataFrame, cache_dir) -> dict:
         best = pool.sort_values("misfit", na_position="last").iloc[0]
         start = {name: float(best[name]) for name in box}
         before = dict(targets.counts)
-        optimum, evals, solution = refine(targets, box, start, bounds, section["max_evaluations"])
+        optimum, evals, solution = refine(targets, box, start, bounds, section.max_evaluations)
         optima[search] = optimum
         evaluations += [{"search": search, "evaluation": i, **e} for i, e in enumerate(evals)]
         final = float(misfit(targets.residuals(optimum)))
@@ -96,8 +97,8 @@ def calibrate(study: dict, results: pd.DataFrame, cache_dir) -> dict:
     }
 
 
-def _parameter_table(section: dict, samples: pd.DataFrame, optima: dict) -> pd.DataFrame:
-    box, plausible = section["parameters"], section.get("plausible", {})
+def _parameter_table(section: Calibration, samples: pd.DataFrame, optima: dict) -> pd.DataFrame:
+    box, plausible = ranges(section.parameters), section.plausible
     best = samples.sort_values("misfit", na_position="last").iloc[0]
     shares = influence(samples, box)
     rows = []
@@ -121,13 +122,15 @@ def _parameter_table(section: dict, samples: pd.DataFrame, optima: dict) -> pd.D
     return pd.DataFrame(rows)
 
 
-def _target_table(section, samples, targets: CachedTargets, optima: dict) -> pd.DataFrame:
+def _target_table(
+    section: Calibration, samples, targets: CachedTargets, optima: dict
+) -> pd.DataFrame:
     best = samples.sort_values("misfit", na_position="last").iloc[0]
-    points = {"best_sample": {name: float(best[name]) for name in section["parameters"]}}
+    points = {"best_sample": {name: float(best[name]) for name in section.parameters}}
     points |= {"optimum" if k == "box" else "plausible_optimum": v for k, v in optima.items()}
     values = {key: targets.values(point) for key, point in points.items()}
     rows = []
-    for t, target in enumerate(section["targets"]):
+    for t, target in enumerate(section.targets):
         row = {"target": target["name"], **target_inputs(target), "output": target["output"]}
         row["reported"] = float(target["value"])
         for key, array in values.items():
@@ -141,7 +144,7 @@ def _target_table(section, samples, targets: CachedTargets, optima: dict) -> pd.
 
 
 def write_calibration_tables(
-    study: dict,
+    spec: StudySpec,
     results_path,
     cache_dir,
     outputs: dict,
@@ -150,7 +153,7 @@ def write_calibration_tables(
     """rule calibrate: read `results.parquet`, write every table of `TABLES` to
     `outputs[kind]` (tagged `made_from`, the config hash of `identity.made_from`)."""
     results = read_parquet_checked(results_path, "results")
-    tables = calibrate(study, results, cache_dir)
+    tables = calibrate(spec, results, cache_dir)
     for kind, frame in tables.items():
         write_parquet_atomic(frame, outputs[kind], kind, made_from)
     return tables
