@@ -152,3 +152,40 @@ def test_report_imports_no_solver_but_the_track_figures():
 
 def test_report_imports_no_solver():
     assert _reaching("report", ("solver",)) == []
+
+
+# Issue 15: downstream of `load_study` the library takes the `StudySpec` or its parts.
+# The raw config dict stays only where no spec exists yet or where its bytes are hashed:
+# the validation stage (the schema, `config.check_config` and its helpers, which take
+# the dict as `raw`), the construction of the spec, and identity (which hashes `raw`).
+RAW_DICT_MODULES = ("corrugation.study.strict_yaml", "corrugation.study.schema",
+                    "corrugation.study.config", "corrugation.study.spec",
+                    "corrugation.study.load")  # fmt: skip
+CONFIG_NAMES = ("config", "study", "section", "cfg")
+
+
+def _dict_annotated(annotation: ast.expr | None) -> bool:
+    """A dict, a Mapping, or no annotation at all (which may be either)."""
+    if annotation is None:
+        return True
+    return any(word in ast.unparse(annotation) for word in ("dict", "Mapping"))
+
+
+def _config_parameters(module: str) -> list[str]:
+    tree = ast.parse(MODULES[module].read_text())
+    found = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
+            args = [*node.args.posonlyargs, *node.args.args, *node.args.kwonlyargs]
+            found += [f"{module}.{node.name}({a.arg})" for a in args
+                      if a.arg in CONFIG_NAMES and _dict_annotated(a.annotation)]  # fmt: skip
+    return found
+
+
+def test_a_config_parameter_is_found():
+    assert _config_parameters("corrugation.study.config")  # check_config(config: dict)
+
+
+def test_no_library_function_takes_the_whole_config_dict():
+    found = [p for m in MODULES if m not in RAW_DICT_MODULES for p in _config_parameters(m)]
+    assert found == []

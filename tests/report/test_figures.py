@@ -15,6 +15,60 @@ from corrugation.report.figures import (
 )
 from corrugation.study.io import read_parquet_checked, write_parquet_atomic
 
+
+def as_spec(config):
+    """A test's config dict (or a spec) as the `StudySpec` the library takes."""
+    from corrugation.study.spec import StudySpec
+
+    if isinstance(config, StudySpec):
+        return config
+    import copy
+
+    from corrugation.study.load import load_study
+
+    if config and {"study", "base"} <= set(config):
+        return load_study(copy.deepcopy(dict(config)))
+    return _partial(config or {})
+
+
+def _partial(config):
+    """A hand-built part of a config (what a report test needs) as a spec-shaped record:
+    only the keys it gives, the others empty."""
+    from types import SimpleNamespace
+
+    from corrugation.study.spec import Designs, GridDesign, OatDesign, SobolDesign
+
+    designs = config.get("designs", {})
+    sobol = designs.get("sobol")
+    return SimpleNamespace(
+        study=config.get("study", ""),
+        model=config.get("model", ""),
+        outputs=tuple(config.get("outputs", ())),
+        parameters=dict.fromkeys(config.get("parameters", {})),  # names only
+        given_base=dict(config.get("base", {})),
+        designs=Designs(
+            oat=OatDesign(designs["oat"]["levels"]) if "oat" in designs else None,
+            grid=GridDesign(designs["grid"]["factors"]) if "grid" in designs else None,
+            sobol=SobolDesign(
+                sobol["n"], sobol.get("second_order", False), sobol.get("seed"), sobol.get("until")
+            )
+            if sobol
+            else None,  # fmt: skip
+        ),
+        variants={},
+        fixed=SimpleNamespace(overrides={}),
+        calibration=None,
+        histories=(),
+        raw=config,
+    )
+
+
+def _minimal():
+    return {"study": "t", "model": "ishigami", "parameters": {"x1": {"min": 0.0, "max": 1.0}},
+            "base": {"x1": 0.5, "x2": 0.0, "x3": 0.0}, "outputs": ["y"],
+            "designs": {"oat": {"levels": {"x1": [0.0, 1.0]}}}}  # fmt: skip
+
+
 # One worker builds the synthetic study (session fixtures) once for all of them.
 pytestmark = pytest.mark.xdist_group("synthetic_study")
 
@@ -59,7 +113,7 @@ def test_only_figures_whose_data_exists(synthetic_study, tmp_path):
     write_parquet_atomic(results[results["design"] == "sobol"], sobol_only, "results")
     kept = ("sobol", "track")  # rule track's tables: every vehicle study has them
     tables = {k: v for k, v in synthetic_study["tables"].items() if k.startswith(kept)}
-    written = make_figures(config, sobol_only, tables, {}, tmp_path / "figures")
+    written = make_figures(as_spec(config), sobol_only, tables, {}, tmp_path / "figures")
     names = {p.stem for p in written}
     assert names == {
         "sobol_indices", "sobol_s2", "sobol_convergence", "contact_loss_by_design",
@@ -84,7 +138,7 @@ def test_ishigami_study_without_contact_metrics(tmp_path):
     write_parquet_atomic(results, tmp_path / "results.parquet", "results")
     write_parquet_atomic(morris, tmp_path / "morris.parquet", "morris")
     written = make_figures(
-        config,
+        as_spec(config),
         tmp_path / "results.parquet",
         {"morris": tmp_path / "morris.parquet"},
         {},

@@ -25,6 +25,60 @@ from corrugation.report.findings import (
 from corrugation.study.sensitivity import sobol_table
 from corrugation.study.space import from_unit, unit_problem
 
+
+def as_spec(config):
+    """A test's config dict (or a spec) as the `StudySpec` the library takes."""
+    from corrugation.study.spec import StudySpec
+
+    if isinstance(config, StudySpec):
+        return config
+    import copy
+
+    from corrugation.study.load import load_study
+
+    if config and {"study", "base"} <= set(config):
+        return load_study(copy.deepcopy(dict(config)))
+    return _partial(config or {})
+
+
+def _partial(config):
+    """A hand-built part of a config (what a report test needs) as a spec-shaped record:
+    only the keys it gives, the others empty."""
+    from types import SimpleNamespace
+
+    from corrugation.study.spec import Designs, GridDesign, OatDesign, SobolDesign
+
+    designs = config.get("designs", {})
+    sobol = designs.get("sobol")
+    return SimpleNamespace(
+        study=config.get("study", ""),
+        model=config.get("model", ""),
+        outputs=tuple(config.get("outputs", ())),
+        parameters=dict.fromkeys(config.get("parameters", {})),  # names only
+        given_base=dict(config.get("base", {})),
+        designs=Designs(
+            oat=OatDesign(designs["oat"]["levels"]) if "oat" in designs else None,
+            grid=GridDesign(designs["grid"]["factors"]) if "grid" in designs else None,
+            sobol=SobolDesign(
+                sobol["n"], sobol.get("second_order", False), sobol.get("seed"), sobol.get("until")
+            )
+            if sobol
+            else None,  # fmt: skip
+        ),
+        variants={},
+        fixed=SimpleNamespace(overrides={}),
+        calibration=None,
+        histories=(),
+        raw=config,
+    )
+
+
+def _minimal():
+    return {"study": "t", "model": "ishigami", "parameters": {"x1": {"min": 0.0, "max": 1.0}},
+            "base": {"x1": 0.5, "x2": 0.0, "x3": 0.0}, "outputs": ["y"],
+            "designs": {"oat": {"levels": {"x1": [0.0, 1.0]}}}}  # fmt: skip
+
+
 STIFFNESS = "supports.stiffness_n_per_m"
 
 
@@ -79,7 +133,7 @@ def test_sentences_name_the_parameters_in_the_order_of_st():
     # config order differs from the ranking, so the order must come from ST
     st = {"depth_mm": 0.01, "speed_kmh": 0.12, STIFFNESS: 0.31, "axle_load_t": 0.62}
     tables = {"sobol": sobol_rows("rail_disp_max_mm", st, conf)}
-    found = findings({}, ok_results(), tables)
+    found = findings(as_spec({}), ok_results(), tables)
     first = texts(found, "sensitivity")[0]
     assert first.startswith("Axle load Q explains 0.62 ± 0.05 of the variance of the max rail")
     ranked = ["Axle load Q", "supports stiffness", "train speed v"]
@@ -105,7 +159,7 @@ def test_sentences_name_the_parameters_in_the_order_of_st():
 def test_warning_exactly_when_neighbours_intervals_overlap(conf_top, conf_second, warned):
     conf = {"axle_load_t": 0.01, STIFFNESS: conf_top, "speed_kmh": conf_second, "depth_mm": 0.0}
     tables = {"sobol": sobol_rows("rail_disp_max_mm", KNOWN_ST, conf, n=64)}
-    warnings = texts(findings({}, ok_results(), tables), warning=True)
+    warnings = texts(findings(as_spec({}), ok_results(), tables), warning=True)
     assert bool(warnings) == warned
     if warned:
         assert "supports stiffness (0.31" in warnings[0] and "train speed v (0.12" in warnings[0]
@@ -126,14 +180,14 @@ def test_no_warning_for_overlap_among_negligible_parameters():
     conf = {"axle_load_t": 0.05, "speed_kmh": 0.03, "depth_mm": 0.03}
     assert max(st["speed_kmh"], st["depth_mm"]) < NEGLIGIBLE_ST
     tables = {"sobol": sobol_rows("rail_disp_max_mm", st, conf)}
-    assert not texts(findings({}, ok_results(), tables), warning=True)
+    assert not texts(findings(as_spec({}), ok_results(), tables), warning=True)
 
 
 def test_equal_indices_resolve_as_a_tie():
     # never separated, but tied once both intervals are within ±0.05: 0.1 -> 0.05 at 4 n
     st = {"axle_load_t": 0.4, "speed_kmh": 0.4}
     tables = {"sobol": sobol_rows("rail_disp_max_mm", st, {"axle_load_t": 0.1, "speed_kmh": 0.1})}
-    (warning,) = texts(findings({}, ok_results(), tables), warning=True)
+    (warning,) = texts(findings(as_spec({}), ok_results(), tables), warning=True)
     assert "about 256 base samples would separate them or tie them within ±0.05" in warning
 
 
@@ -155,7 +209,7 @@ def test_overlapping_neighbours_follow_the_ranking():
 def test_an_output_that_does_not_vary_has_no_ranking():
     nan = {"axle_load_t": np.nan, "speed_kmh": np.nan}
     tables = {"sobol": sobol_rows("rail_disp_max_mm", nan, nan, s1=nan)}
-    found = findings({}, ok_results(), tables)
+    found = findings(as_spec({}), ok_results(), tables)
     assert texts(found, "sensitivity") == [
         "The max rail deflection under a wheel does not vary over the Sobol' sample: "
         "it has no indices."
@@ -167,7 +221,9 @@ def test_interactions_named_where_st_exceeds_s1():
     s1 = {"axle_load_t": 0.58, "speed_kmh": 0.2, "depth_mm": 0.1}
     conf = dict.fromkeys(st, 0.02)
     tables = {"sobol": sobol_rows("dynamic_factor", st, conf, s1=s1)}
-    (text,) = [t for t in texts(findings({}, ok_results(), tables)) if "Interactions" in t]
+    (text,) = [
+        t for t in texts(findings(as_spec({}), ok_results(), tables)) if "Interactions" in t
+    ]
     assert "train speed v (ST − S1 = 0.20)" in text and "corrugation depth d" in text
     assert "axle load Q" not in text
 
@@ -195,7 +251,7 @@ def test_ishigami_ranking_interactions_and_no_warning(ishigami_large):
     st = ishigami_large[ishigami_large["index"] == "ST"].set_index("parameter")
     for name, exact in ISHIGAMI_ST.items():  # the table itself is right first
         assert abs(st.loc[name, "value"] - exact) < max(st.loc[name, "conf_95"], 0.02)
-    found = findings({}, ok_results(), {"sobol": ishigami_large})
+    found = findings(as_spec({}), ok_results(), {"sobol": ishigami_large})
     first = texts(found, "sensitivity")[0]
     assert first.startswith("x1 explains 0.5")
     assert names_in_order(first, ["x1 explains", "x2 ", "x3 "]) == ["x1 explains", "x2 ", "x3 "]
@@ -217,7 +273,7 @@ def test_ishigami_warning_follows_the_rule_at_small_n(n):
         values[i] >= NEGLIGIBLE_ST and values[i] - values[j] < confs[i] + confs[j]
         for i, j in zip(order[:-1], order[1:], strict=True)
     )
-    warnings = texts(findings({}, ok_results(), {"sobol": table}), warning=True)
+    warnings = texts(findings(as_spec({}), ok_results(), {"sobol": table}), warning=True)
     assert bool(warnings) == expected
     assert len(ranked) >= 2
     if n == 8:  # 8 base samples are far too few for the x1/x2 gap of 0.12
@@ -239,7 +295,7 @@ def test_morris_alone_ranks_by_mu_star_and_names_nonlinear_effects():
             "trajectories": 20,
         }
     )
-    found = findings({}, ok_results(), {"morris": morris})
+    found = findings(as_spec({}), ok_results(), {"morris": morris})
     first, nonlinear = texts(found, "sensitivity")
     assert names_in_order(first, ["axle load Q", "corrugation depth d"]) == [
         "axle load Q",
@@ -249,7 +305,7 @@ def test_morris_alone_ranks_by_mu_star_and_names_nonlinear_effects():
     assert "Train speed v: under 5 %" in first
     assert "σ exceeds μ* for corrugation depth d" in nonlinear
     morris.loc[1, "mu_star_conf_95"] = 0.45  # 1.0 - 0.5 < 0.45 + 0.1
-    (warning,) = texts(findings({}, ok_results(), {"morris": morris}), warning=True)
+    (warning,) = texts(findings(as_spec({}), ok_results(), {"morris": morris}), warning=True)
     # 20 (0.55 / 0.5)² = 24.2 trajectories of D + 1 = 4 runs each
     assert "about 25 trajectories would separate them (100 runs; now 20)" in warning
 
@@ -276,7 +332,7 @@ def test_critical_speeds_per_wavelength_and_the_fit():
     )
     config = {"designs": {"grid": {"factors": {"speed_kmh": [20.0, 200.0]}}}}
     tables = {"critical_speed": critical, "critical_speed_fit": fit}
-    (text,) = texts(findings(config, ok_results(), tables), "critical_speed")
+    (text,) = texts(findings(as_spec(config), ok_results(), tables), "critical_speed")
     assert "29 km/h at λ = 0.2 m (40.0 Hz) and 72 km/h at λ = 0.5 m" in text
     assert "At λ = 1 m the largest response sits at the grid's top speed (200 km/h)" in text
     assert "critical speed lies above the grid" in text
@@ -289,12 +345,12 @@ def test_contact_loss_share_and_region():
     lost = speed >= 150.0
     results = ok_results(20, speed_kmh=speed, depth_mm=depth, contact_loss=lost)
     config = {"parameters": {"speed_kmh": {}, "depth_mm": {}}}
-    (text,) = texts(findings(config, results, {}), "contact_loss")
+    (text,) = texts(findings(as_spec(config), results, {}), "contact_loss")
     assert "10 of 20 successful runs (50 %" in text
     assert "mostly at train speed v ≥ 150 km/h" in text
     assert "10 of 10 runs there against 0 of 10 elsewhere" in text
     kept = ok_results(4, speed_kmh=[1.0, 2.0, 3.0, 4.0], contact_loss=False)
-    assert texts(findings(config, kept, {}), "contact_loss") == [
+    assert texts(findings(as_spec(config), kept, {}), "contact_loss") == [
         "The wheels keep contact with the rail in all 4 successful runs."
     ]
 
@@ -304,7 +360,7 @@ def test_failed_runs_and_dropped_sobol_samples():
     results.loc[5, ["status", "error"]] = ["failed", "SimulationError: budget (max_steps)"]
     config = {"parameters": {"speed_kmh": {}}, "designs": {"sobol": {"n": 64}}}
     tables = {"sobol": sobol_rows("y", {"x1": 0.5}, {"x1": 0.1}, n=60)}
-    runs = texts(findings(config, results, tables), "runs", warning=True)
+    runs = texts(findings(as_spec(config), results, tables), "runs", warning=True)
     assert "1 of 6 runs failed (17 %; sobol 1)" in runs[0]
     assert "“SimulationError: budget (max_steps)” (1×)" in runs[0]
     assert "train speed v = 300 km/h" in runs[0]
@@ -312,13 +368,13 @@ def test_failed_runs_and_dropped_sobol_samples():
 
 
 def test_a_study_without_a_design_says_nothing_about_it():
-    found = findings({}, ok_results(3, y=[1.0, 2.0, 3.0]), {})
+    found = findings(as_spec({}), ok_results(3, y=[1.0, 2.0, 3.0]), {})
     assert [(f.topic, f.text) for f in found] == [("runs", "All 3 runs succeeded.")]
 
 
 def test_extra_sentences_follow_the_generated_ones():
     extra = ["The paper's 3 mm is not reproduced.", Finding("paper", "Its speed curve is.")]
-    found = findings({}, ok_results(), {}, extra)
+    found = findings(as_spec({}), ok_results(), {}, extra)
     assert [f.topic for f in found] == ["runs", "study", "paper"]
     assert found[-1].text == "Its speed curve is."
 
@@ -333,7 +389,7 @@ def test_critical_speeds_name_only_the_factor_that_differs():
                          "response_critical": 2.0, "resonance_frequency_hz": 40.0 * depth,
                          "on_edge": False, "n_speeds": 7})  # fmt: skip
     config = {"designs": {"grid": {"factors": {"speed_kmh": [10.0, 200.0]}}}}
-    items = findings(config, ok_results(), {"critical_speed": pd.DataFrame(rows)})
+    items = findings(as_spec(config), ok_results(), {"critical_speed": pd.DataFrame(rows)})
     found = texts(items, "critical_speed")
     assert len(found) == 2
     assert all("corrugation depth d" in text and "axle load" not in text for text in found)

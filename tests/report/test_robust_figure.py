@@ -16,12 +16,12 @@ def test_drawn_with_every_estimator_and_the_q2_in_the_title():
         "surrogate": sobol([0.5, 0.4, 0.2]).assign(q2=0.97, method="pce"),
         "robust": robust([0.3, 0.2, 0.1], 0.0, float("nan")),
     }
-    ((name, fig),) = robust_figures(CONFIG, tables)
+    ((name, fig),) = robust_figures(CONFIG["outputs"], tables)
     ax = fig.axes[0]
     assert name == "robust_indices" and "Q² = 0.97" in ax.get_title()
     assert len(ax.patches) == 4 * 3  # Sobol' ST, PCE ST, δ, PAWN per parameter
 
 
 def test_not_drawn_without_robust_or_surrogate_tables():
-    assert robust_figures(CONFIG, {"sobol": sobol([0.6, 0.4, 0.2])}) == []
-    assert robust_figures(CONFIG, {"robust": pd.DataFrame()}) == []
+    assert robust_figures(CONFIG["outputs"], {"sobol": sobol([0.6, 0.4, 0.2])}) == []
+    assert robust_figures(CONFIG["outputs"], {"robust": pd.DataFrame()}) == []

@@ -11,6 +11,60 @@ from corrugation.report.findings.robust import (
     which_to_believe,
 )
 
+
+def as_spec(config):
+    """A test's config dict (or a spec) as the `StudySpec` the library takes."""
+    from corrugation.study.spec import StudySpec
+
+    if isinstance(config, StudySpec):
+        return config
+    import copy
+
+    from corrugation.study.load import load_study
+
+    if config and {"study", "base"} <= set(config):
+        return load_study(copy.deepcopy(dict(config)))
+    return _partial(config or {})
+
+
+def _partial(config):
+    """A hand-built part of a config (what a report test needs) as a spec-shaped record:
+    only the keys it gives, the others empty."""
+    from types import SimpleNamespace
+
+    from corrugation.study.spec import Designs, GridDesign, OatDesign, SobolDesign
+
+    designs = config.get("designs", {})
+    sobol = designs.get("sobol")
+    return SimpleNamespace(
+        study=config.get("study", ""),
+        model=config.get("model", ""),
+        outputs=tuple(config.get("outputs", ())),
+        parameters=dict.fromkeys(config.get("parameters", {})),  # names only
+        given_base=dict(config.get("base", {})),
+        designs=Designs(
+            oat=OatDesign(designs["oat"]["levels"]) if "oat" in designs else None,
+            grid=GridDesign(designs["grid"]["factors"]) if "grid" in designs else None,
+            sobol=SobolDesign(
+                sobol["n"], sobol.get("second_order", False), sobol.get("seed"), sobol.get("until")
+            )
+            if sobol
+            else None,  # fmt: skip
+        ),
+        variants={},
+        fixed=SimpleNamespace(overrides={}),
+        calibration=None,
+        histories=(),
+        raw=config,
+    )
+
+
+def _minimal():
+    return {"study": "t", "model": "ishigami", "parameters": {"x1": {"min": 0.0, "max": 1.0}},
+            "base": {"x1": 0.5, "x2": 0.0, "x3": 0.0}, "outputs": ["y"],
+            "designs": {"oat": {"levels": {"x1": [0.0, 1.0]}}}}  # fmt: skip
+
+
 CONFIG = {"outputs": ["y"]}
 NAMES = ["x1", "x2", "x3"]
 
@@ -54,13 +108,13 @@ def test_agreeing_rankings_are_said_to_agree():
         "sobol": sobol([0.6, 0.4, 0.2]),
         "robust": robust([0.3, 0.2, 0.1], 0.0, float("nan")),
     }
-    (found,) = robust_findings(CONFIG, None, tables)
+    (found,) = robust_findings(as_spec(CONFIG), None, tables)
     assert "as ST does: x1 > x2 > x3" in found.text and not found.warning
 
 
 def test_heavy_tails_and_contact_loss_make_delta_the_one_to_believe():
     tables = {"sobol": sobol([0.6, 0.4, 0.2]), "robust": robust([0.2, 0.3, 0.1], 6.2, 0.3)}
-    (found,) = robust_findings(CONFIG, None, tables)
+    (found,) = robust_findings(as_spec(CONFIG), None, tables)
     assert "believe δ's ranking" in found.text and "excess kurtosis 6.2" in found.text
     assert "30 % of its runs lose contact" in found.text and found.warning
     assert which_to_believe(-0.9, 0.0)[0] == "ST"
@@ -68,7 +122,7 @@ def test_heavy_tails_and_contact_loss_make_delta_the_one_to_believe():
 
 def test_surrogate_below_q2_09_is_untrusted_and_not_ranked():
     table = sobol([0.6, 0.4, 0.2]).assign(q2=0.62, method="pce")
-    (found,) = surrogate_findings(CONFIG, None, {"surrogate": table})
+    (found,) = surrogate_findings(as_spec(CONFIG), None, {"surrogate": table})
     assert "untrusted" in found.text and "Q² = 0.62 < 0.9" in found.text and found.warning
-    (found,) = surrogate_findings(CONFIG, None, {"surrogate": table.assign(q2=0.97)})
+    (found,) = surrogate_findings(as_spec(CONFIG), None, {"surrogate": table.assign(q2=0.97)})
     assert "ranks the parameters" in found.text and found.text.index("x1") < found.text.index("x3")

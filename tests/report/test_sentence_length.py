@@ -32,6 +32,60 @@ from corrugation.study.sensitivity import sobol_table, variance_share_table
 from corrugation.study.space import from_unit, unit_problem
 from corrugation.study.spec import study_grid_factors
 
+
+def as_spec(config):
+    """A test's config dict (or a spec) as the `StudySpec` the library takes."""
+    from corrugation.study.spec import StudySpec
+
+    if isinstance(config, StudySpec):
+        return config
+    import copy
+
+    from corrugation.study.load import load_study
+
+    if config and {"study", "base"} <= set(config):
+        return load_study(copy.deepcopy(dict(config)))
+    return _partial(config or {})
+
+
+def _partial(config):
+    """A hand-built part of a config (what a report test needs) as a spec-shaped record:
+    only the keys it gives, the others empty."""
+    from types import SimpleNamespace
+
+    from corrugation.study.spec import Designs, GridDesign, OatDesign, SobolDesign
+
+    designs = config.get("designs", {})
+    sobol = designs.get("sobol")
+    return SimpleNamespace(
+        study=config.get("study", ""),
+        model=config.get("model", ""),
+        outputs=tuple(config.get("outputs", ())),
+        parameters=dict.fromkeys(config.get("parameters", {})),  # names only
+        given_base=dict(config.get("base", {})),
+        designs=Designs(
+            oat=OatDesign(designs["oat"]["levels"]) if "oat" in designs else None,
+            grid=GridDesign(designs["grid"]["factors"]) if "grid" in designs else None,
+            sobol=SobolDesign(
+                sobol["n"], sobol.get("second_order", False), sobol.get("seed"), sobol.get("until")
+            )
+            if sobol
+            else None,  # fmt: skip
+        ),
+        variants={},
+        fixed=SimpleNamespace(overrides={}),
+        calibration=None,
+        histories=(),
+        raw=config,
+    )
+
+
+def _minimal():
+    return {"study": "t", "model": "ishigami", "parameters": {"x1": {"min": 0.0, "max": 1.0}},
+            "base": {"x1": 0.5, "x2": 0.0, "x3": 0.0}, "outputs": ["y"],
+            "designs": {"oat": {"levels": {"x1": [0.0, 1.0]}}}}  # fmt: skip
+
+
 REPO = Path(__file__).resolve().parents[2]
 MAX_WORDS = 60
 assert MAX_SENTENCE_WORDS == MAX_WORDS  # the bound the finders keep to
@@ -59,7 +113,7 @@ def toy_results(design: pd.DataFrame) -> pd.DataFrame:
 
 
 def critical_tables(config: dict, results: pd.DataFrame) -> dict[str, pd.DataFrame]:
-    other = grid_other_factors(study_grid_factors(config))
+    other = grid_other_factors(study_grid_factors(as_spec(config)))
     critical = critical_speed_table(results[results["design"] == "grid"], OUTPUTS, other)
     return {"critical_speed": critical, "critical_speed_fit": resonance_fit_table(critical, other)}
 
@@ -78,15 +132,18 @@ def default_content(synthetic_study) -> ReportContent:
     from corrugation.report.content import read_content
 
     return read_content(
-        synthetic_study["config"], synthetic_study["results"], synthetic_study["tables"], None
+        as_spec(synthetic_study["config"]),
+        synthetic_study["results"],
+        synthetic_study["tables"],
+        None,
     )
 
 
 def paper_content() -> ReportContent:
     config = config_of("paper.yaml")
-    results = toy_results(build_design(config))
-    tables = paper_tables(results, config) | critical_tables(config, results)
-    return collect_content(config, results, tables, None)
+    results = toy_results(build_design(as_spec(config)))
+    tables = paper_tables(results, as_spec(config).variants) | critical_tables(config, results)
+    return collect_content(as_spec(config), results, tables, None)
 
 
 def track_content() -> ReportContent:
@@ -99,7 +156,7 @@ def track_content() -> ReportContent:
     sobol = sobol_table(results, parameters, OUTPUTS, second_order=True, seed=1,
                         num_resamples=50)  # fmt: skip
     tables = {"sobol": sobol, "variance_share": variance_share_table(sobol)}
-    return collect_content(config, results, tables, None)
+    return collect_content(as_spec(config), results, tables, None)
 
 
 def calibration_content() -> ReportContent:
@@ -146,8 +203,8 @@ def calibration_content() -> ReportContent:
     tables["calibration_verdict"] = verdict_table(
         tables, len(section["targets"]), section["tolerance_pct"]
     )
-    results = toy_results(build_design(config))
-    return collect_content(config, results, tables, None)
+    results = toy_results(build_design(as_spec(config)))
+    return collect_content(as_spec(config), results, tables, None)
 
 
 @pytest.fixture(scope="module")

@@ -4,6 +4,7 @@ the cache keys of the refinement, and the variance share of a group of Sobol' fa
 from __future__ import annotations
 
 import copy
+import dataclasses
 import re
 from pathlib import Path
 
@@ -15,14 +16,69 @@ from test_config import DELETE, validated, with_change
 
 from corrugation.report.findings.calibration import calibration_sentences
 from corrugation.scenario import ModelParameters
+from corrugation.study import spec as spec_module
 from corrugation.study.calibration.design import sample_box
 from corrugation.study.calibration.misfit import influence, misfit, relative_residuals
 from corrugation.study.calibration_verdict import verdict_table
 from corrugation.study.design import build_design
 from corrugation.study.errors import ConfigError
 from corrugation.study.factors import factor_value
-from corrugation.study.identity import design_settings, run_id, run_settings
+from corrugation.study.identity import run_id, run_settings
 from corrugation.study.sensitivity import group_shares
+
+
+def as_spec(config):
+    """A test's config dict (or a spec) as the `StudySpec` the library takes."""
+    from corrugation.study.spec import StudySpec
+
+    if isinstance(config, StudySpec):
+        return config
+    import copy
+
+    from corrugation.study.load import load_study
+
+    if config and {"study", "base"} <= set(config):
+        return load_study(copy.deepcopy(dict(config)))
+    return _partial(config or {})
+
+
+def _partial(config):
+    """A hand-built part of a config (what a report test needs) as a spec-shaped record:
+    only the keys it gives, the others empty."""
+    from types import SimpleNamespace
+
+    from corrugation.study.spec import Designs, GridDesign, OatDesign, SobolDesign
+
+    designs = config.get("designs", {})
+    sobol = designs.get("sobol")
+    return SimpleNamespace(
+        study=config.get("study", ""),
+        model=config.get("model", ""),
+        outputs=tuple(config.get("outputs", ())),
+        parameters=dict.fromkeys(config.get("parameters", {})),  # names only
+        given_base=dict(config.get("base", {})),
+        designs=Designs(
+            oat=OatDesign(designs["oat"]["levels"]) if "oat" in designs else None,
+            grid=GridDesign(designs["grid"]["factors"]) if "grid" in designs else None,
+            sobol=SobolDesign(
+                sobol["n"], sobol.get("second_order", False), sobol.get("seed"), sobol.get("until")
+            )
+            if sobol
+            else None,  # fmt: skip
+        ),
+        variants={},
+        fixed=SimpleNamespace(overrides={}),
+        calibration=None,
+        histories=(),
+        raw=config,
+    )
+
+
+def _minimal():
+    return {"study": "t", "model": "ishigami", "parameters": {"x1": {"min": 0.0, "max": 1.0}},
+            "base": {"x1": 0.5, "x2": 0.0, "x3": 0.0}, "outputs": ["y"],
+            "designs": {"oat": {"levels": {"x1": [0.0, 1.0]}}}}  # fmt: skip
+
 
 K_S = "supports.stiffness_n_per_m"
 C_S = "supports.damping_n_s_per_m"
@@ -203,8 +259,10 @@ def test_a_misfit_that_is_not_finite_is_not_called_a_failed_run():
         for i in range(8) for t in section["targets"]
     ]  # fmt: skip
     tiny = section | {"targets": [t | {"value": 1e-10} for t in section["targets"]]}
+    spec = as_spec(validated(calibration()))
+    spec = dataclasses.replace(spec, calibration=spec_module._calibration(tiny))
     with pytest.raises(ValueError, match="no calibration sample has a finite misfit though "):
-        calibrate({"calibration": tiny}, pd.DataFrame(rows), None)
+        calibrate(spec, pd.DataFrame(rows), None)
 
 
 def test_a_calibrated_parameter_also_in_fixed_params_is_refused():
@@ -245,7 +303,7 @@ def test_rows_are_every_target_at_every_sample_and_keyed_like_the_refinement():
     """design_index is the sample, sweep the target; a sample row's run_id is the key
     the refinement computes for the same point, so its evaluations hit the cache."""
     config = validated(calibration())
-    table = build_design(design_settings(config))
+    table = build_design(as_spec(config))
     rows = table[table["design"] == "calibration"]
     assert len(rows) == 8 * 2
     assert list(rows["design_index"]) == [i for i in range(8) for _ in range(2)]
@@ -253,7 +311,7 @@ def test_rows_are_every_target_at_every_sample_and_keyed_like_the_refinement():
     assert rows[K_S].between(5.0e6, 2.0e7).all() and rows[C_S].between(1.0e4, 4.0e4).all()
     assert rows.groupby("design_index")[K_S].nunique().eq(1).all()
     assert rows[K_S].nunique() == 8
-    settings = run_settings(config)
+    settings = run_settings(as_spec(config))
     inputs = ["depth_mm", "wavelength_m", "axle_load_t", "speed_kmh", K_S, C_S]
     for row in rows.to_dict("records"):
         point = {name: float(row[name]) for name in inputs}
@@ -263,8 +321,8 @@ def test_rows_are_every_target_at_every_sample_and_keyed_like_the_refinement():
 def test_the_sample_is_a_scrambled_sobol_sequence_over_the_box():
     """Log-uniform in log space, uniform in the value: every one of n equal bins of the
     unit coordinate holds exactly one of n points (a (0, m, 1)-net in each axis)."""
-    section = validated(with_change(calibration(), "calibration.samples", 16))["calibration"]
-    points = sample_box(section)
+    section = as_spec(validated(with_change(calibration(), "calibration.samples", 16)))
+    points = sample_box(section.calibration)
     unit_ks = np.log(points[K_S] / 5.0e6) / np.log(4.0)
     unit_cs = (points[C_S] - 1.0e4) / 3.0e4
     for unit in (unit_ks, unit_cs):
@@ -378,7 +436,7 @@ def _readme_yaml(section: str) -> list[dict]:
 def test_the_readme_calibration_example_is_a_valid_study():
     (example,) = _readme_yaml("Calibrating")
     config = validated(example)
-    assert len(build_design(design_settings(config))) == 64 * 2
+    assert len(build_design(as_spec(config))) == 64 * 2
 
 
 def test_the_readme_factor_example_gives_numbers():

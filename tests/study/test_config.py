@@ -25,6 +25,60 @@ from corrugation.study.load import load_study
 from corrugation.study.schema import with_yaml12_numbers
 from corrugation.study.strict_yaml import check_yaml_file
 
+
+def as_spec(config):
+    """A test's config dict (or a spec) as the `StudySpec` the library takes."""
+    from corrugation.study.spec import StudySpec
+
+    if isinstance(config, StudySpec):
+        return config
+    import copy
+
+    from corrugation.study.load import load_study
+
+    if config and {"study", "base"} <= set(config):
+        return load_study(copy.deepcopy(dict(config)))
+    return _partial(config or {})
+
+
+def _partial(config):
+    """A hand-built part of a config (what a report test needs) as a spec-shaped record:
+    only the keys it gives, the others empty."""
+    from types import SimpleNamespace
+
+    from corrugation.study.spec import Designs, GridDesign, OatDesign, SobolDesign
+
+    designs = config.get("designs", {})
+    sobol = designs.get("sobol")
+    return SimpleNamespace(
+        study=config.get("study", ""),
+        model=config.get("model", ""),
+        outputs=tuple(config.get("outputs", ())),
+        parameters=dict.fromkeys(config.get("parameters", {})),  # names only
+        given_base=dict(config.get("base", {})),
+        designs=Designs(
+            oat=OatDesign(designs["oat"]["levels"]) if "oat" in designs else None,
+            grid=GridDesign(designs["grid"]["factors"]) if "grid" in designs else None,
+            sobol=SobolDesign(
+                sobol["n"], sobol.get("second_order", False), sobol.get("seed"), sobol.get("until")
+            )
+            if sobol
+            else None,  # fmt: skip
+        ),
+        variants={},
+        fixed=SimpleNamespace(overrides={}),
+        calibration=None,
+        histories=(),
+        raw=config,
+    )
+
+
+def _minimal():
+    return {"study": "t", "model": "ishigami", "parameters": {"x1": {"min": 0.0, "max": 1.0}},
+            "base": {"x1": 0.5, "x2": 0.0, "x3": 0.0}, "outputs": ["y"],
+            "designs": {"oat": {"levels": {"x1": [0.0, 1.0]}}}}  # fmt: skip
+
+
 SCHEMA = str(Path(__file__).resolve().parents[2] / "workflow" / "schemas" / "config.schema.yaml")
 
 
@@ -517,7 +571,7 @@ def test_three_spellings_of_a_number_give_the_same_design_and_run_ids():
         }
         config["fixed"] = {"params": {"supports": {"stiffness_n_per_m": spelling}}}
         config["histories"] = []
-        return build_design(validated(config))
+        return build_design(as_spec(validated(config)))
 
     first = design("5.0e6")
     assert first["supports.ballast_stiffness_n_per_m"].iloc[0] == 5e6

@@ -11,21 +11,74 @@ from corrugation.study.identity import run_id, run_settings
 from corrugation.study.space import to_unit
 
 
+def as_spec(config):
+    """A test's config dict (or a spec) as the `StudySpec` the library takes."""
+    from corrugation.study.spec import StudySpec
+
+    if isinstance(config, StudySpec):
+        return config
+    import copy
+
+    from corrugation.study.load import load_study
+
+    if config and {"study", "base"} <= set(config):
+        return load_study(copy.deepcopy(dict(config)))
+    return _partial(config or {})
+
+
+def _partial(config):
+    """A hand-built part of a config (what a report test needs) as a spec-shaped record:
+    only the keys it gives, the others empty."""
+    from types import SimpleNamespace
+
+    from corrugation.study.spec import Designs, GridDesign, OatDesign, SobolDesign
+
+    designs = config.get("designs", {})
+    sobol = designs.get("sobol")
+    return SimpleNamespace(
+        study=config.get("study", ""),
+        model=config.get("model", ""),
+        outputs=tuple(config.get("outputs", ())),
+        parameters=dict.fromkeys(config.get("parameters", {})),  # names only
+        given_base=dict(config.get("base", {})),
+        designs=Designs(
+            oat=OatDesign(designs["oat"]["levels"]) if "oat" in designs else None,
+            grid=GridDesign(designs["grid"]["factors"]) if "grid" in designs else None,
+            sobol=SobolDesign(
+                sobol["n"], sobol.get("second_order", False), sobol.get("seed"), sobol.get("until")
+            )
+            if sobol
+            else None,  # fmt: skip
+        ),
+        variants={},
+        fixed=SimpleNamespace(overrides={}),
+        calibration=None,
+        histories=(),
+        raw=config,
+    )
+
+
+def _minimal():
+    return {"study": "t", "model": "ishigami", "parameters": {"x1": {"min": 0.0, "max": 1.0}},
+            "base": {"x1": 0.5, "x2": 0.0, "x3": 0.0}, "outputs": ["y"],
+            "designs": {"oat": {"levels": {"x1": [0.0, 1.0]}}}}  # fmt: skip
+
+
 def test_row_counts_follow_salib():
     """Sobol': n (D + 2) without second order, n (2D + 2) with; Morris: r (D + 1)."""
     config = validated(vehicle())
-    table = build_design(config)
+    table = build_design(as_spec(config))
     counts = table.groupby("design").size().to_dict()
     assert counts == {"oat": 2, "grid": 4, "sobol": 8 * (4 + 2), "morris": 4 * (4 + 1)}
     second = validated(with_change(vehicle(), "designs.sobol.second_order", True))
-    assert (build_design(second)["design"] == "sobol").sum() == 8 * (2 * 4 + 2)
+    assert (build_design(as_spec(second))["design"] == "sobol").sum() == 8 * (2 * 4 + 2)
     assert list(table.columns[:4]) == ["run_id", "design", "design_index", "sweep"]
 
 
 def test_samples_lie_in_the_ranges_and_unsampled_inputs_at_base():
     config = validated(with_change(vehicle(), "parameters.axle_load_t", {"min": 12, "max": 13}))
     del config["parameters"]["speed_kmh"]
-    table = build_design(config)
+    table = build_design(as_spec(config))
     sampled = table[table["design"].isin(["sobol", "morris"])]
     unit = to_unit(sampled, config["parameters"])
     assert (unit >= 0).all() and (unit <= 1).all()
@@ -34,7 +87,7 @@ def test_samples_lie_in_the_ranges_and_unsampled_inputs_at_base():
 
 
 def test_grid_is_the_full_factorial_with_the_last_factor_fastest():
-    table = build_design(validated(vehicle()))
+    table = build_design(as_spec(validated(vehicle())))
     grid = table[table["design"] == "grid"]
     assert grid[["wavelength_m", "speed_kmh"]].to_numpy().tolist() == [
         [0.2, 50.0], [0.2, 100.0], [1.0, 50.0], [1.0, 100.0]
@@ -44,21 +97,21 @@ def test_grid_is_the_full_factorial_with_the_last_factor_fastest():
 
 def test_doubling_sobol_n_keeps_the_first_samples():
     """Sobol' sequences extend: n = 16 begins with the runs of n = 8 (so they are reused)."""
-    small = build_design(validated(ishigami()))
-    large = build_design(validated(with_change(ishigami(), "designs.sobol.n", 16)))
+    small = build_design(as_spec(validated(ishigami())))
+    large = build_design(as_spec(validated(with_change(ishigami(), "designs.sobol.n", 16))))
     assert list(large["run_id"][: len(small)]) == list(small["run_id"])
 
 
 def test_same_config_same_design_and_seed_matters():
-    a = build_design(validated(vehicle()))
-    b = build_design(validated(vehicle()))
+    a = build_design(as_spec(validated(vehicle())))
+    b = build_design(as_spec(validated(vehicle())))
     assert a.equals(b)
-    c = build_design(validated(with_change(vehicle(), "designs.morris.seed", 99)))
+    c = build_design(as_spec(validated(with_change(vehicle(), "designs.morris.seed", 99))))
     assert not a[a["design"] == "morris"]["run_id"].equals(c[c["design"] == "morris"]["run_id"])
 
 
 def test_run_id_rounds_floats_canonically():
-    settings = run_settings(validated(vehicle()))
+    settings = run_settings(as_spec(validated(vehicle())))
     inputs = {"depth_mm": 0.5, "wavelength_m": 0.2, "axle_load_t": 14.875, "speed_kmh": 100}
     same = {"speed_kmh": 100.0, "axle_load_t": np.float64(14.875), "wavelength_m": 0.2,
             "depth_mm": 1 / 2}  # fmt: skip
@@ -76,8 +129,8 @@ def test_run_id_rounds_floats_canonically():
     ],  # fmt: skip
 )
 def test_run_id_depends_on_the_fixed_settings(path, value):
-    base = build_design(validated(vehicle()))["run_id"]
-    changed = build_design(validated(with_change(vehicle(), path, value)))["run_id"]
+    base = build_design(as_spec(validated(vehicle())))["run_id"]
+    changed = build_design(as_spec(validated(with_change(vehicle(), path, value))))["run_id"]
     assert not set(base) & set(changed)
 
 
@@ -88,8 +141,8 @@ def test_an_override_that_restates_a_default_changes_nothing():
     restated = with_change(
         vehicle(), "fixed", {"params": {"supports": {"stiffness_n_per_m": default}}}
     )
-    assert build_design(validated(restated))["run_id"].equals(
-        build_design(validated(vehicle()))["run_id"]
+    assert build_design(as_spec(validated(restated)))["run_id"].equals(
+        build_design(as_spec(validated(vehicle())))["run_id"]
     )
 
 
@@ -97,6 +150,6 @@ def test_run_id_includes_the_model_version(monkeypatch):
     import corrugation.study.identity as design
 
     config = validated(vehicle())
-    before = build_design(config)["run_id"]
+    before = build_design(as_spec(config))["run_id"]
     monkeypatch.setattr(design, "MODEL_VERSION", "999")
-    assert not set(build_design(config)["run_id"]) & set(before)
+    assert not set(build_design(as_spec(config))["run_id"]) & set(before)

@@ -15,6 +15,60 @@ from corrugation.study.settings import design_base, study_inputs
 from corrugation.study.shard_run import run_shard
 from corrugation.study.shards import write_design
 
+
+def as_spec(config):
+    """A test's config dict (or a spec) as the `StudySpec` the library takes."""
+    from corrugation.study.spec import StudySpec
+
+    if isinstance(config, StudySpec):
+        return config
+    import copy
+
+    from corrugation.study.load import load_study
+
+    if config and {"study", "base"} <= set(config):
+        return load_study(copy.deepcopy(dict(config)))
+    return _partial(config or {})
+
+
+def _partial(config):
+    """A hand-built part of a config (what a report test needs) as a spec-shaped record:
+    only the keys it gives, the others empty."""
+    from types import SimpleNamespace
+
+    from corrugation.study.spec import Designs, GridDesign, OatDesign, SobolDesign
+
+    designs = config.get("designs", {})
+    sobol = designs.get("sobol")
+    return SimpleNamespace(
+        study=config.get("study", ""),
+        model=config.get("model", ""),
+        outputs=tuple(config.get("outputs", ())),
+        parameters=dict.fromkeys(config.get("parameters", {})),  # names only
+        given_base=dict(config.get("base", {})),
+        designs=Designs(
+            oat=OatDesign(designs["oat"]["levels"]) if "oat" in designs else None,
+            grid=GridDesign(designs["grid"]["factors"]) if "grid" in designs else None,
+            sobol=SobolDesign(
+                sobol["n"], sobol.get("second_order", False), sobol.get("seed"), sobol.get("until")
+            )
+            if sobol
+            else None,  # fmt: skip
+        ),
+        variants={},
+        fixed=SimpleNamespace(overrides={}),
+        calibration=None,
+        histories=(),
+        raw=config,
+    )
+
+
+def _minimal():
+    return {"study": "t", "model": "ishigami", "parameters": {"x1": {"min": 0.0, "max": 1.0}},
+            "base": {"x1": 0.5, "x2": 0.0, "x3": 0.0}, "outputs": ["y"],
+            "designs": {"oat": {"levels": {"x1": [0.0, 1.0]}}}}  # fmt: skip
+
+
 K_S = "supports.stiffness_n_per_m"
 C_S = "supports.damping_n_s_per_m"
 
@@ -37,7 +91,7 @@ def test_factor_columns_follow_the_inputs_and_base_defaults_to_the_model():
     defaults = ModelParameters()
     assert base[K_S] == defaults.supports.stiffness_n_per_m
     assert base[C_S] == defaults.supports.damping_n_s_per_m
-    table = build_design(config)
+    table = build_design(as_spec(config))
     assert list(table.columns[-3:]) == list(names[4:])
     sobol = table[table["design"] == "sobol"]
     assert sobol[K_S].between(0.55e7, 2.2e7).all()
@@ -49,10 +103,10 @@ def test_factor_columns_follow_the_inputs_and_base_defaults_to_the_model():
 
 def test_a_factor_at_its_default_hashes_like_no_factor():
     """The hash covers the full parameters, so the cache serves such runs."""
-    plain = build_design(validated(vehicle()))
+    plain = build_design(as_spec(validated(vehicle())))
     config = vehicle()
     config["designs"]["grid"]["factors"][K_S] = [ModelParameters().supports.stiffness_n_per_m]
-    with_factor = build_design(validated(config))
+    with_factor = build_design(as_spec(validated(config)))
     for design in ("oat", "grid"):
         a = plain.loc[plain["design"] == design, "run_id"].tolist()
         b = with_factor.loc[with_factor["design"] == design, "run_id"].tolist()
@@ -60,11 +114,11 @@ def test_a_factor_at_its_default_hashes_like_no_factor():
     # ...and the same value set through fixed.params hashes alike too
     inputs = {"depth_mm": 0.5, "wavelength_m": 0.2, "axle_load_t": 14.875, "speed_kmh": 100.0}
     fixed = with_change(vehicle(), "fixed", {"params": {"supports": {"stiffness_n_per_m": 2e7}}})
-    assert run_id(inputs, run_settings(validated(fixed))) == run_id(
-        inputs | {K_S: 2e7}, run_settings(validated(vehicle()))
+    assert run_id(inputs, run_settings(as_spec(validated(fixed)))) == run_id(
+        inputs | {K_S: 2e7}, run_settings(as_spec(validated(vehicle())))
     )
-    assert run_id(inputs | {K_S: 2e7}, run_settings(validated(vehicle()))) != run_id(
-        inputs, run_settings(validated(vehicle()))
+    assert run_id(inputs | {K_S: 2e7}, run_settings(as_spec(validated(vehicle())))) != run_id(
+        inputs, run_settings(as_spec(validated(vehicle())))
     )
 
 
@@ -128,7 +182,7 @@ def test_a_shard_runs_each_row_with_its_own_parameters(tmp_path):
     config["fixed"] = {"discretisation": "paper", "contact": "linear"}
     config["designs"] = {"grid": {"factors": {"speed_kmh": [100.0], K_S: [0.6e7, 2.2e7]}}}
     config = validated(config)
-    design = write_design(config, tmp_path / "design.parquet")
+    design = write_design(as_spec(config), tmp_path / "design.parquet")
     out = tmp_path / "shard.parquet"
     run_shard(tmp_path / "design.parquet", 0, "vehicle_track", config["fixed"],
               tmp_path / "cache", out)  # fmt: skip

@@ -28,6 +28,60 @@ from corrugation.study.shard_run import run_shard
 from corrugation.study.shards import count_distinct_runs, shard_count, shard_name, write_design
 from corrugation.study.strict_yaml import check_yaml_file
 
+
+def as_spec(config):
+    """A test's config dict (or a spec) as the `StudySpec` the library takes."""
+    from corrugation.study.spec import StudySpec
+
+    if isinstance(config, StudySpec):
+        return config
+    import copy
+
+    from corrugation.study.load import load_study
+
+    if config and {"study", "base"} <= set(config):
+        return load_study(copy.deepcopy(dict(config)))
+    return _partial(config or {})
+
+
+def _partial(config):
+    """A hand-built part of a config (what a report test needs) as a spec-shaped record:
+    only the keys it gives, the others empty."""
+    from types import SimpleNamespace
+
+    from corrugation.study.spec import Designs, GridDesign, OatDesign, SobolDesign
+
+    designs = config.get("designs", {})
+    sobol = designs.get("sobol")
+    return SimpleNamespace(
+        study=config.get("study", ""),
+        model=config.get("model", ""),
+        outputs=tuple(config.get("outputs", ())),
+        parameters=dict.fromkeys(config.get("parameters", {})),  # names only
+        given_base=dict(config.get("base", {})),
+        designs=Designs(
+            oat=OatDesign(designs["oat"]["levels"]) if "oat" in designs else None,
+            grid=GridDesign(designs["grid"]["factors"]) if "grid" in designs else None,
+            sobol=SobolDesign(
+                sobol["n"], sobol.get("second_order", False), sobol.get("seed"), sobol.get("until")
+            )
+            if sobol
+            else None,  # fmt: skip
+        ),
+        variants={},
+        fixed=SimpleNamespace(overrides={}),
+        calibration=None,
+        histories=(),
+        raw=config,
+    )
+
+
+def _minimal():
+    return {"study": "t", "model": "ishigami", "parameters": {"x1": {"min": 0.0, "max": 1.0}},
+            "base": {"x1": 0.5, "x2": 0.0, "x3": 0.0}, "outputs": ["y"],
+            "designs": {"oat": {"levels": {"x1": [0.0, 1.0]}}}}  # fmt: skip
+
+
 ISHIGAMI_METRICS = {"y": 1.5, "wall_s": 1e-6}
 
 
@@ -35,7 +89,7 @@ ISHIGAMI_METRICS = {"y": 1.5, "wall_s": 1e-6}
 def study(tmp_path):
     """An Ishigami design of 40 distinct runs in 4 shards."""
     config = validated(with_change(ishigami_config(), "shard_size", 10))
-    write_design(config, tmp_path / "design.parquet")
+    write_design(as_spec(config), tmp_path / "design.parquet")
     return config, tmp_path
 
 
@@ -136,7 +190,7 @@ def test_a_hand_edited_design_is_refused_naming_the_row(study):
 
 def test_a_design_made_with_other_fixed_settings_is_refused(tmp_path):
     config = validated(vehicle())
-    write_design(config, tmp_path / "design.parquet")
+    write_design(as_spec(config), tmp_path / "design.parquet")
     other = dict(config["fixed"]) | {"contact": "hertz"}
     with pytest.raises(ValueError, match="row 0 .* has run_id"):
         run_shard(tmp_path / "design.parquet", 0, "vehicle_track", other, tmp_path / "cache",
@@ -156,17 +210,17 @@ def ignored_factor() -> dict:
 @pytest.mark.parametrize("make", [vehicle, ishigami_config, ignored_factor])
 def test_the_cheap_counts_agree_with_the_design(make):
     config = validated(make())
-    design = build_design(config)
+    design = build_design(as_spec(config))
     assert design_row_count(config) == len(design)
-    assert count_distinct_runs(config) == design["run_id"].nunique()
+    assert count_distinct_runs(as_spec(config)) == design["run_id"].nunique()
 
 
 def test_the_shard_count_comes_from_the_design_footer_when_it_was_made_from_this_config(study):
     config, root = study
     assert read_footer(root / "design.parquet")["n_shards"] == "4"
-    assert shard_count(config, root / "design.parquet") == 4
+    assert shard_count(as_spec(config), root / "design.parquet") == 4
     other = validated(with_change(ishigami_config(), "shard_size", 20))
-    assert shard_count(other, root / "design.parquet") == 2  # another config: counted
+    assert shard_count(as_spec(other), root / "design.parquet") == 2  # another config: counted
 
 
 def test_a_parse_with_the_design_made_samples_nothing(study, monkeypatch):
@@ -178,7 +232,7 @@ def test_a_parse_with_the_design_made_samples_nothing(study, monkeypatch):
         raise AssertionError("the design was sampled at parse time")
 
     monkeypatch.setattr(shards, "_design_frames", no_sampling)
-    assert shard_count(config, root / "design.parquet") == 4
+    assert shard_count(as_spec(config), root / "design.parquet") == 4
 
 
 def test_shard_names_are_unbounded():

@@ -26,6 +26,60 @@ from corrugation.study.paper import (
     verdict,
 )
 
+
+def as_spec(config):
+    """A test's config dict (or a spec) as the `StudySpec` the library takes."""
+    from corrugation.study.spec import StudySpec
+
+    if isinstance(config, StudySpec):
+        return config
+    import copy
+
+    from corrugation.study.load import load_study
+
+    if config and {"study", "base"} <= set(config):
+        return load_study(copy.deepcopy(dict(config)))
+    return _partial(config or {})
+
+
+def _partial(config):
+    """A hand-built part of a config (what a report test needs) as a spec-shaped record:
+    only the keys it gives, the others empty."""
+    from types import SimpleNamespace
+
+    from corrugation.study.spec import Designs, GridDesign, OatDesign, SobolDesign
+
+    designs = config.get("designs", {})
+    sobol = designs.get("sobol")
+    return SimpleNamespace(
+        study=config.get("study", ""),
+        model=config.get("model", ""),
+        outputs=tuple(config.get("outputs", ())),
+        parameters=dict.fromkeys(config.get("parameters", {})),  # names only
+        given_base=dict(config.get("base", {})),
+        designs=Designs(
+            oat=OatDesign(designs["oat"]["levels"]) if "oat" in designs else None,
+            grid=GridDesign(designs["grid"]["factors"]) if "grid" in designs else None,
+            sobol=SobolDesign(
+                sobol["n"], sobol.get("second_order", False), sobol.get("seed"), sobol.get("until")
+            )
+            if sobol
+            else None,  # fmt: skip
+        ),
+        variants={},
+        fixed=SimpleNamespace(overrides={}),
+        calibration=None,
+        histories=(),
+        raw=config,
+    )
+
+
+def _minimal():
+    return {"study": "t", "model": "ishigami", "parameters": {"x1": {"min": 0.0, "max": 1.0}},
+            "base": {"x1": 0.5, "x2": 0.0, "x3": 0.0}, "outputs": ["y"],
+            "designs": {"oat": {"levels": {"x1": [0.0, 1.0]}}}}  # fmt: skip
+
+
 REPO = Path(__file__).resolve().parents[2]
 CLAIM_IDS = [
     "smooth_rail_disp",
@@ -55,7 +109,7 @@ def config() -> dict:
 def results(config) -> pd.DataFrame:
     """The paper study's design with a made-up response: linear in depth and axle load,
     a resonance hump at v = 250 λ (so the critical speed rises with wavelength)."""
-    table = build_design(config)
+    table = build_design(as_spec(config))
     hump = np.exp(-(((table["speed_kmh"] - F_RES_KMH_PER_M * table["wavelength_m"]) / 40) ** 2))
     table["static_rail_disp_mm"] = 0.13 * table["axle_load_t"]
     table["rail_disp_max_mm"] = (
@@ -143,7 +197,7 @@ def test_the_verdict_rule(paper, ours, paper_change, our_change, expected):
 
 
 def test_the_dt_sentence_says_whether_the_step_explains_the_paper(results, config):
-    sweep = dt_sweep_table(results, config)
+    sweep = dt_sweep_table(results, as_spec(config).variants)
     assert set(sweep["setting"]) == {*(n for n in config["variants"] if n.startswith("dt_")),
                                      "converged_linear"}  # fmt: skip
     text = paper_sentences({"paper_comparison": comparison_table(results),
@@ -151,14 +205,14 @@ def test_the_dt_sentence_says_whether_the_step_explains_the_paper(results, confi
     assert "does not explain" in text
     coarse = (results["variant"] == "dt_5ms") & (results["speed_kmh"] == 150.0)
     results.loc[coarse, "rail_disp_max_mm"] += 2.0  # now the step moves it by the gap
-    sweep = dt_sweep_table(results, config)
+    sweep = dt_sweep_table(results, as_spec(config).variants)
     text = paper_sentences({"paper_comparison": comparison_table(results),
                             "paper_dt_sweep": sweep})[-1]  # fmt: skip
     assert "could account" in text and "Δt = 5 ms at 150 km/h" in text
 
 
 def test_the_support_sentences_name_the_closest_value(results, config):
-    supports = support_sweep_table(results, config)
+    supports = support_sweep_table(results, as_spec(config).variants)
     assert set(supports["parameter"]) == {"supports.damping_n_s_per_m",
                                           "supports.stiffness_n_per_m"}  # fmt: skip
     stiff = (results["variant"] == "supports_stiffness") & np.isclose(
@@ -169,7 +223,7 @@ def test_the_support_sentences_name_the_closest_value(results, config):
     sentences = paper_sentences(
         {
             "paper_comparison": comparison_table(results),
-            "paper_supports": support_sweep_table(results, config),
+            "paper_supports": support_sweep_table(results, as_spec(config).variants),
         }
     )
     assert any("the closest, 5.5e6 N/m, is 0.00 mm RMS" in s for s in sentences)
@@ -270,12 +324,12 @@ def test_a_paper_check_the_config_check_accepts_draws_its_tables_and_figures():
     from corrugation.report.paper_figures import paper_figures
 
     config = validated(paper_study())
-    table = build_design(config)
+    table = build_design(as_spec(config))
     table["static_rail_disp_mm"] = 0.13 * table["axle_load_t"]
     hump = np.exp(-(((table["speed_kmh"] - F_RES_KMH_PER_M * table["wavelength_m"]) / 40) ** 2))
     table["rail_disp_max_mm"] = table["static_rail_disp_mm"] + 0.4 * table["depth_mm"] * hump
     table["dt_s"], table["elements_per_bay"], table["status"] = 1e-4, 2, "ok"
-    tables = paper_tables(table, config)
+    tables = paper_tables(table, as_spec(config).variants)
     assert len(paper_sentences(tables)) >= 3  # the rule, the verdicts, the headline, ...
     drawn = [name for name, _ in paper_figures(tables, config["fixed"]["params"])]
     assert "paper_speed" in drawn

@@ -14,6 +14,60 @@ from snakemake.utils import validate
 from corrugation.study import space
 from corrugation.study.design import build_design, verify_run_ids
 
+
+def as_spec(config):
+    """A test's config dict (or a spec) as the `StudySpec` the library takes."""
+    from corrugation.study.spec import StudySpec
+
+    if isinstance(config, StudySpec):
+        return config
+    import copy
+
+    from corrugation.study.load import load_study
+
+    if config and {"study", "base"} <= set(config):
+        return load_study(copy.deepcopy(dict(config)))
+    return _partial(config or {})
+
+
+def _partial(config):
+    """A hand-built part of a config (what a report test needs) as a spec-shaped record:
+    only the keys it gives, the others empty."""
+    from types import SimpleNamespace
+
+    from corrugation.study.spec import Designs, GridDesign, OatDesign, SobolDesign
+
+    designs = config.get("designs", {})
+    sobol = designs.get("sobol")
+    return SimpleNamespace(
+        study=config.get("study", ""),
+        model=config.get("model", ""),
+        outputs=tuple(config.get("outputs", ())),
+        parameters=dict.fromkeys(config.get("parameters", {})),  # names only
+        given_base=dict(config.get("base", {})),
+        designs=Designs(
+            oat=OatDesign(designs["oat"]["levels"]) if "oat" in designs else None,
+            grid=GridDesign(designs["grid"]["factors"]) if "grid" in designs else None,
+            sobol=SobolDesign(
+                sobol["n"], sobol.get("second_order", False), sobol.get("seed"), sobol.get("until")
+            )
+            if sobol
+            else None,  # fmt: skip
+        ),
+        variants={},
+        fixed=SimpleNamespace(overrides={}),
+        calibration=None,
+        histories=(),
+        raw=config,
+    )
+
+
+def _minimal():
+    return {"study": "t", "model": "ishigami", "parameters": {"x1": {"min": 0.0, "max": 1.0}},
+            "base": {"x1": 0.5, "x2": 0.0, "x3": 0.0}, "outputs": ["y"],
+            "designs": {"oat": {"levels": {"x1": [0.0, 1.0]}}}}  # fmt: skip
+
+
 REPO = Path(__file__).resolve().parents[2]
 SCHEMA = REPO / "workflow" / "schemas" / "config.schema.yaml"
 
@@ -45,11 +99,11 @@ def nudged(transform, ulps: int, seed: int):
 @pytest.mark.parametrize(("ulps", "seed"), [(1, 1), (4, 2)])
 def test_run_ids_survive_ulps_of_noise_in_the_sampler(monkeypatch, ulps, seed):
     config = default_config()
-    before = build_design(config)
+    before = build_design(as_spec(config))
     sampled = before["design"].isin(["sobol", "morris"])
     assert sampled.sum() > 600  # the test is about the sampled rows
     monkeypatch.setattr(space, "_transformed", nudged(space._transformed, ulps, seed))
-    after = build_design(config)
+    after = build_design(as_spec(config))
     same = (before["run_id"] == after["run_id"]).mean()
     assert same >= 0.999, f"{1 - same:.2%} of the run ids moved"
 
@@ -58,9 +112,9 @@ def test_without_the_rounding_one_ulp_moves_most_sampled_run_ids(monkeypatch):
     """The control: the test above can fail (the noise does reach the run ids)."""
     config = default_config()
     monkeypatch.setattr(space, "quantised", lambda values, lo, hi: values)
-    before = build_design(config)
+    before = build_design(as_spec(config))
     monkeypatch.setattr(space, "_transformed", nudged(space._transformed, 1, 3))
-    after = build_design(config)
+    after = build_design(as_spec(config))
     sampled = before["design"].isin(["sobol", "morris"])
     moved = (before["run_id"] != after["run_id"])[sampled].mean()
     assert moved > 0.5
@@ -70,7 +124,7 @@ def test_the_design_stores_what_is_hashed_and_run():
     """Sampled values carry at most SIGNIFICANT_DIGITS digits; the stored design's run
     ids verify from its own values."""
     config = default_config()
-    table = build_design(config)
+    table = build_design(as_spec(config))
     sampled = table[table["design"].isin(["sobol", "morris"])]
     for name in config["parameters"]:
         values = sampled[name].to_numpy()
@@ -78,7 +132,7 @@ def test_the_design_stores_what_is_hashed_and_run():
         assert all(float(text.format(v)) == v for v in values)
         spec = config["parameters"][name]
         assert values.min() >= spec["min"] and values.max() <= spec["max"]
-    verify_run_ids(table, config)
+    verify_run_ids(table, config["model"], config["fixed"])
 
 
 def test_quantised_keeps_a_bound_written_with_more_digits():

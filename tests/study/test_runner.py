@@ -23,6 +23,59 @@ from corrugation.study.shard_run import StorageError, run_shard
 from corrugation.study.shards import write_design
 
 
+def as_spec(config):
+    """A test's config dict (or a spec) as the `StudySpec` the library takes."""
+    from corrugation.study.spec import StudySpec
+
+    if isinstance(config, StudySpec):
+        return config
+    import copy
+
+    from corrugation.study.load import load_study
+
+    if config and {"study", "base"} <= set(config):
+        return load_study(copy.deepcopy(dict(config)))
+    return _partial(config or {})
+
+
+def _partial(config):
+    """A hand-built part of a config (what a report test needs) as a spec-shaped record:
+    only the keys it gives, the others empty."""
+    from types import SimpleNamespace
+
+    from corrugation.study.spec import Designs, GridDesign, OatDesign, SobolDesign
+
+    designs = config.get("designs", {})
+    sobol = designs.get("sobol")
+    return SimpleNamespace(
+        study=config.get("study", ""),
+        model=config.get("model", ""),
+        outputs=tuple(config.get("outputs", ())),
+        parameters=dict.fromkeys(config.get("parameters", {})),  # names only
+        given_base=dict(config.get("base", {})),
+        designs=Designs(
+            oat=OatDesign(designs["oat"]["levels"]) if "oat" in designs else None,
+            grid=GridDesign(designs["grid"]["factors"]) if "grid" in designs else None,
+            sobol=SobolDesign(
+                sobol["n"], sobol.get("second_order", False), sobol.get("seed"), sobol.get("until")
+            )
+            if sobol
+            else None,  # fmt: skip
+        ),
+        variants={},
+        fixed=SimpleNamespace(overrides={}),
+        calibration=None,
+        histories=(),
+        raw=config,
+    )
+
+
+def _minimal():
+    return {"study": "t", "model": "ishigami", "parameters": {"x1": {"min": 0.0, "max": 1.0}},
+            "base": {"x1": 0.5, "x2": 0.0, "x3": 0.0}, "outputs": ["y"],
+            "designs": {"oat": {"levels": {"x1": [0.0, 1.0]}}}}  # fmt: skip
+
+
 def test_ishigami_closed_form():
     """y(π/2, π/2, 1) = 1 + 7 + 0.1; y(0, x2, x3) = 7 sin² x2."""
     assert ishigami(math.pi / 2, math.pi / 2, 1.0) == pytest.approx(8.1, abs=1e-12)
@@ -34,7 +87,7 @@ def study(tmp_path):
     """An Ishigami design with 40 runs in 4 shards, and where its files go."""
     config = validated(with_change(ishigami_config(), "shard_size", 10))
     design = tmp_path / "design.parquet"
-    write_design(config, design)
+    write_design(as_spec(config), design)
     return config, tmp_path
 
 
@@ -88,7 +141,7 @@ def test_a_raising_run_is_recorded_and_the_shard_goes_on(study, monkeypatch):
 def test_a_vehicle_run_that_raises_keeps_its_inputs_and_typed_columns(tmp_path, monkeypatch):
     config = validated(vehicle() | {"fixed": {"discretisation": "paper", "contact": "linear"}})
     config["designs"] = {"oat": {"levels": {"speed_kmh": [50.0, 100.0]}}}
-    write_design(config, tmp_path / "design.parquet")
+    write_design(as_spec(config), tmp_path / "design.parquet")
     monkeypatch.setenv(FAULT_ENV, "raise@speed_kmh>60")
     shard = tmp_path / "shard.parquet"
     run_shard(tmp_path / "design.parquet", 0, "vehicle_track", config["fixed"], tmp_path / "c",
@@ -209,7 +262,7 @@ def test_a_run_within_a_raised_study_budget_runs_in_its_shard_and_history(tmp_pa
         "designs": {"oat": {"levels": {"speed_kmh": [0.09]}}},
         "budget": {"max_steps": 250_000},
     })  # fmt: skip
-    write_design(config, tmp_path / "design.parquet")
+    write_design(as_spec(config), tmp_path / "design.parquet")
     shard = tmp_path / "shard.parquet"
     for budget, status in ((None, "failed"), (config["budget"], "ok")):
         run_shard(tmp_path / "design.parquet", 0, "vehicle_track", config["fixed"],

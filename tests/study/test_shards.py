@@ -16,6 +16,59 @@ from corrugation.study.shards import (
 )
 
 
+def as_spec(config):
+    """A test's config dict (or a spec) as the `StudySpec` the library takes."""
+    from corrugation.study.spec import StudySpec
+
+    if isinstance(config, StudySpec):
+        return config
+    import copy
+
+    from corrugation.study.load import load_study
+
+    if config and {"study", "base"} <= set(config):
+        return load_study(copy.deepcopy(dict(config)))
+    return _partial(config or {})
+
+
+def _partial(config):
+    """A hand-built part of a config (what a report test needs) as a spec-shaped record:
+    only the keys it gives, the others empty."""
+    from types import SimpleNamespace
+
+    from corrugation.study.spec import Designs, GridDesign, OatDesign, SobolDesign
+
+    designs = config.get("designs", {})
+    sobol = designs.get("sobol")
+    return SimpleNamespace(
+        study=config.get("study", ""),
+        model=config.get("model", ""),
+        outputs=tuple(config.get("outputs", ())),
+        parameters=dict.fromkeys(config.get("parameters", {})),  # names only
+        given_base=dict(config.get("base", {})),
+        designs=Designs(
+            oat=OatDesign(designs["oat"]["levels"]) if "oat" in designs else None,
+            grid=GridDesign(designs["grid"]["factors"]) if "grid" in designs else None,
+            sobol=SobolDesign(
+                sobol["n"], sobol.get("second_order", False), sobol.get("seed"), sobol.get("until")
+            )
+            if sobol
+            else None,  # fmt: skip
+        ),
+        variants={},
+        fixed=SimpleNamespace(overrides={}),
+        calibration=None,
+        histories=(),
+        raw=config,
+    )
+
+
+def _minimal():
+    return {"study": "t", "model": "ishigami", "parameters": {"x1": {"min": 0.0, "max": 1.0}},
+            "base": {"x1": 0.5, "x2": 0.0, "x3": 0.0}, "outputs": ["y"],
+            "designs": {"oat": {"levels": {"x1": [0.0, 1.0]}}}}  # fmt: skip
+
+
 @pytest.mark.parametrize(("n", "size", "expected"), [(0, 5, 0), (1, 5, 1), (10, 5, 2), (11, 5, 3),
                                                      (7, 1, 7), (7, 100, 1)])  # fmt: skip
 def test_shard_count_is_the_ceiling(n, size, expected):
@@ -35,8 +88,8 @@ def test_a_repeated_run_goes_to_the_shard_of_its_first_row():
 @pytest.mark.parametrize("size", [1, 3, 40, 1000])
 def test_the_count_matches_the_design(size):
     config = validated(with_change(vehicle(), "shard_size", size))
-    table = sharded_design(config)
-    assert shard_count(config) == table["shard"].max() + 1
+    table = sharded_design(as_spec(config))
+    assert shard_count(as_spec(config)) == table["shard"].max() + 1
     per_shard = table.drop_duplicates("run_id").groupby("shard").size()
     assert (per_shard.iloc[:-1] == size).all() and 1 <= per_shard.iloc[-1] <= size
     assert table.groupby("run_id")["shard"].nunique().max() == 1  # no run in two shards
@@ -44,8 +97,8 @@ def test_the_count_matches_the_design(size):
 
 def test_shard_size_one_is_one_run_per_job():
     config = validated(with_change(ishigami(), "shard_size", 1))
-    table = sharded_design(config)
-    assert shard_count(config) == table["run_id"].nunique() == 8 * (3 + 2)
+    table = sharded_design(as_spec(config))
+    assert shard_count(as_spec(config)) == table["run_id"].nunique() == 8 * (3 + 2)
 
 
 def test_names_and_paths():

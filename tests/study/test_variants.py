@@ -25,6 +25,60 @@ from corrugation.study.shard_run import run_shard
 from corrugation.study.shards import write_design
 from corrugation.study.spec import study_grid_factors, variant_fixed
 
+
+def as_spec(config):
+    """A test's config dict (or a spec) as the `StudySpec` the library takes."""
+    from corrugation.study.spec import StudySpec
+
+    if isinstance(config, StudySpec):
+        return config
+    import copy
+
+    from corrugation.study.load import load_study
+
+    if config and {"study", "base"} <= set(config):
+        return load_study(copy.deepcopy(dict(config)))
+    return _partial(config or {})
+
+
+def _partial(config):
+    """A hand-built part of a config (what a report test needs) as a spec-shaped record:
+    only the keys it gives, the others empty."""
+    from types import SimpleNamespace
+
+    from corrugation.study.spec import Designs, GridDesign, OatDesign, SobolDesign
+
+    designs = config.get("designs", {})
+    sobol = designs.get("sobol")
+    return SimpleNamespace(
+        study=config.get("study", ""),
+        model=config.get("model", ""),
+        outputs=tuple(config.get("outputs", ())),
+        parameters=dict.fromkeys(config.get("parameters", {})),  # names only
+        given_base=dict(config.get("base", {})),
+        designs=Designs(
+            oat=OatDesign(designs["oat"]["levels"]) if "oat" in designs else None,
+            grid=GridDesign(designs["grid"]["factors"]) if "grid" in designs else None,
+            sobol=SobolDesign(
+                sobol["n"], sobol.get("second_order", False), sobol.get("seed"), sobol.get("until")
+            )
+            if sobol
+            else None,  # fmt: skip
+        ),
+        variants={},
+        fixed=SimpleNamespace(overrides={}),
+        calibration=None,
+        histories=(),
+        raw=config,
+    )
+
+
+def _minimal():
+    return {"study": "t", "model": "ishigami", "parameters": {"x1": {"min": 0.0, "max": 1.0}},
+            "base": {"x1": 0.5, "x2": 0.0, "x3": 0.0}, "outputs": ["y"],
+            "designs": {"oat": {"levels": {"x1": [0.0, 1.0]}}}}  # fmt: skip
+
+
 REPO = Path(__file__).resolve().parents[2]
 SCHEMA = REPO / "workflow" / "schemas" / "config.schema.yaml"
 # The default study's run ids, pinned so that adding variants moves no hash, in parts that
@@ -71,7 +125,7 @@ def sha256_lines(lines) -> str:
 
 def test_default_study_run_ids_are_unchanged():
     config = load("config.yaml")
-    full = build_design(config)
+    full = build_design(as_spec(config))
     assert "variant" not in full
     # the pins are of the designs the default study had before its surrogate (issue 17):
     # adding a design leaves every other design's rows and run ids as they were
@@ -82,14 +136,14 @@ def test_default_study_run_ids_are_unchanged():
     inputs = table.loc[sampled, list(config["parameters"])].itertuples(index=False)
     rows = [" ".join(f"{value:.8g}" for value in row) for row in inputs]
     assert sha256_lines(rows) == DEFAULT_SAMPLED_INPUTS_SHA256
-    settings = canonical_json(run_settings(config))
+    settings = canonical_json(run_settings(as_spec(config)))
     assert sha256_lines([settings]) == DEFAULT_SETTINGS_SHA256
-    verify_run_ids(full, config)
+    verify_run_ids(full, config["model"], config["fixed"])
 
 
 def test_a_variant_without_overrides_hashes_like_the_study():
-    alone = build_design(small())
-    twice = build_design(small(same={}, hertz={"fixed": {"contact": "hertz"}}))
+    alone = build_design(as_spec(small()))
+    twice = build_design(as_spec(small(same={}, hertz={"fixed": {"contact": "hertz"}})))
     same = twice[twice["variant"] == "same"].drop(columns="variant").reset_index(drop=True)
     assert same.equals(alone)
     hertz = twice[twice["variant"] == "hertz"]
@@ -102,12 +156,12 @@ def test_a_variant_may_replace_the_designs_and_vary_a_factor():
     stay those of the plain runs; the factor at its default hashes like no factor."""
     damping = "supports.damping_n_s_per_m"
     grid = {"factors": {"speed_kmh": [50.0, 100.0], damping: [1.0e4, 2.0e4]}}
-    table = build_design(small(plain={}, sweep={"designs": {"grid": grid}}))
+    table = build_design(as_spec(small(plain={}, sweep={"designs": {"grid": grid}})))
     plain, sweep = table[table["variant"] == "plain"], table[table["variant"] == "sweep"]
     assert (plain[damping] == 2.0e4).all() and len(sweep) == 4
     at_default = sweep[sweep[damping] == 2.0e4].set_index("speed_kmh")["run_id"]
     assert at_default.to_dict() == plain.set_index("speed_kmh")["run_id"].to_dict()
-    assert study_grid_factors(small(plain={}, sweep={"designs": {"grid": grid}})) == [
+    assert study_grid_factors(as_spec(small(plain={}, sweep={"designs": {"grid": grid}}))) == [
         "speed_kmh",
         damping,
         "variant",
@@ -117,7 +171,7 @@ def test_a_variant_may_replace_the_designs_and_vary_a_factor():
 def test_variant_fixed_merges_params_group_by_group():
     config = small(soft={"fixed": {"params": {"supports": {"stiffness_n_per_m": 5.5e6}}}})
     config["fixed"]["params"] = {"supports": {"damping_n_s_per_m": 3.0e4}}
-    fixed = variant_fixed(config)["soft"]
+    fixed = variant_fixed(as_spec(config))["soft"]
     assert fixed["discretisation"] == "paper"
     assert fixed["params"] == {
         "supports": {"damping_n_s_per_m": 3.0e4, "stiffness_n_per_m": 5.5e6}
@@ -167,10 +221,10 @@ def test_a_shard_runs_each_row_with_its_variants_settings(tmp_path):
     steps = {"dt_s": 0.002, "elements_per_bay": 1}
     config = small(paper={}, fine={"fixed": {"discretisation": steps}})
     check_config(config)
-    design = write_design(config, tmp_path / "design.parquet")
+    design = write_design(as_spec(config), tmp_path / "design.parquet")
     out = tmp_path / "shard.parquet"
     run_shard(tmp_path / "design.parquet", 0, "vehicle_track", config["fixed"],
-              tmp_path / "cache", out, variants=variant_fixed(config))  # fmt: skip
+              tmp_path / "cache", out, variants=variant_fixed(as_spec(config)))  # fmt: skip
     runs = pd.read_parquet(out).set_index("run_id")
     for row in design.itertuples():
         scenario = Scenario(0.5, 0.2, 14.875, row.speed_kmh)

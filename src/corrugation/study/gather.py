@@ -87,7 +87,7 @@ def gather(
     that failed or does not resolve it."""
     design = read_parquet_checked(design_path, "design", [*DESIGN_COLUMNS, "shard"])
     if fixed is not None:
-        verify_run_ids(design, {"model": model, "fixed": fixed}, design_path, variants)
+        verify_run_ids(design, model, fixed, design_path, variants)
     runs = pd.concat([read_shard(p, model) for p in shard_paths], ignore_index=True)
     if runs["run_id"].duplicated().any():
         dup = runs.loc[runs["run_id"].duplicated(), "run_id"].iloc[0]

@@ -114,7 +114,7 @@ def run_shard(
     the cache, and a rerun reuses them.
     """
     design = read_parquet_checked(design_path, "design", [*DESIGN_COLUMNS, "shard"])
-    verify_run_ids(design, {"model": model, "fixed": fixed}, design_path, variants)
+    verify_run_ids(design, model, fixed, design_path, variants)
     rows = _shard_rows(design, shard, model)
     if rows.empty:
         raise ValueError(f"shard {shard} has no runs in {design_path}")
