@@ -4,58 +4,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from spec_helpers import as_spec
 from test_config import ishigami, validated, vehicle, with_change
 
 from corrugation.study.design import build_design
 from corrugation.study.identity import run_id, run_settings
 from corrugation.study.space import to_unit
-
-
-def as_spec(config):
-    """A test's config dict (or a spec) as the `StudySpec` the library takes."""
-    from corrugation.study.spec import StudySpec
-
-    if isinstance(config, StudySpec):
-        return config
-    import copy
-
-    from corrugation.study.load import load_study
-
-    if config and {"study", "base"} <= set(config):
-        return load_study(copy.deepcopy(dict(config)))
-    return _partial(config or {})
-
-
-def _partial(config):
-    """A hand-built part of a config (what a report test needs) as a spec-shaped record:
-    only the keys it gives, the others empty."""
-    from types import SimpleNamespace
-
-    from corrugation.study.spec import Designs, GridDesign, OatDesign, SobolDesign
-
-    designs = config.get("designs", {})
-    sobol = designs.get("sobol")
-    return SimpleNamespace(
-        study=config.get("study", ""),
-        model=config.get("model", ""),
-        outputs=tuple(config.get("outputs", ())),
-        parameters=dict.fromkeys(config.get("parameters", {})),  # names only
-        given_base=dict(config.get("base", {})),
-        designs=Designs(
-            oat=OatDesign(designs["oat"]["levels"]) if "oat" in designs else None,
-            grid=GridDesign(designs["grid"]["factors"]) if "grid" in designs else None,
-            sobol=SobolDesign(
-                sobol["n"], sobol.get("second_order", False), sobol.get("seed"), sobol.get("until")
-            )
-            if sobol
-            else None,  # fmt: skip
-        ),
-        variants={},
-        fixed=SimpleNamespace(overrides={}),
-        calibration=None,
-        histories=(),
-        raw=config,
-    )
 
 
 def _minimal():

@@ -12,6 +12,7 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
+from spec_helpers import as_spec
 from test_config import ishigami as ishigami_config
 from test_config import validated, vehicle, with_change
 
@@ -27,53 +28,6 @@ from corrugation.study.results_dir import check_results_dir
 from corrugation.study.shard_run import run_shard
 from corrugation.study.shards import count_distinct_runs, shard_count, shard_name, write_design
 from corrugation.study.strict_yaml import check_yaml_file
-
-
-def as_spec(config):
-    """A test's config dict (or a spec) as the `StudySpec` the library takes."""
-    from corrugation.study.spec import StudySpec
-
-    if isinstance(config, StudySpec):
-        return config
-    import copy
-
-    from corrugation.study.load import load_study
-
-    if config and {"study", "base"} <= set(config):
-        return load_study(copy.deepcopy(dict(config)))
-    return _partial(config or {})
-
-
-def _partial(config):
-    """A hand-built part of a config (what a report test needs) as a spec-shaped record:
-    only the keys it gives, the others empty."""
-    from types import SimpleNamespace
-
-    from corrugation.study.spec import Designs, GridDesign, OatDesign, SobolDesign
-
-    designs = config.get("designs", {})
-    sobol = designs.get("sobol")
-    return SimpleNamespace(
-        study=config.get("study", ""),
-        model=config.get("model", ""),
-        outputs=tuple(config.get("outputs", ())),
-        parameters=dict.fromkeys(config.get("parameters", {})),  # names only
-        given_base=dict(config.get("base", {})),
-        designs=Designs(
-            oat=OatDesign(designs["oat"]["levels"]) if "oat" in designs else None,
-            grid=GridDesign(designs["grid"]["factors"]) if "grid" in designs else None,
-            sobol=SobolDesign(
-                sobol["n"], sobol.get("second_order", False), sobol.get("seed"), sobol.get("until")
-            )
-            if sobol
-            else None,  # fmt: skip
-        ),
-        variants={},
-        fixed=SimpleNamespace(overrides={}),
-        calibration=None,
-        histories=(),
-        raw=config,
-    )
 
 
 def _minimal():
