@@ -40,7 +40,9 @@ def travel_m(params: ModelParameters, source: str = "fixed.params") -> float:
 
 def corner_travel_m(params: ModelParameters, where: str, corner: dict, raw: dict) -> float:
     """`travel_m` of a box's corner; `ConfigError` naming the factors of `where` (e.g.
-    `designs.grid.factors.rail.length_m = 20.0`) that leave no travel, not fixed.params."""
+    `designs.grid.factors.rail.length_m = 20.0`) that leave no travel, not fixed.params.
+    Validation stage (`config.check_config`): `raw` is the validated dict, before a spec
+    exists."""
     try:
         return run_path_m(params)[1]
     except ValueError as error:
@@ -164,7 +166,8 @@ def _round_up(x: float) -> float:
 
 def design_row_count(raw: dict) -> int:
     """Rows of the design, from the config alone (no sampling): an upper bound on its
-    distinct runs."""
+    distinct runs. Validation stage (the run-count check): `raw` is the validated dict,
+    before a spec exists."""
     if raw.get("variants"):
         return sum(design_row_count(one) for one in variant_configs(raw).values())
     designs = raw["designs"]
@@ -190,7 +193,8 @@ def refinement_run_count(raw: dict) -> int:
     """The most runs the calibration's refinement adds to its sample runs: each search
     (the box, and the plausible ranges if given) evaluates every target up to
     `max_evaluations` times, each with a Jacobian of one step per parameter, and the
-    tables evaluate the best sample and each optimum once more."""
+    tables evaluate the best sample and each optimum once more. Validation stage: `raw` is
+    the validated dict, before a spec exists."""
     section = raw.get("calibration")
     if not section:
         return 0

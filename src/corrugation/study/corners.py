@@ -27,7 +27,9 @@ __all__ = ["bounding_corners", "bounding_points", "corner_checker", "corner_prob
 
 
 def corner_problem(corner: dict, raw: dict) -> tuple[str | None, ModelParameters | None]:
-    """(what is wrong with one corner's scenario and parameters, or None; its parameters)."""
+    """(what is wrong with one corner's scenario and parameters, or None; its parameters).
+    Validation stage (the config checks): `raw` is the validated dict, before a spec
+    exists, as in every function here."""
     inputs, overrides = split_row(corner)
     try:
         params = row_parameters(raw["fixed"]["params"], overrides)

@@ -58,7 +58,9 @@ def pce_term_count(num_vars: int, degree: int) -> int:
 
 
 def check_surrogate(raw: dict, parameters: dict) -> None:
-    """Raise `ConfigError` (one line) for a `designs.surrogate` the fit cannot use."""
+    """Raise `ConfigError` (one line) for a `designs.surrogate` the fit cannot use.
+    Validation stage (`config.check_config`): `raw` is the validated `designs.surrogate`
+    section, before a spec exists."""
     where = "config designs.surrogate"
     if raw["method"] not in METHODS:
         raise ConfigError(f"{where}.method = {raw['method']!r}; allowed: {', '.join(METHODS)}")

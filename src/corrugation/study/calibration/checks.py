@@ -23,7 +23,9 @@ TARGET_MAGNITUDE = (1e-6, 1e6)
 
 
 def check_calibration(raw: dict) -> None:
-    """`ConfigError` (one line naming the key) for what the schema cannot check."""
+    """`ConfigError` (one line naming the key) for what the schema cannot check.
+    Validation stage (`config.check_config`): `raw` is the validated dict, before a spec
+    exists, as in every check here."""
     section = raw["calibration"]
     if raw["model"] != "vehicle_track":
         raise ConfigError(
