@@ -69,3 +69,32 @@ def test_a_schema_error_is_one_line(study_spec):
     config["shard_sise"] = 10
     with pytest.raises(ConfigError, match="config: unknown key 'shard_sise'; allowed keys"):
         study_spec(config)
+
+
+def test_the_calibration_and_report_options_are_typed(study_spec):
+    spec = study_spec(yaml.safe_load((CONFIGS / "calibration_paper.yaml").read_text()))
+    raw = spec.raw["calibration"]
+    assert spec.calibration is not None
+    assert list(spec.calibration.parameters) == list(raw["parameters"])
+    assert [t["name"] for t in spec.calibration.targets] == [t["name"] for t in raw["targets"]]
+    assert (spec.calibration.samples, spec.calibration.best) == (raw["samples"], raw["best"])
+    plain = study_spec(yaml.safe_load((CONFIGS / "config.yaml").read_text()))
+    assert plain.calibration is None
+    assert plain.robust_indices is bool(plain.raw.get("robust_indices", False))
+    assert dict(plain.given_base) == plain.raw["base"]
+    assert dict(plain.fixed.overrides) == {
+        g: dict(v) for g, v in plain.raw["fixed"]["params"].items()
+    }
+
+
+def test_paper_check_is_in_the_report_hash_and_in_no_tables(study_spec):
+    """Issue 15's question: a key only the figures and the report read is in their
+    `made_from` (a params value of both rules, so Snakemake remakes them when it changes),
+    and in no hash of the design, the runs or the analysis tables (nothing else reruns)."""
+    raw = yaml.safe_load((CONFIGS / "paper.yaml").read_text())
+    on = study_spec(raw)
+    off = study_spec(raw | {"paper_check": False})
+    assert on.paper_check and not off.paper_check
+    assert made_from(on.raw, "report") != made_from(off.raw, "report")
+    for kind in ("design", "sobol", "critical_speed", "paper_comparison", "track_receptance"):
+        assert made_from(on.raw, kind) == made_from(off.raw, kind)
