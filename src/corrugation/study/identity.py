@@ -131,13 +131,12 @@ DESIGN_KEYS = ("model", "fixed", "parameters", "base", "designs", "shard_size", 
 def design_settings(raw: Mapping) -> dict:
     """The part of the validated config `raw` (`StudySpec.raw`) that decides the design
     table (and so every shard): hashed, so read from the raw dict."""
-    config = raw
-    settings = {key: config[key] for key in DESIGN_KEYS if key in config}
+    settings = {key: raw[key] for key in DESIGN_KEYS if key in raw}
     if "until" in settings.get("designs", {}).get("sobol", {}):  # decides the rounds only
         sobol = {k: v for k, v in settings["designs"]["sobol"].items() if k != "until"}
         settings["designs"] = settings["designs"] | {"sobol": sobol}
-    if "calibration" in config:
-        settings["calibration"] = design_part(config["calibration"])
+    if "calibration" in raw:
+        settings["calibration"] = design_part(raw["calibration"])
     return settings
 
 
@@ -159,35 +158,34 @@ def made_from(raw: Mapping, kind: str, name: str | None = None) -> str:
     carries it (`io.write_parquet_atomic`), and a table whose hash is not the current
     config's is rebuilt (`results_dir.check_results_dir`). `raw` is the validated config
     (`StudySpec.raw`): the hash is of its bytes, so it reads the dict, not the spec."""
-    config = raw
     if kind in ("design", "shard", "results", "spectra"):
-        parts = {"design": design_settings(config)}
-        bands = [o for o in config.get("outputs") or [] if o in force_band_outputs()]
+        parts = {"design": design_settings(raw)}
+        bands = [o for o in raw.get("outputs") or [] if o in force_band_outputs()]
         if kind == "results" and bands:  # the band levels it takes from spectra.parquet
             parts["band_outputs"] = bands
     elif kind == "history_spectra":
-        parts = {"model": config["model"], "fixed": config["fixed"],
-                 "histories": config.get("histories") or []}  # fmt: skip
+        parts = {"model": raw["model"], "fixed": raw["fixed"],
+                 "histories": raw.get("histories") or []}  # fmt: skip
     elif kind == "history":
-        entry = next(e for e in config["histories"] if e["name"] == name)
-        parts = {"model": config["model"], "fixed": config["fixed"], "entry": entry}
+        entry = next(e for e in raw["histories"] if e["name"] == name)
+        parts = {"model": raw["model"], "fixed": raw["fixed"], "entry": entry}
     elif kind in ANALYSIS_KINDS:
         parts = {
-            "design": design_settings(config),
-            "outputs": config["outputs"],
-            "allow_incomplete_sobol": config.get("allow_incomplete_sobol", False),
+            "design": design_settings(raw),
+            "outputs": raw["outputs"],
+            "allow_incomplete_sobol": raw.get("allow_incomplete_sobol", False),
         }
-        if "until" in config["designs"].get("sobol", {}):
-            parts["until"] = config["designs"]["sobol"]["until"]
+        if "until" in raw["designs"].get("sobol", {}):
+            parts["until"] = raw["designs"]["sobol"]["until"]
     elif kind == "report":
         # figures and report: they draw and print from the whole config (its
         # Configuration section, paper_check, the histories' names), so any change
         # remakes them (Snakemake's params trigger, workflow/rules/report.smk)
-        parts = {"config": config}
+        parts = {"config": raw}
     elif kind.startswith("calibration_"):
         # rule calibrate: the sample runs, and every setting of the refinement
-        parts = {"design": design_settings(config), "calibration": config.get("calibration"),
-                 "fixed": config["fixed"]}  # fmt: skip
+        parts = {"design": design_settings(raw), "calibration": raw.get("calibration"),
+                 "fixed": raw["fixed"]}  # fmt: skip
     else:
         raise ValueError(f"no table kind {kind!r}")
     parts |= {"kind": "history" if kind == "history" else "study", "model_version":

@@ -38,14 +38,13 @@ def as_discretisation(value) -> str | Discretisation:
 def variant_config(raw: dict, override: dict) -> dict:
     """The raw config as one variant sees it (without `variants`): construction, the
     step `spec.study_spec` resolves each variant by, and the config checks."""
-    config, spec = raw, override
-    override = dict(spec.get("fixed") or {})
-    params = merged_overrides(config["fixed"].get("params"), override.pop("params", {}) or {})
-    out = {key: value for key, value in config.items() if key != "variants"}
-    out["fixed"] = {**config["fixed"], **override, "params": params}
-    out["base"] = {**config["base"], **(spec.get("base") or {})}
-    if "designs" in spec:
-        out["designs"] = spec["designs"]
+    fixed = dict(override.get("fixed") or {})
+    params = merged_overrides(raw["fixed"].get("params"), fixed.pop("params", {}) or {})
+    out = {key: value for key, value in raw.items() if key != "variants"}
+    out["fixed"] = {**raw["fixed"], **fixed, "params": params}
+    out["base"] = {**raw["base"], **(override.get("base") or {})}
+    if "designs" in override:
+        out["designs"] = override["designs"]
     return out
 
 
