@@ -18,28 +18,26 @@ from pathlib import Path
 
 import numpy as np
 import yaml
-from snakemake.utils import validate
 
-from corrugation.study.config import check_config
 from corrugation.study.design import build_design
 from corrugation.study.factors import row_parameters, split_row
+from corrugation.study.load import load_study
 from corrugation.study.models import design_inputs, evaluate
+from corrugation.study.spec import StudySpec
 
-SCHEMA = str(Path(__file__).resolve().parents[1] / "workflow" / "schemas" / "config.schema.yaml")
 
-
-def sample_rows(config: dict, n: int) -> list[dict]:
+def sample_rows(spec: StudySpec, n: int) -> list[dict]:
     """`n` distinct runs of the study, evenly spaced through its design."""
-    design = build_design(config).drop_duplicates("run_id")
+    design = build_design(spec).drop_duplicates("run_id")
     picked = design.iloc[np.linspace(0, len(design) - 1, n).astype(int)]
-    return picked[design_inputs(design, config["model"])].to_dict("records")
+    return picked[design_inputs(design, spec.model)].to_dict("records")
 
 
-def cpu_seconds(config: dict, row: dict) -> float:
+def cpu_seconds(spec: StudySpec, row: dict) -> float:
     inputs, overrides = split_row(row)
-    params = row_parameters(config["fixed"]["params"], overrides)
+    params = row_parameters(spec.fixed.overrides, overrides)
     start = time.process_time()
-    evaluate(config["model"], inputs, config["fixed"], params)
+    evaluate(spec.model, inputs, spec.raw["fixed"], params)
     return time.process_time() - start
 
 
@@ -50,10 +48,7 @@ def main() -> None:
     args = parser.parse_args()
     configs = {}
     for path in args.configs:
-        config = yaml.safe_load(path.read_text())
-        validate(config, SCHEMA, set_default=True)
-        check_config(config)
-        configs[path.stem] = config
+        configs[path.stem] = load_study(yaml.safe_load(path.read_text()))
     rows = {name: sample_rows(config, args.sample) for name, config in configs.items()}
     for name, config in configs.items():  # compile or load the kernels first
         cpu_seconds(config, rows[name][0])

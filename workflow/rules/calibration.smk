@@ -2,7 +2,7 @@
 # design rows (design "calibration"); one job ranks them and refines the best through the
 # run cache. Nothing runs for a study without a `calibration:` section. Its tables
 # (CALIBRATION_KINDS, in ANALYSIS_DIR) are listed by analysis_tables() in inputs.smk,
-# with calibration_study(), the refinement's params.
+# its script rebuilds the study (`load_study`) for the refinement.
 rule calibrate:
     """Misfit of every sample, least_squares from the best (runs through the cache)."""
     input:

@@ -52,7 +52,6 @@ from corrugation.study.spec import StudySpec, primary_variant
 
 __all__ = [
     "FIGURE_FORMATS",
-    "FIGURE_KEYS",
     "FIGURE_KINDS",
     "PNG_DPI",
     "QUANTITIES",
@@ -140,10 +139,6 @@ FIGURE_KINDS = {
 FIGURE_KINDS.update(CALIBRATION_FIGURE_KINDS)
 FIGURE_KINDS.update(ROBUST_FIGURE_KINDS)
 FIGURE_KINDS.update(ROUGHNESS_FIGURE_KINDS)
-
-# The parts of a study's config the figures read (workflow/rules/report.smk passes them).
-FIGURE_KEYS = ("model", "outputs", "base", "designs", "histories", "variants", "fixed",
-               "calibration")  # fmt: skip
 
 FIGURE_ORDER = [
     "history_rail_under_wheel",
