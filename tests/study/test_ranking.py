@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import pandas as pd
 import pytest
+from spec_helpers import as_spec
 
 from corrugation.report.findings.ranking import ranking_findings, ranking_words
 from corrugation.study.ranking import verdicts
@@ -70,7 +71,9 @@ def config():
 def test_findings_name_the_estimator_and_the_reason(config):
     sobol = pd.concat([table(RESOLVED, 128), table(OPEN, 128, "z")])
     surrogate = pd.concat([table(OPEN, 256, q2=0.97), table(RESOLVED, 256, "z", q2=0.5)])
-    head, y, z = ranking_findings(config, pd.DataFrame(), {"sobol": sobol, "surrogate": surrogate})
+    head, y, z = ranking_findings(
+        as_spec(config), pd.DataFrame(), {"sobol": sobol, "surrogate": surrogate}
+    )
     assert head.warning and head.text.startswith("1 of 2 outputs")
     assert list(head.table["ranked by"]) == ["Sobol' ST", "none yet"]
     assert "(640 runs)" in y.text and not y.warning
@@ -86,8 +89,8 @@ def test_ranking_words_join_ties():
 
 
 def test_one_estimator_alone_gets_no_verdict(config):
-    assert ranking_findings(config, pd.DataFrame(), {}) == []
-    assert ranking_findings(config, pd.DataFrame(), {"sobol": table(RESOLVED, 128)}) == []
+    assert ranking_findings(as_spec(config), pd.DataFrame(), {}) == []
+    assert ranking_findings(as_spec(config), pd.DataFrame(), {"sobol": table(RESOLVED, 128)}) == []
 
 
 def test_a_sobol_warning_is_no_warning_where_the_surrogate_ranks(config):
@@ -95,8 +98,8 @@ def test_a_sobol_warning_is_no_warning_where_the_surrogate_ranks(config):
 
     results = pd.DataFrame({"status": ["ok"], "run_id": ["r"], "design": ["sobol"]})
     sobol = table(OPEN, 128)
-    alone = [f for f in findings(config, results, {"sobol": sobol}) if "too small" in f.text]
+    alone = [f for f in findings(as_spec(config), results, {"sobol": sobol}) if "too small" in f.text]
     assert alone[0].warning
     both = {"sobol": sobol, "surrogate": table(RESOLVED, 256, q2=0.95)}
-    (beside,) = [f for f in findings(config, results, both) if "too small" in f.text]
+    (beside,) = [f for f in findings(as_spec(config), results, both) if "too small" in f.text]
     assert not beside.warning and "surrogate's ST ranks it instead" in beside.text
