@@ -97,9 +97,9 @@ def test_a_sobol_warning_is_no_warning_where_the_surrogate_ranks(config):
     from corrugation.report.findings import findings
 
     results = pd.DataFrame({"status": ["ok"], "run_id": ["r"], "design": ["sobol"]})
-    sobol = table(OPEN, 128)
-    alone = [f for f in findings(as_spec(config), results, {"sobol": sobol}) if "too small" in f.text]
+    sobol, spec = table(OPEN, 128), as_spec(config)
+    alone = [f for f in findings(spec, results, {"sobol": sobol}) if "too small" in f.text]
     assert alone[0].warning
     both = {"sobol": sobol, "surrogate": table(RESOLVED, 256, q2=0.95)}
-    (beside,) = [f for f in findings(as_spec(config), results, both) if "too small" in f.text]
+    (beside,) = [f for f in findings(spec, results, both) if "too small" in f.text]
     assert not beside.warning and "surrogate's ST ranks it instead" in beside.text
