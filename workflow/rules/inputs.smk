@@ -66,7 +66,7 @@ def analysis_tables():
         tables |= {kind: f"{ANALYSIS_DIR}/{kind}.parquet" for kind in TRACK_KINDS}
     if SPEC.paper_check:  # rule paper
         tables |= {kind: f"{ANALYSIS_DIR}/{kind}.parquet" for kind in PAPER_KINDS}
-    if config.get("histories") and shows_roughness(config):  # rule history_spectra
+    if SPEC.histories and shows_roughness(config):  # rule history_spectra
         tables["history_spectra"] = f"{ANALYSIS_DIR}/history_spectra.parquet"
     return tables
 

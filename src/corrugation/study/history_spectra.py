@@ -9,6 +9,7 @@ The report's roughness figures and findings read this table only; the band analy
 from __future__ import annotations
 
 import os
+from collections.abc import Mapping
 
 import numpy as np
 import pandas as pd
@@ -33,24 +34,25 @@ ROUGHNESS_PREFIX = "roughness_rms_"
 BAND_PREFIX = "contact_force_band_"
 
 
-def shows_roughness(config: dict) -> bool:
+def shows_roughness(raw: Mapping) -> bool:
     """Whether a study is about roughness: a `spectrum` or `measured` background in its
     fixed parameters or a variant's, a `profile.*` factor, or an output that is a
     roughness rms or a contact-force band. Only such a study gets the table, its
-    figures and its findings: a study on a harmonic rail reads as before."""
-    fixed = [config.get("fixed") or {}]
-    fixed += [(v or {}).get("fixed") or {} for v in (config.get("variants") or {}).values()]
+    figures and its findings: a study on a harmonic rail reads as before. `raw` is the
+    validated config (`StudySpec.raw`, variants unresolved)."""
+    fixed = [raw.get("fixed") or {}]
+    fixed += [(v or {}).get("fixed") or {} for v in (raw.get("variants") or {}).values()]
     for settings in fixed:
         profile = (settings.get("params") or {}).get("profile") or {}
         if profile.get("kind", "harmonic") != "harmonic":
             return True
-    designs = config.get("designs") or {}
-    named = [*(config.get("parameters") or {})]
+    designs = raw.get("designs") or {}
+    named = [*(raw.get("parameters") or {})]
     named += [*((designs.get("oat") or {}).get("levels") or {})]
     named += [*((designs.get("grid") or {}).get("factors") or {})]
     if any(name.startswith("profile.") for name in named):
         return True
-    outputs = config.get("outputs") or []
+    outputs = raw.get("outputs") or []
     return any(o.startswith((ROUGHNESS_PREFIX, BAND_PREFIX)) for o in outputs)
 
 

@@ -12,6 +12,7 @@ from corrugation.report.findings import words as w
 from corrugation.report.findings.base import Finding
 from corrugation.roughness import GRASSIE_BANDS_MM
 from corrugation.study.history_spectra import shows_roughness
+from corrugation.study.spec import StudySpec
 
 __all__ = ["SEED", "LEVEL", "acceptance_findings", "seed_share_findings", "spectrum_findings"]
 
@@ -20,10 +21,10 @@ LEVEL = "profile.level_offset_db"
 TOPIC = "roughness"
 
 
-def acceptance_findings(config: dict, results: pd.DataFrame, tables: dict) -> list[Finding]:
+def acceptance_findings(spec: StudySpec, results: pd.DataFrame, tables: dict) -> list[Finding]:
     """Per EN 13231-3 band the study's runs' profile rms against the band's limit (the
     `roughness_rms_*` metrics every run has), where the profile exceeds it anywhere."""
-    if not shows_roughness(config) or results is None or results.empty:
+    if not shows_roughness(spec.raw) or results is None or results.empty:
         return []
     ok = results[results["status"] == "ok"] if "status" in results else results
     ok = ok.drop_duplicates("run_id") if "run_id" in ok else ok  # each run once
@@ -44,7 +45,7 @@ def acceptance_findings(config: dict, results: pd.DataFrame, tables: dict) -> li
     return out
 
 
-def spectrum_findings(config: dict, results: pd.DataFrame, tables: dict) -> list[Finding]:
+def spectrum_findings(spec: StudySpec, results: pd.DataFrame, tables: dict) -> list[Finding]:
     """Per history run, the band where its profile lies furthest above (or closest
     below) the ISO 3095 limit (needs `history_spectra`)."""
     table = tables.get("history_spectra")
@@ -91,16 +92,16 @@ def _estimate(tables: dict, kind: str, output: str) -> dict | None:
     }
 
 
-def seed_share_findings(config: dict, results: pd.DataFrame, tables: dict) -> list[Finding]:
+def seed_share_findings(spec: StudySpec, results: pd.DataFrame, tables: dict) -> list[Finding]:
     """Per output, the total index of the roughness's realisation by Sobol' and by the
     PCE surrogate, against its level and the largest other input. The PCE's seed index
     is a lower bound: a new seed is a new random phase set, no smooth function of the
     seed, so what of it a polynomial cannot fit lands in `1 − Q²`, which the sentence
     gives as the upper bound."""
-    if SEED not in (config.get("parameters") or {}):
+    if SEED not in spec.parameters:
         return []
     out = []
-    for output in config["outputs"]:
+    for output in spec.outputs:
         sobol, pce = _estimate(tables, "sobol", output), _estimate(tables, "surrogate", output)
         first = sobol or pce
         if first is None:
