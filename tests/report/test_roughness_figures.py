@@ -3,6 +3,7 @@
 
 import pandas as pd
 import pytest
+from spec_helpers import as_spec
 
 from corrugation import Scenario, simulate
 from corrugation.report.figures import study_figures
@@ -59,8 +60,8 @@ def test_the_study_figures_include_them_only_with_the_table(spectrum_history):
     config = {"model": "vehicle_track", "outputs": ["dynamic_factor"], "histories": []}
     results = pd.DataFrame({"design": [], "sweep": [], "status": []})
     table = history_spectra_table({"spectrum": spectrum_history})
-    names = [n for n, _ in study_figures(config, results, {"history_spectra": table}, {})]
+    names = [n for n, _ in study_figures(as_spec(config), results, {"history_spectra": table}, {})]
     assert {"roughness_spectrum", "contact_force_spectrum"} <= set(names)
     assert not {"roughness_spectrum", "contact_force_spectrum"} & {
-        n for n, _ in study_figures(config, results, {}, {})
+        n for n, _ in study_figures(as_spec(config), results, {}, {})
     }

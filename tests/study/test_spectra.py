@@ -9,6 +9,7 @@ import math
 
 import numpy as np
 import pytest
+from spec_helpers import as_spec
 from test_config import validated, vehicle, with_change
 
 from corrugation import ModelParameters, Scenario, simulate
@@ -100,7 +101,7 @@ def _small_study(outputs):
 
 def test_gather_writes_spectra_keyed_by_run_and_the_named_bands_into_results(tmp_path):
     config = _small_study(["dynamic_factor", "contact_force_band_63hz_db"])
-    write_design(config, tmp_path / "design.parquet")
+    write_design(as_spec(config), tmp_path / "design.parquet")
     args = (tmp_path / "design.parquet", 0, "vehicle_track", config["fixed"], tmp_path / "cache")
     shard, spectra = tmp_path / "runs" / "shard-00000.parquet", tmp_path / "spectra-00000.parquet"
     run_shard(*args, shard, spectra_output=spectra)
