@@ -60,7 +60,8 @@ def checked_design(path, spec):
         return
     try:
         design = read_parquet_checked(path, "design")
-        fixed = spec.raw["fixed"]  # the raw section, as the simulate jobs' params carry it
+        # the raw section, as the simulate jobs' params carry it
+        fixed = spec.raw["fixed"]
         verify_run_ids(design, spec.model, fixed, path, variant_fixed(spec))
     except (ValueError, OSError) as error:
         raise ConfigError(str(error)) from None
