@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import pytest
 import yaml
-from snakemake.utils import validate
 from workflow_helpers import REPO, ishigami_config, vehicle_config
 
 from corrugation.study.design import build_design
+from corrugation.study.load import load_study
 
 
 def calibration_section(samples: int = 8, value: float = 3.1) -> dict:
@@ -112,8 +112,7 @@ def test_a_study_config_given_with_configfile_stands_alone(workdir):
                 if len(line.split()) == 2 and line.split()[1].isdigit())  # fmt: skip
     assert "sobol" not in jobs and "morris" not in jobs  # paper.yaml has neither design
     paper = yaml.safe_load((REPO / "config" / "paper.yaml").read_text())
-    validate(paper, str(REPO / "workflow" / "schemas" / "config.schema.yaml"), set_default=True)
-    n_runs = build_design(paper)["run_id"].nunique()  # 608: three settings and two sweeps
+    n_runs = build_design(load_study(paper))["run_id"].nunique()  # 608: 3 settings, 2 sweeps
     assert jobs["history"] == "3" and jobs["simulate"] == str(-(-n_runs // paper["shard_size"]))
     assert "results/paper/design.parquet" in proc.output
 

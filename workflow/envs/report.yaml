@@ -17,6 +17,7 @@ dependencies:
   - pyarrow >=14
   - salib >=1.5
   - pyyaml >=6.0
+  - jsonschema >=4.20  # load_study validates the config in the scripts
   - matplotlib-base >=3.8
   - jinja2 >=3.1
   # The Typst compiler's Python binding, from PyPI (0.14: the first to embed PDF figures).

@@ -20,3 +20,4 @@ dependencies:
   - salib >=1.5
   - openturns >=1.24
   - pyyaml >=6.0
+  - jsonschema >=4.20  # load_study validates the config in the scripts

@@ -24,9 +24,7 @@ def round_shards(wildcards):
 def round_spectra(wildcards):
     """Every shard's spectra file of round k."""
     k = int(wildcards.round)
-    count = shard_count(
-        round_config(config, k), f"{ROUNDS_DIR}/round-{k}/design.parquet"
-    )
+    count = shard_count(round_spec(SPEC, k), f"{ROUNDS_DIR}/round-{k}/design.parquet")
     return spectra_paths(f"{ROUNDS_DIR}/round-{k}", count)
 
 
