@@ -37,12 +37,21 @@ __all__ = [
     "TrackSystem",
     "build_system",
     "run_path_m",
+    "settled_travel",
     "track_matrices",
 ]
 
 START_MARGIN_M = 3.0  # rear wheel at x = 3 m at the start
 END_MARGIN_M = 3.0  # the run ends when the front wheel reaches x = L - 3 m
 SETTLING_DISTANCE_M = 3.0  # travel left out of every extreme
+
+
+def settled_travel(travelled_m):
+    """Whether a travel (m, or an array of them) is past the settling distance: the one
+    rule both the metrics' mask and the solvers' running load maxima start by."""
+    return travelled_m >= SETTLING_DISTANCE_M - 1e-12
+
+
 N_VEHICLE_DOF = 10
 FIRST_WHEEL_DOF = int(WHEEL_DOFS[0])  # the vehicle's DOF of wheelset 1
 N_WHEELS = WHEEL_DOFS.size

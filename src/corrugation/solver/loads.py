@@ -11,7 +11,7 @@ import numpy as np
 
 from corrugation.jit import njit
 from corrugation.model.rail import RAIL_DOF_PER_NODE, bending_moment_at, element_matrices
-from corrugation.model.system import SETTLING_DISTANCE_M
+from corrugation.model.system import settled_travel
 
 __all__ = ["N_PEAKS", "load_model", "settle_step", "support_forces", "track_peaks"]
 
@@ -46,17 +46,16 @@ def track_peaks(q, qd, s, sd, loads, first, local, shapes, force, peaks):
     under a wheel (`bending_moment_at`). Sleeper `k` of a two-layer track is support DOF
     `k` (`model/supports.py`)."""
     seat_dof, k_seat, c_seat, k_ground, c_ground, ke = loads
-    two_layer = s.size > 0
-    for k in range(seat_dof.size):
-        r = seat_dof[k]
-        if two_layer:
-            seat = k_seat * (q[r] - s[k]) + c_seat * (qd[r] - sd[k])
-            ground = k_ground * s[k] + c_ground * sd[k]
-        else:
-            seat = k_seat * q[r] + c_seat * qd[r]
-            ground = seat
-        peaks[0] = max(peaks[0], seat)
-        peaks[1] = max(peaks[1], ground)
+    if s.size > 0:  # two layers: the pad under the rail, the ballast under the sleeper
+        for k in range(seat_dof.size):
+            r = seat_dof[k]
+            peaks[0] = max(peaks[0], k_seat * (q[r] - s[k]) + c_seat * (qd[r] - sd[k]))
+            peaks[1] = max(peaks[1], k_ground * s[k] + c_ground * sd[k])
+    else:  # one layer: the ballast load is the seat load
+        for k in range(seat_dof.size):
+            r = seat_dof[k]
+            peaks[0] = max(peaks[0], k_seat * q[r] + c_seat * qd[r])
+        peaks[1] = peaks[0]
     for i in range(force.size):
         peaks[2] = max(peaks[2], bending_moment_at(q, first[i], local[i], ke, shapes[i], force[i]))
 
@@ -75,8 +74,9 @@ def support_forces(system, q_track: np.ndarray, qd_track: np.ndarray | None = No
 
 
 def settle_step(system, dt: float, n_steps: int) -> int:
-    """The first step after the settling distance, as `solver.metrics.settled` masks."""
+    """The first step after the settling distance (`model.system.settled_travel`, the
+    mask `solver.metrics.settled` takes the extremes over)."""
     time = np.arange(n_steps + 1) * dt
     position = system.start_position_m + system.speed_m_per_s * time
-    keep = position - system.start_position_m >= SETTLING_DISTANCE_M - 1e-12
+    keep = settled_travel(position - system.start_position_m)
     return int(np.argmax(keep)) if keep.any() else n_steps + 1

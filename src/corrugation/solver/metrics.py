@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from corrugation.model.system import SETTLING_DISTANCE_M, TrackSystem
+from corrugation.model.system import TrackSystem, settled_travel
 from corrugation.roughness import GRASSIE_BANDS_MM, force_band_levels, grassie_band_rms
 from corrugation.solver.history import History
 
@@ -40,8 +40,7 @@ METRIC_NAMES = (
 
 def settled(history: History, system: TrackSystem) -> np.ndarray:
     """Mask of the samples after the first 3 m of travel (the settling distance)."""
-    travelled = history.vehicle_position_m - system.start_position_m
-    return travelled >= SETTLING_DISTANCE_M - 1e-12
+    return settled_travel(history.vehicle_position_m - system.start_position_m)
 
 
 def metrics_from_history(

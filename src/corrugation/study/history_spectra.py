@@ -14,7 +14,7 @@ from collections.abc import Mapping
 import numpy as np
 import pandas as pd
 
-from corrugation.model.system import SETTLING_DISTANCE_M
+from corrugation.model.system import settled_travel
 from corrugation.roughness import ISO3095_LIMIT_DB, band_levels, force_band_levels
 from corrugation.study.io import read_parquet_checked, write_parquet_atomic
 
@@ -64,7 +64,7 @@ def _rows(name: str, frame: pd.DataFrame) -> list[tuple]:
             limit = ISO3095_LIMIT_DB.get(band.band_mm, np.nan)
             rows.append((name, "roughness", band.band_mm, band.centre_m, band.level_db, limit))
     position = frame["vehicle_position_m"].to_numpy()
-    keep = position - position[0] >= SETTLING_DISTANCE_M - 1e-12
+    keep = settled_travel(position - position[0])
     force = 1e3 * frame[FORCE_COLUMNS].to_numpy()[keep]
     for band in force_band_levels(frame["time_s"].to_numpy()[keep], force).itertuples():
         rows.append((name, "contact_force", band.band_hz, band.centre_hz, band.level_db, np.nan))

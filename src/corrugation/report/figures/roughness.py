@@ -35,16 +35,22 @@ def _spectrum(table: pd.DataFrame | None, kind: str) -> pd.DataFrame:
     return table.loc[table["spectrum"] == kind]
 
 
+def _band_levels_figure(rows: pd.DataFrame, floor_db: float | None = None):
+    """A figure with one line of band levels per history (clipped below at `floor_db`)."""
+    fig = Figure(figsize=(6.4, 3.6), layout="constrained")
+    ax = fig.add_subplot()
+    for name, levels in rows.groupby("history", sort=False):
+        ax.plot(levels["band"], levels["level_db"].clip(lower=floor_db), marker="o", label=name)
+    return fig, ax
+
+
 def roughness_spectrum_figure(table: pd.DataFrame | None) -> list:
     """`[("roughness_spectrum", Figure)]`: band level against wavelength (mm) of each
     history's profile, the ISO 3095 limit dashed; `[]` without roughness rows."""
     rows = _spectrum(table, "roughness")
     if rows.empty:
         return []
-    fig = Figure(figsize=(6.4, 3.6), layout="constrained")
-    ax = fig.add_subplot()
-    for name, levels in rows.groupby("history", sort=False):
-        ax.plot(levels["band"], levels["level_db"].clip(lower=-40.0), marker="o", label=name)
+    fig, ax = _band_levels_figure(rows, floor_db=-40.0)
     limit = rows.drop_duplicates("band").dropna(subset=["limit_db"]).sort_values("band")
     ax.plot(limit["band"], limit["limit_db"], "k--", label="ISO 3095 limit")
     ax.set(xscale="log", xlabel="wavelength (mm)", ylabel="roughness level (dB re 1 µm)")
@@ -59,10 +65,7 @@ def contact_force_spectrum_figure(table: pd.DataFrame | None) -> list:
     rows = _spectrum(table, "contact_force")
     if rows.empty:
         return []
-    fig = Figure(figsize=(6.4, 3.6), layout="constrained")
-    ax = fig.add_subplot()
-    for name, levels in rows.groupby("history", sort=False):
-        ax.plot(levels["band"], levels["level_db"], marker="o", label=name)
+    fig, ax = _band_levels_figure(rows)
     ax.set(xscale="log", xlabel="frequency (Hz)", ylabel="contact force level (dB re 1 N)")
     ax.legend(fontsize=7)
     return [("contact_force_spectrum", fig)]

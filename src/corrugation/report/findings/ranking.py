@@ -41,13 +41,7 @@ def _symbol(parameter: str) -> str:
 
 def _chains(pairs: tuple[tuple[str, str], ...]) -> str:
     """Overlapping neighbour pairs as chains: `depth d – train speed v – axle load Q`."""
-    chains: list[list[str]] = []
-    for a, b in pairs:
-        if chains and chains[-1][-1] == a:
-            chains[-1].append(b)
-        else:
-            chains.append([a, b])
-    return "; ".join(" – ".join(w.name(p) for p in chain) for chain in chains)
+    return "; ".join(" – ".join(w.name(p) for p in chain) for chain in w.chains(pairs))
 
 
 def _why_not(judged: Judged) -> str:

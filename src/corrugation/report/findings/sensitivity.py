@@ -78,18 +78,12 @@ def _ranking_warning(
     ]
     if not pairs:
         return None
-    chains: list[list[int]] = []
-    for i, j in pairs:
-        if chains and chains[-1][-1] == i:
-            chains[-1].append(j)
-        else:
-            chains.append([i, j])
     clauses = [
         " – ".join(
             f"{w.name(names[k])} ({w.plus_minus(frame['value'].iloc[k], frame['conf'].iloc[k])})"
             for k in chain
         )
-        for chain in chains
+        for chain in w.chains(pairs)
     ]
     needed = [
         suggested_n(

@@ -6,7 +6,8 @@ import numpy as np
 
 from corrugation.report.figures import quantity_words
 
-__all__ = ["fmt", "join", "name", "percent", "plus_minus", "sentence", "unit", "with_unit"]
+__all__ = ["chains", "fmt", "join", "name", "percent", "plus_minus", "sentence", "unit",
+           "with_unit"]  # fmt: skip
 
 
 def name(quantity: str) -> str:
@@ -56,3 +57,15 @@ def percent(part: int, whole: int) -> str:
         return "–"
     share = 100.0 * part / whole
     return f"{share:.1f} %" if share < 1 else f"{share:.0f} %"
+
+
+def chains(pairs) -> list[list]:
+    """Neighbour pairs `(a, b), (b, c), (d, e)` joined where they share an end:
+    `[[a, b, c], [d, e]]` (a ranking's overlapping neighbours, read as runs)."""
+    out: list[list] = []
+    for a, b in pairs:
+        if out and out[-1][-1] == a:
+            out[-1].append(b)
+        else:
+            out.append([a, b])
+    return out
