@@ -50,3 +50,49 @@ def test_a_runs_two_static_solves_share_one_assembled_stiffness():
     fresh = _block(finer.track_stiffness, finer.vehicle_stiffness)
     assert (other != fresh).nnz == 0
     assert full_stiffness(system) is not k  # only the last one is kept
+
+
+TRACK_OPTIONS = {"rail": {"theory": "timoshenko"}, "supports": {"model": "two_layer"}}
+
+
+@pytest.mark.parametrize("options", [{}, TRACK_OPTIONS], ids=["default", "track_options"])
+@pytest.mark.parametrize("law", ["linear", "hertz"])
+def test_statics_on_four_unknowns_solve_the_whole_system(law, options):
+    """The contact's four approaches solved through one factorisation (docs/model.md,
+    "Loads, start and end of a run") satisfy `K y + B P(Bᵀy - r) = f` on every DOF, and
+    equal Newton's method on the whole system (the reference solver's) to 1e-12; the
+    Timoshenko rail's shear kink in series with each contact included."""
+    from corrugation.model.contact import contact_force_in_series
+    from corrugation.solver.static import external_load, full_stiffness, solve_contact_newton
+
+    scenario = Scenario(depth_mm=1.0, wavelength_m=0.05, axle_load_t=22.0, speed_kmh=200.0)
+    system = build_system(ModelParameters.from_dict(options), scenario, 3, law)
+    y, force = static_equilibrium(system)
+    k, f = full_stiffness(system), external_load(system)
+    x = system.wheel_positions(0.0)
+    b, r, kink = system.contact_matrix(x), system.roughness(x), system.kink_flexibility(x)
+    assert kink.any() == bool(options)
+    p, _ = contact_force_in_series(
+        b.T @ y - r, law, system.contact_stiffness_n_per_m, system.hertz_coefficient, kink
+    )
+    np.testing.assert_allclose(p, force, rtol=1e-13)
+    residual = k @ y + b @ p - f
+    assert np.abs(residual).max() < 1e-9 * force.max()
+    whole = solve_contact_newton(k, f, b, r, system, y * (1 + 1e-6), 1e-15, 0.0)
+    np.testing.assert_allclose(y, whole, rtol=1e-12, atol=1e-12 * np.abs(whole).max())
+
+
+def test_a_runs_two_static_solves_share_one_factorisation():
+    """The run's system and its smooth twin put the wheels on the same track at the same
+    places: one factorisation; another contact stiffness gets its own."""
+    from corrugation.solver import static
+
+    scenario = Scenario(depth_mm=0.5, wavelength_m=0.2, axle_load_t=14.0, speed_kmh=100.0)
+    system = build_system(ModelParameters(), scenario, 2, "hertz")
+    static_equilibrium(system)
+    factor = static._LAST_FACTOR[2]
+    static_equilibrium(system.smooth())
+    assert static._LAST_FACTOR[2] is factor
+    heavier = build_system(ModelParameters(), Scenario(0.5, 0.2, 20.0, 100.0), 2, "hertz")
+    static_equilibrium(heavier)  # K_H follows the static wheel load
+    assert static._LAST_FACTOR[2] is not factor

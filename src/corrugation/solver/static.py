@@ -75,8 +75,34 @@ def solve_contact_newton(matrix, rhs, b, roughness, system, y_start, tolerance_m
     raise ConvergenceError("Newton iteration on the contact forces did not converge")
 
 
+# The last factorised `A = K + B diag(e) Bᵀ` with its solves of `B`, keyed by the
+# stiffness object and the bytes of `B` and `e`: a run's two static solves (its system
+# and the same system smooth) put the wheels at the same places on the same track.
+_LAST_FACTOR: list = []
+
+
+def _contact_factor(k, b, effective):
+    """`(lu, W, G)`: the LU factors of `A = K + B diag(e) Bᵀ`, `W = A⁻¹B` and `G = BᵀW`."""
+    key = (b.data.tobytes(), b.indices.tobytes(), effective.tobytes())
+    if _LAST_FACTOR and _LAST_FACTOR[0] is k and _LAST_FACTOR[1] == key:
+        return _LAST_FACTOR[2]
+    lu = spla.splu((k + (b @ sp.diags(effective)) @ b.T).tocsc())
+    w = lu.solve(b.toarray())
+    factor = (lu, w, b.T @ w)
+    _LAST_FACTOR[:] = [k, key, factor]
+    return factor
+
+
 def static_equilibrium(system: TrackSystem) -> tuple[np.ndarray, np.ndarray]:
-    """Displacements `y` (track then vehicle) and contact forces at rest at `t = 0`."""
+    """Displacements `y` (track then vehicle) and contact forces at rest at `t = 0`.
+
+    `K y + B P(Bᵀy - r) = f`. `K` alone is singular (the vehicle rests on the contact
+    only), so the contact's linear springs `e` (`K_H`, with any shear kink in series)
+    join it: `A = K + B diag(e) Bᵀ`, factorised once. With `q = P(u - r) - e u` at the
+    wheels' approaches `u = Bᵀy` the equation is `A y = f - B q`, so `y = A⁻¹f - W q`
+    and the unknowns are the four approaches: `u = Bᵀ A⁻¹ f - G q(u)`, `G = Bᵀ A⁻¹ B`.
+    The linear law has `q = -e r` and is exact in one solve; Hertz's Newton runs on
+    those four unknowns (to 1e-15 m), from the linear solution."""
     k = full_stiffness(system)
     x = system.wheel_positions(0.0)
     b = system.contact_matrix(x)
@@ -84,13 +110,33 @@ def static_equilibrium(system: TrackSystem) -> tuple[np.ndarray, np.ndarray]:
     f = external_load(system)
     kh = system.contact_stiffness_n_per_m
     kink = system.kink_flexibility(x)
-    # The linear law is exact in one solve; it is also Hertz's Newton start.
-    if kink.any():
-        effective = kh / (1.0 + kh * kink)
-        y = spla.spsolve((k + (b @ sp.diags(effective)) @ b.T).tocsc(), f + b @ (effective * r))
-    else:
-        y = spla.spsolve((k + kh * (b @ b.T)).tocsc(), f + kh * (b @ r))
+    effective = kh / (1.0 + kh * kink)
+    lu, w, g = _contact_factor(k, b, effective)
+    y_load = lu.solve(f)
+    u_load = b.T @ y_load
+    q = -effective * r
     if system.law == "hertz":
-        y = solve_contact_newton(k, f, b, r, system, y, 1e-15, 0.0)
+        q = _hertz_approaches(u_load, g, q, r, effective, system, kink)
+    y = y_load - w @ q
     force, _ = contact_force_in_series(b.T @ y - r, system.law, kh, system.hertz_coefficient, kink)
     return y, force
+
+
+def _hertz_approaches(u_load, g, q, r, effective, system, kink):
+    """`q = P(u - r) - e u` at the `u` that solves `u = u_load - G q(u)`: Newton's method
+    on the four approaches from the linear law's `q`."""
+    eye = np.eye(q.size)
+    u = u_load - g @ q
+    for _ in range(NEWTON_MAX_ITERATIONS):
+        force, tangent = contact_force_in_series(
+            u - r, system.law, system.contact_stiffness_n_per_m, system.hertz_coefficient, kink
+        )
+        q = force - effective * u
+        step = np.linalg.solve(eye + g * (tangent - effective), u_load - g @ q - u)
+        u += step
+        if np.max(np.abs(step)) <= 1e-15:
+            force, _ = contact_force_in_series(
+                u - r, system.law, system.contact_stiffness_n_per_m, system.hertz_coefficient, kink
+            )
+            return force - effective * u
+    raise ConvergenceError("Newton iteration on the static contact forces did not converge")
