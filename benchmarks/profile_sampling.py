@@ -19,9 +19,8 @@ import time
 import numpy as np
 
 from corrugation import ModelParameters, Scenario
-from corrugation.roughness import GRASSIE_BANDS_MM, grassie_band_rms
+from corrugation.roughness import GRASSIE_BANDS_MM, grassie_band_rms, grassie_band_rms_on_grid
 from corrugation.simulation import discretised_system
-from corrugation.roughness import grassie_band_rms_on_grid
 from corrugation.solver.metrics import PROFILE_SAMPLES_PER_10MM
 
 BEFORE_SAMPLES_PER_10MM = 40
@@ -43,14 +42,16 @@ def now(system, samples_per_10mm) -> list[float]:
     length = system.mesh.rail.length_m
     n = int(np.ceil(length / 0.010 * samples_per_10mm))
     spacing = length / n
-    return list(grassie_band_rms_on_grid(system.roughness(np.arange(n) * spacing), spacing).values())
+    dip = system.roughness(np.arange(n) * spacing)
+    return list(grassie_band_rms_on_grid(dip, spacing).values())
 
 
 def systems():
     for wavelength in (0.05, 0.0731, 0.2, 0.347, 1.0):
         params = ModelParameters().as_floats()
         scenario = Scenario(0.5, wavelength, 14.0, 100.0).as_floats()
-        yield f"harmonic λ {wavelength} m", discretised_system(scenario, "paper", params, "hertz")[0]
+        system = discretised_system(scenario, "paper", params, "hertz")[0]
+        yield f"harmonic λ {wavelength} m", system
     for seed, offset in ((0.0, 0.0), (17.0, -10.0), (503.0, 10.0)):
         profile = {"kind": "spectrum", "spectrum": "iso3095_limit", "seed": seed,
                    "level_offset_db": offset}  # fmt: skip
@@ -76,7 +77,9 @@ def main():
     args = parser.parse_args()
     bands = [f"{lo:g}-{hi:g} mm" for lo, hi, _ in GRASSIE_BANDS_MM]
     print(f"samples per 10 mm: before {BEFORE_SAMPLES_PER_10MM}, now {args.samples}\n")
-    print("| profile | band | rms before (µm) | change (µm) | change / rms | CPU before → now (ms) |")
+    print(
+        "| profile | band | rms before (µm) | change (µm) | change / rms | CPU before → now (ms) |"
+    )  # noqa: E501
     print("|---|---|---|---|---|---|")
     for name, system in systems():
         old = before(system)

@@ -220,7 +220,7 @@ def grassie_band_rms(position_m, dip_m) -> dict[tuple[float, float], float]:
     return _acceptance_band_rms(*_periodogram(position_m, dip_m))
 
 
-def grassie_band_rms_on_grid(dip_m: np.ndarray, spacing_m: float) -> dict[tuple[float, float], float]:
+def grassie_band_rms_on_grid(dip_m, spacing_m: float) -> dict[tuple[float, float], float]:
     """`grassie_band_rms` of samples `dip_m` at `j · spacing_m`, `j = 0, 1, ...` (the
     grid's checks left out: a run's metrics sample the profile on one it made)."""
     return _acceptance_band_rms(*_uniform_periodogram(np.asarray(dip_m, dtype=float), spacing_m))
