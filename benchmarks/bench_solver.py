@@ -21,10 +21,12 @@ A run's work outside the time loop, before and after in the same run as well: th
 profile's band analysis (`roughness.grassie_band_rms`, the band-rms metrics) and the
 two static solves of a run (its system, then the same system smooth), with
 `roughness.py` and `solver/static.py` as they were at `BEFORE_RUN` (main before this
-work) read from git beside today's; their results must be the same bit for bit. And
+work) read from git beside today's; the table gives their results' largest relative
+difference (the statics on four unknowns and the closed-form trend move last bits). And
 the whole run (`simulate`, metrics included) of the package at `BEFORE_RUN` (its `src/`
 from `git archive`) against today's, in child processes taking turns, in CPU time
-(a loaded machine's stolen turns left out), with every metric but `wall_s` compared.
+(a loaded machine's stolen turns left out), with every metric but `wall_s` compared
+(the largest relative difference).
 """
 
 from __future__ import annotations
@@ -159,19 +161,36 @@ def whole_run(cases, contact, repeats, turns=3):
             label,
             best["before", i][0],
             best["after", i][0],
-            best["before", i][1] == best["after", i][1],
+            largest_change(best["before", i][1], best["after", i][1]),
         )
         for i, (label, _, _) in enumerate(cases)
     ]
 
 
+def largest_change(before, after) -> float:
+    """The largest relative difference between two results: metrics (dicts of numbers)
+    or sequences of arrays; 0.0 when they are the same bit for bit."""
+    if isinstance(before, dict):
+        pairs = [(float(before[k]), float(after[k])) for k in before]
+        before, after = [np.array([a for a, _ in pairs])], [np.array([b for _, b in pairs])]
+    worst = 0.0
+    for a, b in zip(before, after, strict=True):
+        a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+        scale = np.maximum(np.abs(a), 1e-300)
+        worst = max(worst, float(np.max(np.abs(b - a) / scale)))
+    return worst
+
+
 def band_analysis(roughness_module, system):
-    """The band-rms metrics' analysis of a run's profile (`metrics.profile_band_rms`)."""
+    """The band-rms metrics' analysis of a run's profile (`metrics.profile_band_rms`):
+    on the run's own grid where the module has it, else through the checked path."""
     from corrugation.solver.metrics import PROFILE_SAMPLES_PER_10MM
 
     length = system.mesh.rail.length_m
     n = int(np.ceil(length / 0.010 * PROFILE_SAMPLES_PER_10MM))
     x = np.arange(n) * (length / n)
+    if hasattr(roughness_module, "grassie_band_rms_on_grid"):
+        return roughness_module.grassie_band_rms_on_grid(system.roughness(x), length / n)
     return roughness_module.grassie_band_rms(x, system.roughness(x))
 
 
@@ -179,6 +198,7 @@ def static_solves(static_module, system):
     """A run's two static solves: its start (`solve_fast`) and its smooth deflection,
     from a fresh start (no `K` kept from the repeat before)."""
     getattr(static_module, "_LAST_STIFFNESS", []).clear()
+    getattr(static_module, "_LAST_FACTOR", []).clear()
     return [static_module.static_equilibrium(s)[0] for s in (system, system.smooth())]
 
 
@@ -207,9 +227,8 @@ def outside_loop(cases, contact, repeats):
                     result[name] = call(module, system)
                     wall = time.perf_counter() - start
                     best[name] = min(best.get(name, wall), wall)
-            a, b = result["before"], result["after"]
-            same = a == b if isinstance(a, dict) else all(map(np.array_equal, a, b))
-            rows.append((label, part, best["before"], best["after"], same))
+            change = largest_change(result["before"], result["after"])
+            rows.append((label, part, best["before"], best["after"], change))
     return rows
 
 
@@ -325,13 +344,14 @@ def main() -> None:
         return
     print(
         f"a run's work outside the time loop, before ({BEFORE_RUN}) and after, best of "
-        f"{max(3, args.repeats // 2)} interleaved (identical: the results bit for bit)"
+        f"{max(3, args.repeats // 2)} interleaved (change: the results' largest relative "
+        "difference; the statics by four unknowns and the closed-form trend move the last bits)"
     )
-    print(f"{'case':<26}{'part':<20}{'before [ms]':>12}{'after [ms]':>12}{'ratio':>7}  identical")
-    for label, part, before, after, same in outside:
+    print(f"{'case':<26}{'part':<20}{'before [ms]':>12}{'after [ms]':>12}{'ratio':>7}  change")
+    for label, part, before, after, change in outside:
         print(
             f"{label:<26}{part:<20}{1e3 * before:>12.1f}{1e3 * after:>12.1f}"
-            f"{before / after:>7.2f}  {same}"
+            f"{before / after:>7.2f}  {change:.1e}"
         )
     run_cases = (
         ("canonical", CANONICAL, None),
@@ -342,12 +362,14 @@ def main() -> None:
     print(
         f"the whole run (simulate, metrics included), the package at {BEFORE_RUN} and "
         f"today's: CPU time, best of {max(3, args.repeats // 2)} in each of 3 child "
-        "processes taking turns (identical: every metric but wall_s)"
+        "processes taking turns (change: the largest relative difference of a metric, "
+        "wall_s aside)"
     )
-    print(f"{'case':<26}{'before [ms]':>12}{'after [ms]':>12}{'ratio':>7}  identical")
-    for label, before, after, same in runs:
+    print(f"{'case':<26}{'before [ms]':>12}{'after [ms]':>12}{'ratio':>7}  change")
+    for label, before, after, change in runs:
         print(
-            f"{label:<26}{1e3 * before:>12.1f}{1e3 * after:>12.1f}{before / after:>7.2f}  {same}"
+            f"{label:<26}{1e3 * before:>12.1f}{1e3 * after:>12.1f}{before / after:>7.2f}"
+            f"  {change:.1e}"
         )
 
 
