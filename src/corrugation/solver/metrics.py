@@ -9,7 +9,14 @@ from corrugation.model.system import TrackSystem, settled_travel
 from corrugation.roughness import GRASSIE_BANDS_MM, force_band_levels, grassie_band_rms
 from corrugation.solver.history import History
 
-__all__ = ["METRIC_NAMES", "contact_force_bands", "history_frame", "metrics_from_history"]
+__all__ = [
+    "METRIC_NAMES",
+    "contact_force_bands",
+    "history_frame",
+    "metrics_from_history",
+    "refined_max",
+    "refined_min",
+]
 
 # The profile's rms in EN 13231-3's acceptance bands (Grassie, Saxon & Smith 1999).
 ROUGHNESS_RMS_NAMES = tuple(f"roughness_rms_{lo:g}_{hi:g}mm_um" for lo, hi, _ in GRASSIE_BANDS_MM)
@@ -43,33 +50,84 @@ def settled(history: History, system: TrackSystem) -> np.ndarray:
     return settled_travel(history.vehicle_position_m - system.start_position_m)
 
 
+def _peak_vertices(y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The interior local maxima of each column of `y` (flat tops left out) and the
+    vertices of the parabolas through each and its two neighbours."""
+    y = np.asarray(y, dtype=float).reshape(len(y), -1)
+    left, mid, right = y[:-2], y[1:-1], y[2:]
+    curvature = 2.0 * mid - left - right
+    peak = (mid >= left) & (mid >= right) & (curvature > 0.0)
+    rise = (right[peak] - left[peak]) ** 2 / (8.0 * curvature[peak])
+    return mid[peak], mid[peak] + rise
+
+
+def refined_max(samples: np.ndarray) -> float:
+    """The largest value of a sampled signal (the largest of its columns), each local
+    maximum raised to the vertex of the parabola through it and its two neighbours,
+    `y_k + (y_{k+1} - y_{k-1})² / (8 (2 y_k - y_{k-1} - y_{k+1}))`.
+
+    A sinusoid of `N` samples per period peaks up to `1 - cos(π/N)` above its largest
+    sample; the vertex is off by O((π/N)⁴). Every local maximum is refined, not only
+    the largest sample: two peaks of nearly equal height may swap once refined. A vertex
+    lies within half a step of its sample and at most a quarter of the drop to its
+    lower neighbour above it; the window's first and last samples stay as sampled.
+    """
+    _, vertices = _peak_vertices(samples)
+    raw = float(np.max(samples))
+    return max(raw, float(vertices.max())) if vertices.size else raw
+
+
+def refined_min(samples: np.ndarray, clipped_at_zero: bool = False) -> float:
+    """`refined_max` of the signal upside down. With `clipped_at_zero` (a Hertz contact
+    force, exactly 0 while the wheel is in the air) a sampled zero is never refined and a
+    vertex at or below zero is not taken (that minimum stays as sampled): the parabola
+    does not describe a force that leaves the rail between two samples."""
+    raw = float(np.min(samples))
+    if clipped_at_zero and raw <= 0.0:
+        return raw
+    troughs, vertices = _peak_vertices(-np.asarray(samples, dtype=float))
+    if clipped_at_zero:
+        vertices = np.where(vertices < 0.0, vertices, troughs)
+    return min(raw, -float(vertices.max())) if vertices.size else raw
+
+
 def metrics_from_history(
     history: History,
     system: TrackSystem,
     static_rail_disp_m: float,
     elements_per_bay: int,
     wall_s: float,
+    refine: bool = False,
 ) -> dict[str, float | int | bool]:
-    """Every metric of docs/model.md (outputs), extremes taken after the settling distance."""
+    """Every metric of docs/model.md (outputs), extremes taken after the settling distance:
+    with `refine` (the `converged` rule) the extremes of the history channels refined
+    between samples (`refined_max`), else the extreme samples (`paper`, `converged_v1`,
+    an explicit step)."""
     keep = settled(history, system)
     force = history.contact_force_n[keep]
     if system.law == "linear":
         lost = bool((force < 0.0).any())
     else:
         lost = bool((force <= 0.0).any())  # a wheel in the air carries exactly zero
-    force_max = float(force.max())
+    hertz = system.law != "linear"
+    if refine:
+        high, low = refined_max, refined_min
+    else:
+        high, low = _sampled_max, _sampled_min
+    force_max = high(force)
+    acc = history.carbody_acc_m_per_s2[keep]
     dt = float(history.time_s[1] - history.time_s[0])
     seat, ballast, moment = history.track_peaks
     return {
-        "rail_disp_max_mm": 1e3 * float(history.rail_under_wheel_m[keep].max()),
-        "rail_disp_mid_max_mm": 1e3 * float(history.rail_mid_m[keep].max()),
+        "rail_disp_max_mm": 1e3 * high(history.rail_under_wheel_m[keep]),
+        "rail_disp_mid_max_mm": 1e3 * high(history.rail_mid_m[keep]),
         "static_rail_disp_mm": 1e3 * static_rail_disp_m,
         "contact_force_max_kN": 1e-3 * force_max,
-        "contact_force_min_kN": 1e-3 * float(force.min()),
+        "contact_force_min_kN": 1e-3 * low(force, hertz),
         "dynamic_factor": force_max / system.static_wheel_load_n,
         "contact_loss": lost,
-        "wheel_disp_max_mm": 1e3 * float(history.wheel_disp_m[keep].max()),
-        "carbody_acc_max_ms2": float(np.abs(history.carbody_acc_m_per_s2[keep]).max()),
+        "wheel_disp_max_mm": 1e3 * high(history.wheel_disp_m[keep]),
+        "carbody_acc_max_ms2": max(high(acc), -low(acc)),
         "rail_seat_load_max_kN": 1e-3 * float(seat),
         "ballast_load_max_kN": 1e-3 * float(ballast),
         "rail_bending_moment_max_kNm": 1e-3 * float(moment),
@@ -80,6 +138,14 @@ def metrics_from_history(
         "n_steps": int(history.time_s.size - 1),
         "wall_s": float(wall_s),
     }
+
+
+def _sampled_max(samples: np.ndarray) -> float:
+    return float(np.max(samples))
+
+
+def _sampled_min(samples: np.ndarray, _clipped_at_zero: bool = False) -> float:
+    return float(np.min(samples))
 
 
 def contact_force_bands(history: History, system: TrackSystem) -> pd.DataFrame:
