@@ -411,3 +411,16 @@ def test_the_memory_estimate_of_a_history_run_bounds_its_peak(tmp_path):
     assert n_steps == 108000
     assert measured <= estimate
     assert measured > plain  # what the estimate was: histories left out
+
+
+def test_converged_v1_is_selectable_for_comparisons_and_not_offered():
+    """`converged_v1` pins the converged rule as issue 16 measured it (today the same),
+    for before/after benchmarks; the CLI and studies do not list it."""
+    from corrugation.scenario import DISCRETISATIONS
+
+    scenario = Scenario(0.5, 0.2, 14.0, 100.0)
+    v1 = simulate(scenario, discretisation="converged_v1").metrics
+    now = simulate(scenario).metrics
+    v1.pop("wall_s"), now.pop("wall_s")
+    assert v1 == now
+    assert "converged_v1" not in DISCRETISATIONS

@@ -36,6 +36,9 @@ __all__ = [
 
 MAX_SPEED_KMH = 500.0
 DISCRETISATIONS = ("converged", "paper")
+# Accepted by `simulate` for before/after comparisons, not offered to studies or the CLI:
+# the converged rule before issue 16 (solver/discretisation.py).
+COMPARISON_DISCRETISATIONS = ("converged_v1",)
 # One default contact law for the API, the CLI and a study's `fixed.contact` (schema):
 # the paper's linear law. The default study (config/config.yaml) chooses Hertz.
 DEFAULT_CONTACT = "linear"
@@ -342,7 +345,7 @@ def validate_options(discretisation: str, contact: str) -> None:
                 f"discretisation = {discretisation!r}: dt_target_s must be > 0 and "
                 "elements_per_bay a whole number >= 1"
             )
-    elif discretisation not in DISCRETISATIONS:
+    elif discretisation not in (*DISCRETISATIONS, *COMPARISON_DISCRETISATIONS):
         allowed = ", ".join(DISCRETISATIONS)
         raise ValueError(f"discretisation = {discretisation!r} is unknown; allowed: {allowed}")
     if contact not in CONTACT_LAWS:

@@ -124,7 +124,12 @@ def simulate(
         raise SimulationError(f"{scenario} ({discretisation}, {contact}): non-finite state")
     static = static_rail_deflection_m(system)
     metrics = metrics_from_history(
-        result, system, static, choice.elements_per_bay, time.perf_counter() - start
+        result,
+        system,
+        static,
+        choice.elements_per_bay,
+        time.perf_counter() - start,
+        refine=choice.refine_extremes,
     )
     if not all(np.isfinite(v) for v in metrics.values()):
         raise SimulationError(f"{scenario} ({discretisation}, {contact}): non-finite metrics")

@@ -47,7 +47,10 @@ def run(scenario, law, refine):
     system = build_system(params, scenario, per_bay, law)
     dt, n_steps = choice.steps(system.duration_s)
     history = solve_fast(system, dt / refine, n_steps * refine)
-    return metrics_from_history(history, system, static_rail_deflection_m(system), per_bay, 0.0)
+    static = static_rail_deflection_m(system)
+    return metrics_from_history(
+        history, system, static, per_bay, 0.0, refine=choice.refine_extremes
+    )
 
 
 def change_in_tolerances(coarse, fine, static_load_kn):

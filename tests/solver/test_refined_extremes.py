@@ -72,3 +72,26 @@ def test_a_vertex_below_zero_falls_back_to_the_sample():
     dip = np.array([3.0, 2.0, 1.05, 1.0, 2.0, 3.0])
     vertex = 1.0 - (2.0 - 1.05) ** 2 / (8 * (1.05 + 2.0 - 2.0))
     assert refined_min(dip, clipped_at_zero=True) == pytest.approx(vertex)
+
+
+def test_metrics_refine_only_the_history_extremes():
+    """On a real run: the refined extremes lie at or above the samples (below, for the
+    minima), within a fraction of a step's change; the rest of the metrics is the same."""
+    from corrugation import ModelParameters, Scenario
+    from corrugation.model.system import build_system
+    from corrugation.solver.metrics import metrics_from_history
+    from corrugation.solver.newmark import solve_fast
+
+    system = build_system(ModelParameters(), Scenario(0.5, 0.2, 14.0, 100.0), 2, "hertz")
+    history = solve_fast(system, system.duration_s / 1000, 1000)  # 7.2 steps per period
+    sampled = metrics_from_history(history, system, 0.002, 2, 0.0)
+    refined = metrics_from_history(history, system, 0.002, 2, 0.0, refine=True)
+    raised = ("rail_disp_max_mm", "rail_disp_mid_max_mm", "contact_force_max_kN")
+    raised += ("wheel_disp_max_mm", "carbody_acc_max_ms2", "dynamic_factor")
+    for name in raised:
+        assert sampled[name] <= refined[name] <= sampled[name] * 1.1, name
+    assert refined["contact_force_max_kN"] > sampled["contact_force_max_kN"]
+    assert refined["contact_force_min_kN"] < sampled["contact_force_min_kN"]
+    assert refined["contact_force_min_kN"] > 0.9 * sampled["contact_force_min_kN"]
+    other = set(sampled) - set(raised) - {"contact_force_min_kN"}
+    assert {k: sampled[k] for k in other} == {k: refined[k] for k in other}

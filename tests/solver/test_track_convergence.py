@@ -36,7 +36,10 @@ def run(params, scenario, refine):
     system = build_system(params, scenario, per_bay, "linear")
     dt, n_steps = choice.steps(system.duration_s)
     history = solve_fast(system, dt / refine, n_steps * refine)
-    return metrics_from_history(history, system, static_rail_deflection_m(system), per_bay, 0.0)
+    static = static_rail_deflection_m(system)
+    return metrics_from_history(
+        history, system, static, per_bay, 0.0, refine=choice.refine_extremes
+    )
 
 
 @pytest.mark.slow

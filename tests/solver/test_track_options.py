@@ -48,7 +48,7 @@ def system_for(params, scenario, law, discretisation_params=None):
     )
     system = build_system(params, scenario, choice.elements_per_bay, law)
     dt, n_steps = choice.steps(system.duration_s)
-    return system, dt, n_steps, choice.elements_per_bay
+    return system, dt, n_steps, choice
 
 
 @pytest.mark.parametrize(
@@ -80,10 +80,12 @@ def metrics_on_default_mesh(params, scenario, law):
     """A full run's metrics on the default model's mesh and step."""
     from corrugation.simulation import static_rail_deflection_m
 
-    system, dt, n_steps, per_bay = system_for(params, scenario, law, ModelParameters())
+    system, dt, n_steps, choice = system_for(params, scenario, law, ModelParameters())
     history = solve_fast(system, dt, n_steps)
     static = static_rail_deflection_m(replace(system, depth_m=0.0))
-    return metrics_from_history(history, system, static, per_bay, 0.0)
+    return metrics_from_history(
+        history, system, static, choice.elements_per_bay, 0.0, refine=choice.refine_extremes
+    )
 
 
 @pytest.mark.parametrize("law", ["linear", "hertz"])

@@ -25,8 +25,11 @@ options at the design's hardest corners.
 constants were found by halving Δt and the element length at the 16 corners of the
 default design space (tests/solver/test_convergence.py proves it; the worst cases
 are quoted in one place, docs/model.md, "Choices the specification leaves to the
-code"). Two elements per bay instead of one matter because a wheel crossing element
-boundaries excites the rail at `v/l`.
+code"; benchmarks/converged_rule.py measured fewer steps per period, with the extremes
+refined between samples and without: none holds the halving's 1 % there, because what
+it measures is Newmark's period error, not the sampling). `converged_v1` pins this rule
+for before/after comparisons; studies do not offer it. Two elements per bay instead of one
+matter because a wheel crossing element boundaries excites the rail at `v/l`.
 """
 
 from __future__ import annotations
@@ -40,6 +43,14 @@ from corrugation.model.supports import SupportParameters
 __all__ = ["DEFAULT_BUDGET", "Discretisation", "choose_discretisation", "run_size"]
 
 STEPS_PER_PERIOD = 40
+# The converged rule reports the extreme samples: refined between samples
+# (`solver.metrics.refined_max`) they came no closer to the twice-refined run at 40 steps
+# per period, and fewer steps failed the halving whether refined or not (docs/model.md).
+REFINE_EXTREMES = False
+# `"converged_v1"`: the converged rule as measured for issue 16, pinned for before/after
+# comparisons (`simulate(..., discretisation="converged_v1")`): today the same as
+# `"converged"`; it keeps 40 steps per period and the samples if that rule changes.
+V1_STEPS_PER_PERIOD = 40
 ELEMENTS_PER_BENDING_WAVE = 8
 MIN_ELEMENTS_PER_BAY = 2
 # A Timoshenko rail needs a finer mesh: halving at the 200 km/h corners changed the
@@ -58,10 +69,13 @@ DEFAULT_BUDGET = {"max_steps": 200_000, "max_memory_mb": 2000.0}
 
 @dataclass(frozen=True)
 class Discretisation:
-    """A target time step (s) and a number of elements per sleeper bay."""
+    """A target time step (s), a number of elements per sleeper bay, and whether the
+    reported extremes are refined between samples (`solver.metrics.refined_max`; the
+    `converged` rule's, not `paper`'s, `converged_v1`'s or an explicit step's)."""
 
     dt_target_s: float
     elements_per_bay: int
+    refine_extremes: bool = False
 
     def steps(self, duration_s: float) -> tuple[float, int]:
         """The step actually used and the step count: the target, shortened so that a
@@ -130,8 +144,9 @@ def choose_discretisation(
     supports: SupportParameters | None = None,
     shortest_wavelength_m: float | None = None,
 ) -> Discretisation:
-    """The discretisation `name` ('paper' or 'converged') for one run; a roughness
-    background's `shortest_wavelength_m` is driven at `v / λ_min` like a corrugation."""
+    """The discretisation `name` ('paper', 'converged', or 'converged_v1', the converged
+    rule before issue 16, for comparisons) for one run; a roughness background's
+    `shortest_wavelength_m` is driven at `v / λ_min` like a corrugation."""
     if isinstance(name, Discretisation):  # an explicit step and mesh (the Δt sweep)
         return name
     if name == "paper":
@@ -145,9 +160,14 @@ def choose_discretisation(
         else (ELEMENTS_PER_BENDING_WAVE, MIN_ELEMENTS_PER_BAY)
     )
     per_bay = rail.sleeper_spacing_m * per_wave / bending_wavelength_m(f_max, rail)
+    if name == "converged_v1":
+        dt, refine = 1.0 / (V1_STEPS_PER_PERIOD * f_max), False
+    else:
+        dt, refine = 1.0 / (STEPS_PER_PERIOD * f_max), REFINE_EXTREMES
     return Discretisation(
-        dt_target_s=1.0 / (STEPS_PER_PERIOD * f_max),
+        dt_target_s=dt,
         elements_per_bay=max(least, math.ceil(per_bay - 1e-9)),
+        refine_extremes=refine,
     )
 
 
