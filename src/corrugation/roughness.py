@@ -19,6 +19,7 @@ and the checks all read it.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -38,7 +39,6 @@ __all__ = [
     "force_band_output",
     "force_band_outputs",
     "grassie_band_rms",
-    "grassie_band_rms_on_grid",
     "level_db",
     "nominal_band_index",
     "synthesise",
@@ -153,15 +153,27 @@ def synthesise(
     return np.fft.irfft(spectrum, n_samples)
 
 
+@functools.lru_cache(maxsize=4)  # 24 n bytes each: 4.6 MB for a 48 m rail's profile
+def _trend_basis(n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """`(j, lhs, scale)` of `np.polyfit(j, ·, 1)` at `j = 0..n-1`, built as numpy builds
+    them (the column-scaled Vandermonde matrix): they depend on `n` alone, and building
+    them was most of a run's profile analysis."""
+    j = np.arange(n) + 0.0
+    lhs = np.vander(j, 2)
+    scale = np.sqrt((lhs * lhs).sum(axis=0))
+    lhs /= scale
+    for array in (j, lhs, scale):
+        array.flags.writeable = False
+    return j, lhs, scale
+
+
 def _detrended(r: np.ndarray) -> np.ndarray:
-    """`r` less its least-squares straight line over the sample index `j`, in closed
-    form about the middle sample (`j_c = j - (n-1)/2`, `Σ j_c² = n(n² - 1)/12`): the
-    same line as `np.polyfit(j, r, 1)` to rounding, without its least-squares solve
-    (most of a run's profile analysis)."""
-    n = r.size
-    centred = np.arange(n) - 0.5 * (n - 1)
-    slope = float(centred @ r) / (n * (n * n - 1.0) / 12.0)
-    return r - (r.mean() + slope * centred)
+    """`r` less its least-squares straight line over the sample index, bit for bit
+    `r - np.polyval(np.polyfit(j, r, 1), j)`: the same least-squares solve on the same
+    matrix, and `polyval`'s Horner sum `(0 j + c0) j + c1` is `c0 j + c1` exactly."""
+    j, lhs, scale = _trend_basis(r.size)
+    slope, intercept = np.linalg.lstsq(lhs, r, r.size * np.finfo(float).eps)[0] / scale
+    return r - (slope * j + intercept)
 
 
 def _periodogram(position_m, dip_m) -> tuple[np.ndarray, np.ndarray]:
@@ -179,11 +191,6 @@ def _periodogram(position_m, dip_m) -> tuple[np.ndarray, np.ndarray]:
     if not np.allclose(np.diff(x), spacing, rtol=1e-6, atol=0.0):
         x_uniform = x[0] + spacing * np.arange(x.size)
         r = np.interp(x_uniform, x, r)
-    return _uniform_periodogram(r, spacing)
-
-
-def _uniform_periodogram(r: np.ndarray, spacing: float) -> tuple[np.ndarray, np.ndarray]:
-    """`_periodogram` of samples `r` already on a uniform grid of `spacing` (m)."""
     r = _detrended(r)
     n = r.size
     transform = np.fft.rfft(r)
@@ -217,16 +224,7 @@ def band_levels(position_m, dip_m) -> pd.DataFrame:
 def grassie_band_rms(position_m, dip_m) -> dict[tuple[float, float], float]:
     """{(shortest mm, longest mm): rms µm} of the profile band-passed to each of
     GRASSIE_BANDS_MM (EN 13231-3's acceptance bands)."""
-    return _acceptance_band_rms(*_periodogram(position_m, dip_m))
-
-
-def grassie_band_rms_on_grid(dip_m, spacing_m: float) -> dict[tuple[float, float], float]:
-    """`grassie_band_rms` of samples `dip_m` at `j · spacing_m`, `j = 0, 1, ...` (the
-    grid's checks left out: a run's metrics sample the profile on one it made)."""
-    return _acceptance_band_rms(*_uniform_periodogram(np.asarray(dip_m, dtype=float), spacing_m))
-
-
-def _acceptance_band_rms(wavenumber, mean_square) -> dict[tuple[float, float], float]:
+    wavenumber, mean_square = _periodogram(position_m, dip_m)
     out = {}
     for shortest, longest, _ in GRASSIE_BANDS_MM:
         inside = _in_band(wavenumber, 1e-3 * longest, 1e-3 * shortest) & (wavenumber > 0)

@@ -231,10 +231,9 @@ def test_force_band_levels_put_a_sinusoid_in_its_band():
 
 
 @pytest.mark.parametrize("n", [4, 7, 1000, 192_000])
-def test_detrend_is_numpys_polyfit_line(n):
-    """The analysis's trend removal in closed form is the profile less
-    `np.polyval(np.polyfit(j, r, 1), j)` to rounding (1e-12 of the profile), on profiles
-    with a trend, and leaves no trend behind."""
+def test_detrend_is_numpys_polyfit_line_bit_for_bit(n):
+    """The analysis's trend removal reuses the fit's matrix per length: the profile less
+    `np.polyval(np.polyfit(j, r, 1), j)`, bit for bit, on profiles with a trend."""
     from corrugation.roughness import _detrended
 
     rng = np.random.default_rng(n)
@@ -242,5 +241,5 @@ def test_detrend_is_numpys_polyfit_line(n):
     for _ in range(3):
         r = 1e-4 * rng.normal(size=n) + rng.uniform(-1, 1) * 1e-7 * j + rng.uniform(0, 1e-3)
         expected = r - np.polyval(np.polyfit(j, r, 1), j)
-        assert np.abs(_detrended(r) - expected).max() < 1e-12 * np.abs(r).max()
+        assert np.array_equal(_detrended(r), expected)
         assert abs(np.polyfit(j, _detrended(r), 1)[0]) < 1e-12 * np.abs(r).max()

@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 
 from corrugation.model.system import TrackSystem, settled_travel
-from corrugation.roughness import GRASSIE_BANDS_MM, force_band_levels, grassie_band_rms_on_grid
+from corrugation.roughness import GRASSIE_BANDS_MM, force_band_levels, grassie_band_rms
 from corrugation.solver.history import History
 
 __all__ = [
@@ -21,9 +21,6 @@ __all__ = [
 # The profile's rms in EN 13231-3's acceptance bands (Grassie, Saxon & Smith 1999).
 ROUGHNESS_RMS_NAMES = tuple(f"roughness_rms_{lo:g}_{hi:g}mm_um" for lo, hi, _ in GRASSIE_BANDS_MM)
 # Samples of the profile per shortest acceptance band's lower edge (10 mm) for its rms.
-# Not fewer: a corrugation that does not fit the rail a whole number of times leaks into
-# the other bands, and that leakage converges in the first order of the spacing (20 per
-# 10 mm moved it by 2 %, 10 by 7 %: benchmarks/profile_sampling.py).
 PROFILE_SAMPLES_PER_10MM = 40
 
 METRIC_NAMES = (
@@ -162,11 +159,11 @@ def contact_force_bands(history: History, system: TrackSystem) -> pd.DataFrame:
 
 def profile_band_rms(system: TrackSystem) -> dict[str, float]:
     """The rail profile's (corrugation and background) rms in µm in each acceptance band,
-    sampled over the whole rail (`corrugation.roughness.grassie_band_rms_on_grid`)."""
+    sampled over the whole rail (`corrugation.roughness.grassie_band_rms`)."""
     length = system.mesh.rail.length_m
     n = int(np.ceil(length / 0.010 * PROFILE_SAMPLES_PER_10MM))
-    spacing = length / n
-    rms = grassie_band_rms_on_grid(system.roughness(np.arange(n) * spacing), spacing)
+    x = np.arange(n) * (length / n)
+    rms = grassie_band_rms(x, system.roughness(x))
     return dict(zip(ROUGHNESS_RMS_NAMES, rms.values(), strict=True))
 
 
