@@ -242,9 +242,7 @@ def rule_run(option, law, corner, name, halve):
     dt, n_steps = choice.steps(system.duration_s)
     history = solve_fast(system, dt / halve, n_steps * halve)
     static = static_rail_deflection_m(system)
-    metrics = metrics_from_history(
-        history, system, static, per_bay, 0.0, refine=choice.refine_extremes
-    )
+    metrics = metrics_from_history(history, system, static, per_bay, 0.0)
     return metrics, n_steps
 
 

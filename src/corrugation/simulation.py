@@ -124,12 +124,7 @@ def simulate(
         raise SimulationError(f"{scenario} ({discretisation}, {contact}): non-finite state")
     static = static_rail_deflection_m(system)
     metrics = metrics_from_history(
-        result,
-        system,
-        static,
-        choice.elements_per_bay,
-        time.perf_counter() - start,
-        refine=choice.refine_extremes,
+        result, system, static, choice.elements_per_bay, time.perf_counter() - start
     )
     if not all(np.isfinite(v) for v in metrics.values()):
         raise SimulationError(f"{scenario} ({discretisation}, {contact}): non-finite metrics")

@@ -48,9 +48,7 @@ def run(scenario, law, refine):
     dt, n_steps = choice.steps(system.duration_s)
     history = solve_fast(system, dt / refine, n_steps * refine)
     static = static_rail_deflection_m(system)
-    return metrics_from_history(
-        history, system, static, per_bay, 0.0, refine=choice.refine_extremes
-    )
+    return metrics_from_history(history, system, static, per_bay, 0.0)
 
 
 def change_in_tolerances(coarse, fine, static_load_kn):

@@ -37,9 +37,7 @@ def run(params, scenario, refine):
     dt, n_steps = choice.steps(system.duration_s)
     history = solve_fast(system, dt / refine, n_steps * refine)
     static = static_rail_deflection_m(system)
-    return metrics_from_history(
-        history, system, static, per_bay, 0.0, refine=choice.refine_extremes
-    )
+    return metrics_from_history(history, system, static, per_bay, 0.0)
 
 
 @pytest.mark.slow

@@ -83,9 +83,7 @@ def metrics_on_default_mesh(params, scenario, law):
     system, dt, n_steps, choice = system_for(params, scenario, law, ModelParameters())
     history = solve_fast(system, dt, n_steps)
     static = static_rail_deflection_m(replace(system, depth_m=0.0))
-    return metrics_from_history(
-        history, system, static, choice.elements_per_bay, 0.0, refine=choice.refine_extremes
-    )
+    return metrics_from_history(history, system, static, choice.elements_per_bay, 0.0)
 
 
 @pytest.mark.parametrize("law", ["linear", "hertz"])

@@ -43,10 +43,6 @@ from corrugation.model.supports import SupportParameters
 __all__ = ["DEFAULT_BUDGET", "Discretisation", "choose_discretisation", "run_size"]
 
 STEPS_PER_PERIOD = 40
-# The converged rule reports the extreme samples: refined between samples
-# (`solver.metrics.refined_max`) they came no closer to the twice-refined run at 40 steps
-# per period, and fewer steps failed the halving whether refined or not (docs/model.md).
-REFINE_EXTREMES = False
 # `"converged_v1"`: the converged rule as measured for issue 16, pinned for before/after
 # comparisons (`simulate(..., discretisation="converged_v1")`): today the same as
 # `"converged"`; it keeps 40 steps per period and the samples if that rule changes.
@@ -69,13 +65,13 @@ DEFAULT_BUDGET = {"max_steps": 200_000, "max_memory_mb": 2000.0}
 
 @dataclass(frozen=True)
 class Discretisation:
-    """A target time step (s), a number of elements per sleeper bay, and whether the
-    reported extremes are refined between samples (`solver.metrics.refined_max`; the
-    `converged` rule's, not `paper`'s, `converged_v1`'s or an explicit step's)."""
+    """A target time step (s) and a number of elements per sleeper bay. Every rule
+    reports the extreme samples: refined between samples (`solver.metrics.refined_max`)
+    they came no closer to the twice-refined run at 40 steps per period, and fewer steps
+    failed the halving whether refined or not (docs/model.md)."""
 
     dt_target_s: float
     elements_per_bay: int
-    refine_extremes: bool = False
 
     def steps(self, duration_s: float) -> tuple[float, int]:
         """The step actually used and the step count: the target, shortened so that a
@@ -160,14 +156,10 @@ def choose_discretisation(
         else (ELEMENTS_PER_BENDING_WAVE, MIN_ELEMENTS_PER_BAY)
     )
     per_bay = rail.sleeper_spacing_m * per_wave / bending_wavelength_m(f_max, rail)
-    if name == "converged_v1":
-        dt, refine = 1.0 / (V1_STEPS_PER_PERIOD * f_max), False
-    else:
-        dt, refine = 1.0 / (STEPS_PER_PERIOD * f_max), REFINE_EXTREMES
+    steps_per_period = V1_STEPS_PER_PERIOD if name == "converged_v1" else STEPS_PER_PERIOD
     return Discretisation(
-        dt_target_s=dt,
+        dt_target_s=1.0 / (steps_per_period * f_max),
         elements_per_bay=max(least, math.ceil(per_bay - 1e-9)),
-        refine_extremes=refine,
     )
 
 

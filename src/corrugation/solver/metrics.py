@@ -100,9 +100,8 @@ def metrics_from_history(
     refine: bool = False,
 ) -> dict[str, float | int | bool]:
     """Every metric of docs/model.md (outputs), extremes taken after the settling distance:
-    with `refine` (the `converged` rule) the extremes of the history channels refined
-    between samples (`refined_max`), else the extreme samples (`paper`, `converged_v1`,
-    an explicit step)."""
+    the extreme samples, or with `refine` the extremes of the history channels refined
+    between samples (`refined_max`; benchmarks/converged_rule.py measures both)."""
     keep = settled(history, system)
     force = history.contact_force_n[keep]
     if system.law == "linear":
