@@ -125,18 +125,18 @@ def static_equilibrium(system: TrackSystem) -> tuple[np.ndarray, np.ndarray]:
 def _hertz_approaches(u_load, g, q, r, effective, system, kink):
     """`q = P(u - r) - e u` at the `u` that solves `u = u_load - G q(u)`: Newton's method
     on the four approaches from the linear law's `q`."""
+    kh, coefficient = system.contact_stiffness_n_per_m, system.hertz_coefficient
+
+    def law(u):
+        return contact_force_in_series(u - r, system.law, kh, coefficient, kink)
+
     eye = np.eye(q.size)
     u = u_load - g @ q
     for _ in range(NEWTON_MAX_ITERATIONS):
-        force, tangent = contact_force_in_series(
-            u - r, system.law, system.contact_stiffness_n_per_m, system.hertz_coefficient, kink
-        )
+        force, tangent = law(u)
         q = force - effective * u
         step = np.linalg.solve(eye + g * (tangent - effective), u_load - g @ q - u)
         u += step
         if np.max(np.abs(step)) <= 1e-15:
-            force, _ = contact_force_in_series(
-                u - r, system.law, system.contact_stiffness_n_per_m, system.hertz_coefficient, kink
-            )
-            return force - effective * u
+            return law(u)[0] - effective * u
     raise ConvergenceError("Newton iteration on the static contact forces did not converge")
