@@ -100,4 +100,5 @@ nb.config.CACHE_DIR = str(cache_dir())
 def njit(function=None, **options):
     """`numba.njit` with the on-disk cache, in this code's key directory."""
     options.setdefault("cache", True)
+    options.setdefault("error_model", "numpy")
     return nb.njit(function, **options) if function is not None else nb.njit(**options)

@@ -141,8 +141,9 @@ def _band_row(band, x, i):
 
 
 @njit
-def _band_matvec(band, x, out):
-    """`out = A x` for symmetric `A` in lower band storage (half-bandwidth 3, n >= 3).
+def _band_matvec(band, x, plus, out):
+    """`out = A x + plus` for symmetric `A` in lower band storage (half-bandwidth 3,
+    n >= 3): the product's row first, then `plus` added to it.
 
     The interior rows have all seven terms: a loop without branches and with
     non-negative offsets (`k`, `k + 1`, ... for rows `k + 3`), which numba vectorises;
@@ -151,7 +152,7 @@ def _band_matvec(band, x, out):
     n = x.size
     d0, d1, d2, d3 = band[0], band[1], band[2], band[3]
     for i in range(3):
-        out[i] = _band_row(band, x, i)
+        out[i] = _band_row(band, x, i) + plus[i]
     for k in range(n - 6):  # row i = k + 3
         i = k + 3
         s = d0[i] * x[i]
@@ -161,9 +162,9 @@ def _band_matvec(band, x, out):
         s += d1[i] * x[i + 1]
         s += d2[i] * x[i + 2]
         s += d3[i] * x[i + 3]
-        out[i] = s
+        out[i] = s + plus[i]
     for i in range(n - 3, n):
-        out[i] = _band_row(band, x, i)
+        out[i] = _band_row(band, x, i) + plus[i]
 
 
 @njit
@@ -214,18 +215,17 @@ def wheel_kinematics(t, path, first, shapes, rough, kink, local):
 @njit
 def predictor(coeffs, rail, sup, veh, state, work):
     """Newmark's effective loads `M (a0 y + a2 ẏ + a3 ÿ) + C (a1 y + a4 ẏ + a5 ÿ) + f`
-    of the rail (`work.rhs_r`), the supports (`rhs_s`) and the vehicle (`rhs_v`)."""
+    of the rail (`work.rhs_r`), the supports (`rhs_s`) and the vehicle (`rhs_v`). The
+    rail's two vectors `h = a0 q + a2 q̇ + a3 q̈` and `g = C (a1 q + a4 q̇ + a5 q̈)` were
+    formed with its last update (`_rail_update`), in the same pass over its DOFs."""
     a0, a1, a2, a3, a4, a5 = coeffs[0], coeffs[1], coeffs[2], coeffs[3], coeffs[4], coeffs[5]
-    mass_band, damping_diag = rail[0], rail[1]
+    mass_band = rail[0]
     sup_dof, sup_mass, sup_damping, sup_coupling = sup[0], sup[1], sup[2], sup[3]
     veh_mass, veh_damping, veh_load = veh[0], veh[1], veh[3]
     q, qd, qdd, s, sd, sdd, z, zd, zdd = state
     h, rhs_r, rhs_s, rhs_v, hv, gv = work[0], work[1], work[2], work[3], work[4], work[5]
-    for j in range(q.size):
-        h[j] = a0 * q[j] + a2 * qd[j] + a3 * qdd[j]
-    _band_matvec(mass_band, h, rhs_r)
-    for j in range(q.size):
-        rhs_r[j] += damping_diag[j] * (a1 * q[j] + a4 * qd[j] + a5 * qdd[j])
+    g = work[8]
+    _band_matvec(mass_band, h, g, rhs_r)
     for k in range(s.size):  # sleeper k and the pad between it and rail DOF sup_dof[k]
         r = sup_dof[k]
         g_s = a1 * s[k] + a4 * sd[k] + a5 * sdd[k]
@@ -322,6 +322,33 @@ def solve_contact(contact, flex, delta0, delta, delta_prev, force, tangent, jac,
 
 
 @njit
+def _rail_terms(coeffs, damping_diag, q, qd, qdd, h, g):
+    """The rail's `h = a0 q + a2 q̇ + a3 q̈` and `g = C (a1 q + a4 q̇ + a5 q̈)` (`C`
+    diagonal) of the next step's effective load (`predictor`), at the start of a run."""
+    a0, a1, a2, a3, a4, a5 = coeffs[0], coeffs[1], coeffs[2], coeffs[3], coeffs[4], coeffs[5]
+    for j in range(q.size):
+        h[j] = a0 * q[j] + a2 * qd[j] + a3 * qdd[j]
+        g[j] = damping_diag[j] * (a1 * q[j] + a4 * qd[j] + a5 * qdd[j])
+
+
+@njit
+def _rail_update(coeffs, damping_diag, y_new, y, yd, ydd, h, g):
+    """`_newmark_update` of the rail, and in the same pass the next step's `h` and `g`
+    (`_rail_terms`' arithmetic on the new state): one sweep over the rail's DOFs
+    instead of three."""
+    a0, a1, a2, a3, a4, a5 = coeffs[0], coeffs[1], coeffs[2], coeffs[3], coeffs[4], coeffs[5]
+    a6, a7 = coeffs[6], coeffs[7]
+    for j in range(y.size):
+        acc = a0 * (y_new[j] - y[j]) - a2 * yd[j] - a3 * ydd[j]
+        velocity = yd[j] + (a6 * ydd[j] + a7 * acc)
+        yd[j] = velocity
+        ydd[j] = acc
+        y[j] = y_new[j]
+        h[j] = a0 * y[j] + a2 * velocity + a3 * acc
+        g[j] = damping_diag[j] * (a1 * y[j] + a4 * velocity + a5 * acc)
+
+
+@njit
 def _newmark_update(coeffs, y_new, y, yd, ydd):
     """`ÿ = a0 (y_new - y) - a2 ẏ - a3 ÿ`, `ẏ += a6 ÿ_old + a7 ÿ`, `y = y_new`."""
     a0, a2, a3, a6, a7 = coeffs[0], coeffs[2], coeffs[3], coeffs[6], coeffs[7]
@@ -337,26 +364,29 @@ def correct(coeffs, rail, sup, veh, state, work, first, shapes, force):
     """The new state: `q = u_r + S⁻¹ Nᵀ P` over the window where the rows of `S⁻¹` are
     not negligible, the supports from `A_ss s = rhs_s - A_sr q`, the vehicle
     `z = u_v - A_v⁻¹ Bᵀ P`, then Newmark's velocity and acceleration updates."""
-    inverse, window = rail[4], rail[5]
+    damping_diag, inverse, window = rail[1], rail[4], rail[5]
     sup_dof, sup_a_ss, sup_a_rs = sup[0], sup[4], sup[5]
     veh_inverse = veh[2]
     q, qd, qdd, s, sd, sdd, z, zd, zdd = state
-    rhs_s, u_r, u_v, q_new, s_new, z_new = work[2], work[6], work[7], work[8], work[9], work[10]
+    h, rhs_s, u_v, g, s_new, z_new = work[0], work[2], work[7], work[8], work[9], work[10]
+    q_new = work[6]  # `u_r`, corrected in place
     n_r = q.size
-    for j in range(n_r):
-        q_new[j] = u_r[j]
     for i in range(force.size):  # per DOF the four rows add in order k = 0..3
         lo = max(first[i] - window, 0)
         hi = min(first[i] + 4 + window, n_r)
         c0, c1 = shapes[i, 0] * force[i], shapes[i, 1] * force[i]
         c2, c3 = shapes[i, 2] * force[i], shapes[i, 3] * force[i]
         f = first[i]
-        for j in range(lo, hi):
-            total = q_new[j] + c0 * inverse[f, j]
-            total += c1 * inverse[f + 1, j]
-            total += c2 * inverse[f + 2, j]
-            total += c3 * inverse[f + 3, j]
-            q_new[j] = total
+        # Views from `lo`, indexed from 0: numba then knows every index is non-negative
+        # and drops its wraparound test from each load, and the loop vectorises.
+        out, row0, row1 = q_new[lo:hi], inverse[f, lo:hi], inverse[f + 1, lo:hi]
+        row2, row3 = inverse[f + 2, lo:hi], inverse[f + 3, lo:hi]
+        for k in range(hi - lo):
+            total = out[k] + c0 * row0[k]
+            total += c1 * row1[k]
+            total += c2 * row2[k]
+            total += c3 * row3[k]
+            out[k] = total
     for k in range(s.size):
         s_new[k] = (rhs_s[k] - sup_a_rs[k] * q_new[sup_dof[k]]) / sup_a_ss[k]
     for j in range(z.size):
@@ -364,7 +394,7 @@ def correct(coeffs, rail, sup, veh, state, work, first, shapes, force):
         for i in range(force.size):
             total -= veh_inverse[j, FIRST_WHEEL_DOF + i] * force[i]
         z_new[j] = total
-    _newmark_update(coeffs, q_new, q, qd, qdd)
+    _rail_update(coeffs, damping_diag, q_new, q, qd, qdd, h, g)
     _newmark_update(coeffs, s_new, s, sd, sdd)
     _newmark_update(coeffs, z_new, z, zd, zdd)
 
@@ -407,7 +437,7 @@ def _time_loop(n_steps, dt, coeffs, rail, sup, veh, path, contact, state, mid, o
         np.empty(n_v),  # gv
         np.empty(q.size),  # u_r
         np.empty(n_v),  # u_v
-        np.empty(q.size),  # q_new
+        np.empty(q.size),  # g (the rail's damping term)
         np.empty(s.size),  # s_new
         np.empty(n_v),  # z_new
     )
@@ -430,6 +460,7 @@ def _time_loop(n_steps, dt, coeffs, rail, sup, veh, path, contact, state, mid, o
         wheel = FIRST_WHEEL_DOF + i
         delta[i] = z_static[wheel] + z[wheel] - out_under[0, i] - rough[i]
     delta_prev = delta.copy()
+    _rail_terms(coeffs, rail[1], q, state[1], state[2], work[0], work[8])
     for n in range(1, n_steps + 1):
         wheel_kinematics(n * dt, path, first, shapes, rough, kink, local)
         predictor(coeffs, rail, sup, veh, state, work)
