@@ -32,10 +32,8 @@ import time
 from pathlib import Path
 
 import yaml
-from snakemake.utils import validate
 
 REPO = Path(__file__).resolve().parents[1]
-SCHEMA = str(REPO / "workflow" / "schemas" / "config.schema.yaml")
 
 PHASES = r"""
 import json, sys, time
@@ -49,7 +47,7 @@ from corrugation.study.design import verify_run_ids
 from corrugation.study.io import read_parquet_checked
 args = json.loads(sys.argv[1])
 design = read_parquet_checked(args["design"], "design", ["run_id", "shard"])
-verify_run_ids(design, {{"model": args["model"], "fixed": args["fixed"]}}, args["design"])
+verify_run_ids(design, args["model"], args["fixed"], args["design"])
 t3 = time.perf_counter()
 from corrugation import Scenario, simulate
 scenario = Scenario(depth_mm=0.5, wavelength_m=0.2, axle_load_t=14.0, speed_kmh=100.0)
@@ -99,14 +97,13 @@ def main() -> None:
     parser.add_argument("--shard", type=int, default=None, help="default: the smallest")
     args = parser.parse_args()
 
-    from corrugation.study.config import check_config
+    from corrugation.study.load import load_study
     from corrugation.study.shards import write_design
 
-    config = yaml.safe_load(Path(args.config).read_text())
-    validate(config, SCHEMA, set_default=True)
-    check_config(config)
+    spec = load_study(yaml.safe_load(Path(args.config).read_text()))
+    config = spec.raw
     scratch = Path(tempfile.mkdtemp(prefix="corrugation-startup-"))
-    design = write_design(config, scratch / "design.parquet")
+    design = write_design(spec, scratch / "design.parquet")
     sizes = design.drop_duplicates("run_id").groupby("shard").size()
     shard = int(sizes.idxmin()) if args.shard is None else args.shard
     common = {"design": str(scratch / "design.parquet"), "fixed": config["fixed"]}
