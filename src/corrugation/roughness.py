@@ -39,6 +39,7 @@ __all__ = [
     "force_band_output",
     "force_band_outputs",
     "grassie_band_rms",
+    "harmonic_band_rms",
     "level_db",
     "nominal_band_index",
     "synthesise",
@@ -228,6 +229,72 @@ def grassie_band_rms(position_m, dip_m) -> dict[tuple[float, float], float]:
     out = {}
     for shortest, longest, _ in GRASSIE_BANDS_MM:
         inside = _in_band(wavenumber, 1e-3 * longest, 1e-3 * shortest) & (wavenumber > 0)
+        out[shortest, longest] = 1e6 * math.sqrt(float(mean_square[inside].sum()))
+    return out
+
+
+def _dirichlet(cycles: np.ndarray, n: int) -> np.ndarray:
+    """`Σ_j exp(2πi δ j/n)`, `j = 0..n-1`, at `δ = cycles`: the ratio
+    `exp(iπ(f - δ/n)) sin(πf) / sin(πδ/n)` with `f = δ - round(δ)`, so that a whole
+    number of cycles is an exact zero (not `sin(πδ)`'s rounding) and `δ ≡ 0 (mod n)`
+    its limit `n`."""
+    delta = cycles - n * np.round(cycles / n)
+    frac = delta - np.round(delta)
+    denominator = np.sin(np.pi * delta / n)
+    exact = denominator == 0.0
+    ratio = np.sin(np.pi * frac) / np.where(exact, 1.0, denominator)
+    return np.where(exact, n, np.exp(1j * np.pi * (frac - delta / n)) * ratio)
+
+
+def _harmonic_slope(depth_m: float, cycles: float, n: int) -> float:
+    """The least-squares slope over `j` of `r_j = (d/2)(1 - cos θj)`, `θ = 2π m/n` with
+    `m = cycles`: `-(d/2) S / (n(n² - 1)/12)` with `S = Σ (j - c) cos θj`, `c = (n-1)/2`,
+    `= g'(θ) sin(θc)` for the centred Dirichlet kernel `g(θ) = sin(nθ/2)/sin(θ/2)`; `nθ/2 =
+    πm` is reduced by the whole number nearest `m` (`(-1)^q` cancels), so that a whole
+    number of wavelengths on the rail gives the exact `S = -n/2`."""
+    frac = cycles - round(cycles)
+    half = math.pi * cycles / n
+    g_prime = (
+        0.5 * n * math.cos(math.pi * frac) * math.sin(half)
+        - 0.5 * math.sin(math.pi * frac) * math.cos(half)
+    ) / math.sin(half) ** 2
+    centred_sum = g_prime * math.sin(math.pi * frac - half)
+    return -0.5 * depth_m * centred_sum / (n * (n * n - 1.0) / 12.0)
+
+
+def harmonic_band_rms(
+    depth_m: float, wavelength_m: float, length_m: float, n: int
+) -> dict[tuple[float, float], float]:
+    """`grassie_band_rms(x, corrugation_dip(x, d, λ))` at `x = j L/n`, `j = 0..n-1`, in
+    closed form: the same detrended DFT, evaluated exactly on the bins inside the bands
+    alone. For `k ≠ 0` the trend's intercept drops out, and
+    `X_k = -(d/2) C_k - a J_k` with the slope `a` (`_harmonic_slope`),
+    `C_k = Σ cos(θj) w^{jk} = (D(m - k) + D(-m - k))/2` (`D` = `_dirichlet`, `m = L/λ`
+    wavelengths on the rail, `w = exp(-2πi/n)`) and `J_k = Σ j w^{jk} = -n/(1 - w^k)`;
+    a bin's mean square is `2|X_k|²/n²` (half that at the Nyquist bin), and the bins are
+    chosen on the wavenumbers `np.fft.rfftfreq` gives the analysis's grid, bit for bit."""
+    bands = [(shortest, longest) for shortest, longest, _ in GRASSIE_BANDS_MM]
+    if depth_m == 0.0:
+        return dict.fromkeys(bands, 0.0)
+    # the analysis's spacing (x[-1] - x[0])/(n - 1) and rfftfreq's 1/(n d), as they round
+    spacing = (n - 1) * (length_m / n) / (n - 1)
+    per_bin = 1.0 / (n * spacing)
+    lowest = min(1.0 / (1e-3 * longest) for _, longest in bands)
+    highest = max(1.0 / (1e-3 * shortest) for shortest, _ in bands)
+    k = np.arange(max(1, int(lowest / per_bin) - 2), min(n // 2, int(highest / per_bin) + 2) + 1)
+    wavenumber = k * per_bin
+    cycles = length_m / wavelength_m
+    slope = _harmonic_slope(depth_m, cycles, n)
+    half_angle = np.pi * k / n
+    trend = 0.5j * n * np.exp(1j * half_angle) / np.sin(half_angle)
+    cosine = 0.5 * (_dirichlet(cycles - k, n) + _dirichlet(-cycles - k, n))
+    transform = -0.5 * depth_m * cosine - slope * trend
+    mean_square = 2.0 * np.abs(transform) ** 2 / n**2
+    if n % 2 == 0:
+        mean_square[k == n // 2] /= 2.0
+    out = {}
+    for shortest, longest in bands:
+        inside = _in_band(wavenumber, 1e-3 * longest, 1e-3 * shortest)
         out[shortest, longest] = 1e6 * math.sqrt(float(mean_square[inside].sum()))
     return out
 

@@ -6,7 +6,12 @@ import numpy as np
 import pandas as pd
 
 from corrugation.model.system import TrackSystem, settled_travel
-from corrugation.roughness import GRASSIE_BANDS_MM, force_band_levels, grassie_band_rms
+from corrugation.roughness import (
+    GRASSIE_BANDS_MM,
+    force_band_levels,
+    grassie_band_rms,
+    harmonic_band_rms,
+)
 from corrugation.solver.history import History
 
 __all__ = [
@@ -158,9 +163,14 @@ def contact_force_bands(history: History, system: TrackSystem) -> pd.DataFrame:
 
 def profile_band_rms(system: TrackSystem) -> dict[str, float]:
     """The rail profile's (corrugation and background) rms in µm in each acceptance band,
-    sampled over the whole rail (`corrugation.roughness.grassie_band_rms`)."""
+    sampled over the whole rail (`corrugation.roughness.grassie_band_rms`); the harmonic
+    dip alone (no background) in closed form on the same samples
+    (`corrugation.roughness.harmonic_band_rms`: the same DFT on the bands' bins alone)."""
     length = system.mesh.rail.length_m
     n = int(np.ceil(length / 0.010 * PROFILE_SAMPLES_PER_10MM))
+    if system.profile_samples_m.size == 0:
+        rms = harmonic_band_rms(system.depth_m, system.wavelength_m, length, n)
+        return dict(zip(ROUGHNESS_RMS_NAMES, rms.values(), strict=True))
     x = np.arange(n) * (length / n)
     rms = grassie_band_rms(x, system.roughness(x))
     return dict(zip(ROUGHNESS_RMS_NAMES, rms.values(), strict=True))
