@@ -233,19 +233,6 @@ def grassie_band_rms(position_m, dip_m) -> dict[tuple[float, float], float]:
     return out
 
 
-def _dirichlet(cycles: np.ndarray, n: int) -> np.ndarray:
-    """`Σ_j exp(2πi δ j/n)`, `j = 0..n-1`, at `δ = cycles`: the ratio
-    `exp(iπ(f - δ/n)) sin(πf) / sin(πδ/n)` with `f = δ - round(δ)`, so that a whole
-    number of cycles is an exact zero (not `sin(πδ)`'s rounding) and `δ ≡ 0 (mod n)`
-    its limit `n`."""
-    delta = cycles - n * np.round(cycles / n)
-    frac = delta - np.round(delta)
-    denominator = np.sin(np.pi * delta / n)
-    exact = denominator == 0.0
-    ratio = np.sin(np.pi * frac) / np.where(exact, 1.0, denominator)
-    return np.where(exact, n, np.exp(1j * np.pi * (frac - delta / n)) * ratio)
-
-
 def _harmonic_slope(depth_m: float, cycles: float, n: int) -> float:
     """The least-squares slope over `j` of `r_j = (d/2)(1 - cos θj)`, `θ = 2π m/n` with
     `m = cycles`: `-(d/2) S / (n(n² - 1)/12)` with `S = Σ (j - c) cos θj`, `c = (n-1)/2`,
@@ -262,41 +249,74 @@ def _harmonic_slope(depth_m: float, cycles: float, n: int) -> float:
     return -0.5 * depth_m * centred_sum / (n * (n * n - 1.0) / 12.0)
 
 
+@functools.lru_cache(maxsize=4)
+def _acceptance_bins(length_m: float, n: int) -> tuple:
+    """`(k, cot(πk/n), sin(2πk/n), weight, slices)` of the bins the analysis of `n`
+    samples at `x = j L/n` puts in GRASSIE_BANDS_MM: chosen by `_in_band` on the very
+    wavenumbers `_periodogram` makes of that grid (its spacing `(x[-1] - x[0])/(n - 1)`,
+    `np.fft.rfftfreq`'s), each band one run `slices[b]` of the bins, `weight` 1/2 at
+    the Nyquist bin."""
+    spacing = (n - 1) * (length_m / n) / (n - 1)
+    wavenumber = np.fft.rfftfreq(n, d=spacing)
+    runs = []
+    for shortest, longest, _ in GRASSIE_BANDS_MM:
+        inside = _in_band(wavenumber, 1e-3 * longest, 1e-3 * shortest) & (wavenumber > 0)
+        bins = np.flatnonzero(inside)
+        runs.append((int(bins[0]), int(bins[-1]) + 1) if bins.size else (1, 1))
+    first = min((start for start, stop in runs if stop > start), default=1)
+    last = max(stop for _, stop in runs)
+    k = np.arange(first, last) + 0.0
+    weight = np.where(2 * np.arange(first, last) == n, 0.5, 1.0)
+    slices = tuple(
+        slice(start - first, stop - first) if stop > start else slice(0, 0) for start, stop in runs
+    )
+    arrays = (k, 1.0 / np.tan(np.pi * k / n), np.sin(2.0 * np.pi * k / n), weight)
+    for array in arrays:
+        array.flags.writeable = False
+    return (*arrays, slices)
+
+
 def harmonic_band_rms(
     depth_m: float, wavelength_m: float, length_m: float, n: int
 ) -> dict[tuple[float, float], float]:
     """`grassie_band_rms(x, corrugation_dip(x, d, λ))` at `x = j L/n`, `j = 0..n-1`, in
     closed form: the same detrended DFT, evaluated exactly on the bins inside the bands
-    alone. For `k ≠ 0` the trend's intercept drops out, and
-    `X_k = -(d/2) C_k - a J_k` with the slope `a` (`_harmonic_slope`),
-    `C_k = Σ cos(θj) w^{jk} = (D(m - k) + D(-m - k))/2` (`D` = `_dirichlet`, `m = L/λ`
-    wavelengths on the rail, `w = exp(-2πi/n)`) and `J_k = Σ j w^{jk} = -n/(1 - w^k)`;
-    a bin's mean square is `2|X_k|²/n²` (half that at the Nyquist bin), and the bins are
-    chosen on the wavenumbers `np.fft.rfftfreq` gives the analysis's grid, bit for bit."""
+    alone (`_acceptance_bins`). For `k ≠ 0` the trend's intercept drops out, and
+    `X_k = -(d/2) C_k - a J_k` with the slope `a` (`_harmonic_slope`), `w = exp(-2πi/n)`,
+    `J_k = Σ j w^{jk} = -n/(1 - w^k) = (n/2)(i cot(πk/n) - 1)` and
+    `C_k = Σ cos(θj) w^{jk} = (D(m - k) + D(-m - k))/2`, `m = L/λ` wavelengths on the
+    rail, `D(δ) = Σ exp(2πiδj/n) = e^{iπf} sin(πf) (cot(πδ/n) - i)`, `f = m - round(m)`
+    (the same for both terms but its sign): so
+    `Re X_k = a n/2 - (d/4)(2 sin²πf + sin πf cos πf sin(-2πm/n)/P_k)`,
+    `Im X_k = -a (n/2) cot(πk/n) - (d/4) sin²πf sin(-2πk/n)/P_k`,
+    `P_k = sin(π(m - k)/n) sin(π(-m - k)/n)`. A whole number of wavelengths (`f = 0`)
+    leaves `D = n` at `k ≡ ±m (mod n)` and 0 elsewhere, exactly. A bin's mean square is
+    `2|X_k|²/n²` (half that at the Nyquist bin)."""
     bands = [(shortest, longest) for shortest, longest, _ in GRASSIE_BANDS_MM]
     if depth_m == 0.0:
         return dict.fromkeys(bands, 0.0)
-    # the analysis's spacing (x[-1] - x[0])/(n - 1) and rfftfreq's 1/(n d), as they round
-    spacing = (n - 1) * (length_m / n) / (n - 1)
-    per_bin = 1.0 / (n * spacing)
-    lowest = min(1.0 / (1e-3 * longest) for _, longest in bands)
-    highest = max(1.0 / (1e-3 * shortest) for shortest, _ in bands)
-    k = np.arange(max(1, int(lowest / per_bin) - 2), min(n // 2, int(highest / per_bin) + 2) + 1)
-    wavenumber = k * per_bin
+    k, cot_half, sin_whole, weight, slices = _acceptance_bins(length_m, n)
     cycles = length_m / wavelength_m
+    frac = cycles - round(cycles)
+    sin_f, cos_f = math.sin(math.pi * frac), math.cos(math.pi * frac)
     slope = _harmonic_slope(depth_m, cycles, n)
-    half_angle = np.pi * k / n
-    trend = 0.5j * n * np.exp(1j * half_angle) / np.sin(half_angle)
-    cosine = 0.5 * (_dirichlet(cycles - k, n) + _dirichlet(-cycles - k, n))
-    transform = -0.5 * depth_m * cosine - slope * trend
-    mean_square = 2.0 * np.abs(transform) ** 2 / n**2
-    if n % 2 == 0:
-        mean_square[k == n // 2] /= 2.0
-    out = {}
-    for shortest, longest in bands:
-        inside = _in_band(wavenumber, 1e-3 * longest, 1e-3 * shortest)
-        out[shortest, longest] = 1e6 * math.sqrt(float(mean_square[inside].sum()))
-    return out
+    quarter = 0.25 * depth_m
+    if sin_f == 0.0:
+        real = np.full(k.size, 0.5 * n * slope)
+        for peak in (cycles, -cycles):
+            real[(k - peak) % n == 0.0] -= quarter * n
+        imag = -0.5 * n * slope * cot_half
+    else:
+        product = np.sin(np.pi * (cycles - k) / n) * np.sin(np.pi * (-cycles - k) / n)
+        real = 0.5 * n * slope - quarter * (
+            2.0 * sin_f**2 + sin_f * cos_f * math.sin(-2.0 * math.pi * cycles / n) / product
+        )
+        imag = -0.5 * n * slope * cot_half + quarter * sin_f**2 * sin_whole / product
+    mean_square = 2.0 * (real * real + imag * imag) / n**2 * weight
+    return {
+        band: 1e6 * math.sqrt(float(mean_square[where].sum()))
+        for band, where in zip(bands, slices, strict=True)
+    }
 
 
 def force_band_levels(
