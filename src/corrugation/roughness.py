@@ -19,6 +19,7 @@ and the checks all read it.
 
 from __future__ import annotations
 
+import fractions
 import functools
 import math
 
@@ -233,14 +234,24 @@ def grassie_band_rms(position_m, dip_m) -> dict[tuple[float, float], float]:
     return out
 
 
-def _harmonic_slope(depth_m: float, cycles: float, n: int) -> float:
-    """The least-squares slope over `j` of `r_j = (d/2)(1 - cos θj)`, `θ = 2π m/n` with
-    `m = cycles`: `-(d/2) S / (n(n² - 1)/12)` with `S = Σ (j - c) cos θj`, `c = (n-1)/2`,
-    `= g'(θ) sin(θc)` for the centred Dirichlet kernel `g(θ) = sin(nθ/2)/sin(θ/2)`; `nθ/2 =
-    πm` is reduced by the whole number nearest `m` (`(-1)^q` cancels), so that a whole
-    number of wavelengths on the rail gives the exact `S = -n/2`."""
-    frac = cycles - round(cycles)
-    half = math.pi * cycles / n
+def _wavelengths_on(length_m: float, wavelength_m: float) -> tuple[int, float]:
+    """`(q, f)`: the whole number `q` nearest `m = L/λ` and `f = m - q`, of the exact
+    quotient of the two floats: the leakage out of the corrugation's band is
+    `∝ sin(πf)`, and `fl(L/λ)`'s rounding (half an ulp of `m`) would move it by
+    `π cot(πf)` times that (3e-12 of it at `f` 0.02, `m` 862)."""
+    exact = fractions.Fraction(length_m) / fractions.Fraction(wavelength_m)
+    whole = round(exact)
+    return whole, float(exact - whole)
+
+
+def _harmonic_slope(depth_m: float, whole: int, frac: float, n: int) -> float:
+    """The least-squares slope over `j` of `r_j = (d/2)(1 - cos θj)`, `θ = 2π m/n`,
+    `m = whole + frac`: `-(d/2) S / (n(n² - 1)/12)` with `S = Σ (j - c) cos θj`,
+    `c = (n-1)/2`, `= g'(θ) sin(θc)` for the centred Dirichlet kernel
+    `g(θ) = sin(nθ/2)/sin(θ/2)`; `nθ/2 = πm` is reduced by `whole` (`(-1)^whole`
+    cancels), so that a whole number of wavelengths on the rail gives the exact
+    `S = -n/2`."""
+    half = math.pi * (whole + frac) / n
     g_prime = (
         0.5 * n * math.cos(math.pi * frac) * math.sin(half)
         - 0.5 * math.sin(math.pi * frac) * math.cos(half)
@@ -284,9 +295,9 @@ def harmonic_band_rms(
     alone (`_acceptance_bins`). For `k ≠ 0` the trend's intercept drops out, and
     `X_k = -(d/2) C_k - a J_k` with the slope `a` (`_harmonic_slope`), `w = exp(-2πi/n)`,
     `J_k = Σ j w^{jk} = -n/(1 - w^k) = (n/2)(i cot(πk/n) - 1)` and
-    `C_k = Σ cos(θj) w^{jk} = (D(m - k) + D(-m - k))/2`, `m = L/λ` wavelengths on the
-    rail, `D(δ) = Σ exp(2πiδj/n) = e^{iπf} sin(πf) (cot(πδ/n) - i)`, `f = m - round(m)`
-    (the same for both terms but its sign): so
+    `C_k = Σ cos(θj) w^{jk} = (D(m - k) + D(-m - k))/2`, `m = L/λ = q + f` wavelengths on
+    the rail (`_wavelengths_on`), `D(δ) = Σ exp(2πiδj/n) = e^{iπf'} sin(πf') (cot(πδ/n) - i)`
+    with `f' = ±f` the part of `δ = ±m - k` past a whole number; so
     `Re X_k = a n/2 - (d/4)(2 sin²πf + sin πf cos πf sin(-2πm/n)/P_k)`,
     `Im X_k = -a (n/2) cot(πk/n) - (d/4) sin²πf sin(-2πk/n)/P_k`,
     `P_k = sin(π(m - k)/n) sin(π(-m - k)/n)`. A whole number of wavelengths (`f = 0`)
@@ -296,21 +307,20 @@ def harmonic_band_rms(
     if depth_m == 0.0:
         return dict.fromkeys(bands, 0.0)
     k, cot_half, sin_whole, weight, slices = _acceptance_bins(length_m, n)
-    cycles = length_m / wavelength_m
-    frac = cycles - round(cycles)
+    whole, frac = _wavelengths_on(length_m, wavelength_m)
     sin_f, cos_f = math.sin(math.pi * frac), math.cos(math.pi * frac)
-    slope = _harmonic_slope(depth_m, cycles, n)
+    slope = _harmonic_slope(depth_m, whole, frac, n)
     quarter = 0.25 * depth_m
     if sin_f == 0.0:
         real = np.full(k.size, 0.5 * n * slope)
-        for peak in (cycles, -cycles):
+        for peak in (whole, -whole):
             real[(k - peak) % n == 0.0] -= quarter * n
         imag = -0.5 * n * slope * cot_half
     else:
-        product = np.sin(np.pi * (cycles - k) / n) * np.sin(np.pi * (-cycles - k) / n)
-        real = 0.5 * n * slope - quarter * (
-            2.0 * sin_f**2 + sin_f * cos_f * math.sin(-2.0 * math.pi * cycles / n) / product
-        )
+        below, above = ((whole - k) + frac) / n, ((-whole - k) - frac) / n
+        product = np.sin(np.pi * below) * np.sin(np.pi * above)
+        whole_angle = math.sin(-2.0 * math.pi * (whole + frac) / n)
+        real = 0.5 * n * slope - quarter * (2.0 * sin_f**2 + sin_f * cos_f * whole_angle / product)
         imag = -0.5 * n * slope * cot_half + quarter * sin_f**2 * sin_whole / product
     mean_square = 2.0 * (real * real + imag * imag) / n**2 * weight
     return {

@@ -3,15 +3,18 @@
 for (`roughness.grassie_band_rms`), and `metrics.profile_band_rms` choosing between them.
 
 Tolerances, measured over the grid below (both rail lengths, every depth): the band
-holding the corrugation agrees to 4e-16 of itself, and every band to 1.4e-15 of that
+holding the corrugation agrees to 7e-16 of itself, and every band to 1.3e-15 of that
 largest band. The other bands hold only leakage: where the rail carries no whole number
-of wavelengths it is ~1e-3 of the peak and agrees to 2e-13 of itself; where it does (λ
-0.05, 0.1, 0.2, 0.5, 1, 3 m on 48 m) it is the straight-line trend's leakage alone, ~1e-7
-of the peak, within reach of the FFT path's own rounding (the samples' and the
-transform's, ~1e-16 of the peak per bin), and agrees to only 7e-9 of itself (an
-extended-precision DFT of the 12 m cases puts the closed form nearer it than the FFT
-path, 1e-11 against 2e-10). So: every band within 1e-13 of the largest band, and bands
-above 1e-3 of it within 1e-11 of themselves (margins of 70 and 50 over the worst
+of wavelengths it is ~1e-3 of the peak and agrees to 7e-14 of itself; where it does (λ
+0.05, 0.1, 0.2, 0.5, 1, 3 m on 48 m, to the floats' rounding) it is the straight-line
+trend's leakage alone, ~1e-7 of the peak, within reach of the FFT path's own rounding
+(the samples' and the transform's, ~1e-16 of the peak per bin), and agrees to only 7e-9
+of itself. An extended-precision DFT puts the closed form the nearer of the two in
+every case checked (12 m rail, λ 0.05 m: 2e-14 against 2e-10; 48 m, λ 0.0557 m: 4e-15
+against 1.5e-13). 200 draws of the default study's depths (0-1 mm) and wavelengths
+(0.05-1 m, log-uniform) on 48 m gave at worst 5.2e-15 of the largest band and 6.7e-13
+of a band above 1e-3 of it. So: every band within 1e-13 of the largest band, and bands
+above 1e-3 of it within 1e-11 of themselves (margins of 19 and 15 over the worst
 measured).
 """
 
