@@ -19,6 +19,7 @@ and the checks all read it.
 
 from __future__ import annotations
 
+import fractions
 import functools
 import math
 
@@ -39,6 +40,7 @@ __all__ = [
     "force_band_output",
     "force_band_outputs",
     "grassie_band_rms",
+    "harmonic_band_rms",
     "level_db",
     "nominal_band_index",
     "synthesise",
@@ -230,6 +232,101 @@ def grassie_band_rms(position_m, dip_m) -> dict[tuple[float, float], float]:
         inside = _in_band(wavenumber, 1e-3 * longest, 1e-3 * shortest) & (wavenumber > 0)
         out[shortest, longest] = 1e6 * math.sqrt(float(mean_square[inside].sum()))
     return out
+
+
+def _wavelengths_on(length_m: float, wavelength_m: float) -> tuple[int, float]:
+    """`(q, f)`: the whole number `q` nearest `m = L/λ` and `f = m - q`, of the exact
+    quotient of the two floats: the leakage out of the corrugation's band is
+    `∝ sin(πf)`, and `fl(L/λ)`'s rounding (half an ulp of `m`) would move it by
+    `π cot(πf)` times that (3e-12 of it at `f` 0.02, `m` 862)."""
+    exact = fractions.Fraction(length_m) / fractions.Fraction(wavelength_m)
+    whole = round(exact)
+    return whole, float(exact - whole)
+
+
+def _harmonic_slope(depth_m: float, whole: int, frac: float, n: int) -> float:
+    """The least-squares slope over `j` of `r_j = (d/2)(1 - cos θj)`, `θ = 2π m/n`,
+    `m = whole + frac`: `-(d/2) S / (n(n² - 1)/12)` with `S = Σ (j - c) cos θj`,
+    `c = (n-1)/2`, `= g'(θ) sin(θc)` for the centred Dirichlet kernel
+    `g(θ) = sin(nθ/2)/sin(θ/2)`; `nθ/2 = πm` is reduced by `whole` (`(-1)^whole`
+    cancels), so that a whole number of wavelengths on the rail gives the exact
+    `S = -n/2`."""
+    half = math.pi * (whole + frac) / n
+    g_prime = (
+        0.5 * n * math.cos(math.pi * frac) * math.sin(half)
+        - 0.5 * math.sin(math.pi * frac) * math.cos(half)
+    ) / math.sin(half) ** 2
+    centred_sum = g_prime * math.sin(math.pi * frac - half)
+    return -0.5 * depth_m * centred_sum / (n * (n * n - 1.0) / 12.0)
+
+
+@functools.lru_cache(maxsize=4)
+def _acceptance_bins(length_m: float, n: int) -> tuple:
+    """`(k, cot(πk/n), sin(2πk/n), weight, slices)` of the bins the analysis of `n`
+    samples at `x = j L/n` puts in GRASSIE_BANDS_MM: chosen by `_in_band` on the very
+    wavenumbers `_periodogram` makes of that grid (its spacing `(x[-1] - x[0])/(n - 1)`,
+    `np.fft.rfftfreq`'s), each band one run `slices[b]` of the bins, `weight` 1/2 at
+    the Nyquist bin."""
+    spacing = (n - 1) * (length_m / n) / (n - 1)
+    wavenumber = np.fft.rfftfreq(n, d=spacing)
+    runs = []
+    for shortest, longest, _ in GRASSIE_BANDS_MM:
+        inside = _in_band(wavenumber, 1e-3 * longest, 1e-3 * shortest) & (wavenumber > 0)
+        bins = np.flatnonzero(inside)
+        runs.append((int(bins[0]), int(bins[-1]) + 1) if bins.size else (1, 1))
+    first = min((start for start, stop in runs if stop > start), default=1)
+    last = max(stop for _, stop in runs)
+    k = np.arange(first, last) + 0.0
+    weight = np.where(2 * np.arange(first, last) == n, 0.5, 1.0)
+    slices = tuple(
+        slice(start - first, stop - first) if stop > start else slice(0, 0) for start, stop in runs
+    )
+    arrays = (k, 1.0 / np.tan(np.pi * k / n), np.sin(2.0 * np.pi * k / n), weight)
+    for array in arrays:
+        array.flags.writeable = False
+    return (*arrays, slices)
+
+
+def harmonic_band_rms(
+    depth_m: float, wavelength_m: float, length_m: float, n: int
+) -> dict[tuple[float, float], float]:
+    """`grassie_band_rms(x, corrugation_dip(x, d, λ))` at `x = j L/n`, `j = 0..n-1`, in
+    closed form: the same detrended DFT, evaluated exactly on the bins inside the bands
+    alone (`_acceptance_bins`). For `k ≠ 0` the trend's intercept drops out, and
+    `X_k = -(d/2) C_k - a J_k` with the slope `a` (`_harmonic_slope`), `w = exp(-2πi/n)`,
+    `J_k = Σ j w^{jk} = -n/(1 - w^k) = (n/2)(i cot(πk/n) - 1)` and
+    `C_k = Σ cos(θj) w^{jk} = (D(m - k) + D(-m - k))/2`, `m = L/λ = q + f` wavelengths on
+    the rail (`_wavelengths_on`), `D(δ) = Σ exp(2πiδj/n) = e^{iπf'} sin(πf') (cot(πδ/n) - i)`
+    with `f' = ±f` the part of `δ = ±m - k` past a whole number; so
+    `Re X_k = a n/2 - (d/4)(2 sin²πf + sin πf cos πf sin(-2πm/n)/P_k)`,
+    `Im X_k = -a (n/2) cot(πk/n) - (d/4) sin²πf sin(-2πk/n)/P_k`,
+    `P_k = sin(π(m - k)/n) sin(π(-m - k)/n)`. A whole number of wavelengths (`f = 0`)
+    leaves `D = n` at `k ≡ ±m (mod n)` and 0 elsewhere, exactly. A bin's mean square is
+    `2|X_k|²/n²` (half that at the Nyquist bin)."""
+    bands = [(shortest, longest) for shortest, longest, _ in GRASSIE_BANDS_MM]
+    if depth_m == 0.0:
+        return dict.fromkeys(bands, 0.0)
+    k, cot_half, sin_whole, weight, slices = _acceptance_bins(length_m, n)
+    whole, frac = _wavelengths_on(length_m, wavelength_m)
+    sin_f, cos_f = math.sin(math.pi * frac), math.cos(math.pi * frac)
+    slope = _harmonic_slope(depth_m, whole, frac, n)
+    quarter = 0.25 * depth_m
+    if sin_f == 0.0:
+        real = np.full(k.size, 0.5 * n * slope)
+        for peak in (whole, -whole):
+            real[(k - peak) % n == 0.0] -= quarter * n
+        imag = -0.5 * n * slope * cot_half
+    else:
+        below, above = ((whole - k) + frac) / n, ((-whole - k) - frac) / n
+        product = np.sin(np.pi * below) * np.sin(np.pi * above)
+        whole_angle = math.sin(-2.0 * math.pi * (whole + frac) / n)
+        real = 0.5 * n * slope - quarter * (2.0 * sin_f**2 + sin_f * cos_f * whole_angle / product)
+        imag = -0.5 * n * slope * cot_half + quarter * sin_f**2 * sin_whole / product
+    mean_square = 2.0 * (real * real + imag * imag) / n**2 * weight
+    return {
+        band: 1e6 * math.sqrt(float(mean_square[where].sum()))
+        for band, where in zip(bands, slices, strict=True)
+    }
 
 
 def force_band_levels(
