@@ -18,11 +18,12 @@ systems, interleaved, and their histories must be bit for bit the same; the tabl
 the time of `solve_fast` (setup and steps, the best of `--repeats`) and µs per step.
 
 A run's work outside the time loop, before and after in the same run as well: the
-profile's band analysis (`roughness.grassie_band_rms`, the band-rms metrics) and the
-two static solves of a run (its system, then the same system smooth), with
+profile's band analysis (`metrics.profile_band_rms`; today a harmonic profile's is
+`roughness.harmonic_band_rms`, in closed form) and the two static solves of a run
+(its system, then the same system smooth), with
 `roughness.py` and `solver/static.py` as they were at `BEFORE_RUN` (main before this
 work) read from git beside today's; the table gives their results' largest relative
-difference (the statics on four unknowns and the closed-form trend move last bits). And
+difference (the statics on four unknowns and the closed-form band rms move last bits). And
 the whole run (`simulate`, metrics included) of the package at `BEFORE_RUN` (its `src/`
 from `git archive`) against today's, in child processes taking turns, in CPU time
 (a loaded machine's stolen turns left out), with every metric but `wall_s` compared
@@ -183,12 +184,15 @@ def largest_change(before, after) -> float:
 
 def band_analysis(roughness_module, system):
     """The band-rms metrics' analysis of a run's profile (`metrics.profile_band_rms`):
-    on the run's own grid where the module has it, else through the checked path."""
+    in closed form for a harmonic profile where the module has it, else on the run's own
+    grid where the module has that, else through the checked path."""
     from corrugation.solver.metrics import PROFILE_SAMPLES_PER_10MM
 
     length = system.mesh.rail.length_m
     n = int(np.ceil(length / 0.010 * PROFILE_SAMPLES_PER_10MM))
     x = np.arange(n) * (length / n)
+    if hasattr(roughness_module, "harmonic_band_rms") and system.profile_samples_m.size == 0:
+        return roughness_module.harmonic_band_rms(system.depth_m, system.wavelength_m, length, n)
     if hasattr(roughness_module, "grassie_band_rms_on_grid"):
         return roughness_module.grassie_band_rms_on_grid(system.roughness(x), length / n)
     return roughness_module.grassie_band_rms(x, system.roughness(x))
@@ -345,7 +349,7 @@ def main() -> None:
     print(
         f"a run's work outside the time loop, before ({BEFORE_RUN}) and after, best of "
         f"{max(3, args.repeats // 2)} interleaved (change: the results' largest relative "
-        "difference; the statics by four unknowns and the closed-form trend move the last bits)"
+        "difference; the statics by four unknowns and the closed-form band rms move the last bits)"
     )
     print(f"{'case':<26}{'part':<20}{'before [ms]':>12}{'after [ms]':>12}{'ratio':>7}  change")
     for label, part, before, after, change in outside:
