@@ -190,9 +190,9 @@ def band_analysis(roughness_module, system):
 
     length = system.mesh.rail.length_m
     n = int(np.ceil(length / 0.010 * PROFILE_SAMPLES_PER_10MM))
-    x = np.arange(n) * (length / n)
     if hasattr(roughness_module, "harmonic_band_rms") and system.profile_samples_m.size == 0:
         return roughness_module.harmonic_band_rms(system.depth_m, system.wavelength_m, length, n)
+    x = np.arange(n) * (length / n)
     if hasattr(roughness_module, "grassie_band_rms_on_grid"):
         return roughness_module.grassie_band_rms_on_grid(system.roughness(x), length / n)
     return roughness_module.grassie_band_rms(x, system.roughness(x))
