@@ -202,6 +202,7 @@ def static_solves(static_module, system):
     """A run's two static solves: its start (`solve_fast`) and its smooth deflection,
     from a fresh start (no `K` kept from the repeat before)."""
     getattr(static_module, "_LAST_STIFFNESS", []).clear()
+    getattr(static_module, "_STIFFNESS", {}).clear()
     getattr(static_module, "_LAST_FACTOR", []).clear()
     return [static_module.static_equilibrium(s)[0] for s in (system, system.smooth())]
 

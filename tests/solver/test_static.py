@@ -35,21 +35,28 @@ def test_linear_and_hertz_give_the_same_static_rail_on_a_smooth_rail():
     np.testing.assert_allclose(y_hz[:n_r], y_lin[:n_r], rtol=1e-6, atol=1e-12)
 
 
-def test_a_runs_two_static_solves_share_one_assembled_stiffness():
-    """The smooth system of a run (its static deflection) reuses the run's `K`; a system
-    of another mesh gets its own, equal to a fresh assembly."""
-    from corrugation.solver.static import _block, full_stiffness
+def test_runs_on_one_mesh_share_one_assembled_stiffness():
+    """The smooth system of a run (its static deflection) and another run on the same
+    mesh (another speed and axle load) reuse the run's `K`; a system of another mesh gets
+    its own, equal to a fresh assembly; only the last KEPT_STIFFNESS are kept."""
+    from corrugation.solver.static import KEPT_STIFFNESS, _block, full_stiffness
 
     scenario = Scenario(depth_mm=0.5, wavelength_m=0.2, axle_load_t=14.0, speed_kmh=100.0)
     system = build_system(ModelParameters(), scenario, 1, "linear")
     k = full_stiffness(system)
     assert full_stiffness(system.smooth()) is k
+    other_run = Scenario(depth_mm=1.0, wavelength_m=0.1, axle_load_t=20.0, speed_kmh=150.0)
+    assert full_stiffness(build_system(ModelParameters(), other_run, 1, "hertz")) is k
     finer = build_system(ModelParameters(), scenario, 2, "linear")
     other = full_stiffness(finer)
     assert other is not k and other.shape != k.shape
     fresh = _block(finer.track_stiffness, finer.vehicle_stiffness)
     assert (other != fresh).nnz == 0
-    assert full_stiffness(system) is not k  # only the last one is kept
+    assert full_stiffness(system) is k  # a shard's runs take turns between meshes
+    for per_bay in range(3, 3 + KEPT_STIFFNESS):
+        full_stiffness(build_system(ModelParameters(), scenario, per_bay, "linear"))
+    again = full_stiffness(system)
+    assert again is not k and (again != k).nnz == 0
 
 
 TRACK_OPTIONS = {"rail": {"theory": "timoshenko"}, "supports": {"model": "two_layer"}}

@@ -31,21 +31,41 @@ def full_matrices(system: TrackSystem) -> tuple[sp.csr_matrix, sp.csr_matrix, sp
     )
 
 
-# The last `K` assembled, with the two blocks it was made from: a run's two static
-# solves (its system and the same system smooth) share both blocks, and the assembly
-# was a third of each solve. Keyed by identity, the blocks held so that no id is reused.
-_LAST_STIFFNESS: list = []
+# The `K`s assembled lately, by the content of the blocks they were made from: a run's
+# two static solves (its system and the same system smooth) share both blocks, and so do
+# a study's runs on one mesh (`shared_track_matrices` hands each run a copy of the same
+# track block, the vehicle's 10x10 block is the same numbers), while a shard's runs take
+# turns between a few meshes; the assembly was a third of each solve.
+_STIFFNESS: dict = {}
+KEPT_STIFFNESS = 8
+
+
+def _content(matrix) -> tuple:
+    """A key equal for two matrices of equal shape, type and entries (as stored)."""
+    if sp.issparse(matrix):
+        csr = matrix.tocsr()
+        arrays = (csr.data, csr.indices, csr.indptr)
+    else:
+        arrays = (np.ascontiguousarray(matrix),)
+    return (
+        matrix.shape,
+        type(matrix).__name__,
+        *(a.dtype.str + str(a.size) for a in arrays),
+    ) + tuple(a.tobytes() for a in arrays)
 
 
 def full_stiffness(system: TrackSystem) -> sp.csr_matrix:
     """`K` of `full_matrices` alone: statics needs no mass or damping (a run does two
     static solves, and assembling `M` and `C` as well was most of each). The same
-    matrix object again for the same blocks: callers must not change it in place."""
-    track, vehicle = system.track_stiffness, system.vehicle_stiffness
-    if _LAST_STIFFNESS and _LAST_STIFFNESS[0] is track and _LAST_STIFFNESS[1] is vehicle:
-        return _LAST_STIFFNESS[2]
-    stiffness = _block(track, vehicle)
-    _LAST_STIFFNESS[:] = [track, vehicle, stiffness]
+    matrix object again for blocks of the same content: callers must not change it in
+    place."""
+    key = (_content(system.track_stiffness), _content(system.vehicle_stiffness))
+    if key in _STIFFNESS:
+        return _STIFFNESS[key]
+    stiffness = _block(system.track_stiffness, system.vehicle_stiffness)
+    if len(_STIFFNESS) >= KEPT_STIFFNESS:
+        del _STIFFNESS[next(iter(_STIFFNESS))]  # the oldest
+    _STIFFNESS[key] = stiffness
     return stiffness
 
 
