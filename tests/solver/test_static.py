@@ -39,8 +39,9 @@ def test_runs_on_one_mesh_share_one_assembled_stiffness():
     """The smooth system of a run (its static deflection) and another run on the same
     mesh (another speed and axle load) reuse the run's `K`; a system of another mesh gets
     its own, equal to a fresh assembly; only the last KEPT_STIFFNESS are kept."""
-    from corrugation.solver.static import KEPT_STIFFNESS, _block, full_stiffness
+    from corrugation.solver.static import _STIFFNESS, KEPT_STIFFNESS, _block, full_stiffness
 
+    _STIFFNESS.clear()  # what earlier tests of this process assembled would be hits below
     scenario = Scenario(depth_mm=0.5, wavelength_m=0.2, axle_load_t=14.0, speed_kmh=100.0)
     system = build_system(ModelParameters(), scenario, 1, "linear")
     k = full_stiffness(system)
