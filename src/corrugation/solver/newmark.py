@@ -322,41 +322,43 @@ def solve_contact(contact, flex, delta0, delta, delta_prev, force, tangent, jac,
 
 
 @njit
-def _rail_terms(coeffs, damping_diag, q, qd, qdd, h, g):
-    """The rail's `h = a0 q + a2 q̇ + a3 q̈` and `g = C (a1 q + a4 q̇ + a5 q̈)` (`C`
-    diagonal) of the next step's effective load (`predictor`), at the start of a run."""
+def _load_terms(coeffs, damping, y, yd, ydd):
+    """One rail DOF's `h = a0 y + a2 ẏ + a3 ÿ` and `g = c (a1 y + a4 ẏ + a5 ÿ)` (its
+    diagonal damping `c`) of the next step's effective load (`predictor`)."""
     a0, a1, a2, a3, a4, a5 = coeffs[0], coeffs[1], coeffs[2], coeffs[3], coeffs[4], coeffs[5]
+    return a0 * y + a2 * yd + a3 * ydd, damping * (a1 * y + a4 * yd + a5 * ydd)
+
+
+@njit
+def _newmark_step(coeffs, y_new, y, yd, ydd):
+    """One DOF's `(y, ẏ, ÿ)` after the step: `ÿ = a0 (y_new - y) - a2 ẏ - a3 ÿ_old`,
+    `ẏ += a6 ÿ_old + a7 ÿ`, `y = y_new`."""
+    a0, a2, a3, a6, a7 = coeffs[0], coeffs[2], coeffs[3], coeffs[6], coeffs[7]
+    acc = a0 * (y_new - y) - a2 * yd - a3 * ydd
+    return y_new, yd + (a6 * ydd + a7 * acc), acc
+
+
+@njit
+def _rail_terms(coeffs, damping_diag, q, qd, qdd, h, g):
+    """The rail's `h` and `g` (`_load_terms`) at the start of a run."""
     for j in range(q.size):
-        h[j] = a0 * q[j] + a2 * qd[j] + a3 * qdd[j]
-        g[j] = damping_diag[j] * (a1 * q[j] + a4 * qd[j] + a5 * qdd[j])
+        h[j], g[j] = _load_terms(coeffs, damping_diag[j], q[j], qd[j], qdd[j])
 
 
 @njit
 def _rail_update(coeffs, damping_diag, y_new, y, yd, ydd, h, g):
     """`_newmark_update` of the rail, and in the same pass the next step's `h` and `g`
-    (`_rail_terms`' arithmetic on the new state): one sweep over the rail's DOFs
-    instead of three."""
-    a0, a1, a2, a3, a4, a5 = coeffs[0], coeffs[1], coeffs[2], coeffs[3], coeffs[4], coeffs[5]
-    a6, a7 = coeffs[6], coeffs[7]
+    (`_load_terms` of the new state): one sweep over the rail's DOFs instead of three."""
     for j in range(y.size):
-        acc = a0 * (y_new[j] - y[j]) - a2 * yd[j] - a3 * ydd[j]
-        velocity = yd[j] + (a6 * ydd[j] + a7 * acc)
-        yd[j] = velocity
-        ydd[j] = acc
-        y[j] = y_new[j]
-        h[j] = a0 * y[j] + a2 * velocity + a3 * acc
-        g[j] = damping_diag[j] * (a1 * y[j] + a4 * velocity + a5 * acc)
+        y[j], yd[j], ydd[j] = _newmark_step(coeffs, y_new[j], y[j], yd[j], ydd[j])
+        h[j], g[j] = _load_terms(coeffs, damping_diag[j], y[j], yd[j], ydd[j])
 
 
 @njit
 def _newmark_update(coeffs, y_new, y, yd, ydd):
-    """`ÿ = a0 (y_new - y) - a2 ẏ - a3 ÿ`, `ẏ += a6 ÿ_old + a7 ÿ`, `y = y_new`."""
-    a0, a2, a3, a6, a7 = coeffs[0], coeffs[2], coeffs[3], coeffs[6], coeffs[7]
+    """`_newmark_step` of every DOF, in place."""
     for j in range(y.size):
-        acc = a0 * (y_new[j] - y[j]) - a2 * yd[j] - a3 * ydd[j]
-        yd[j] += a6 * ydd[j] + a7 * acc
-        ydd[j] = acc
-        y[j] = y_new[j]
+        y[j], yd[j], ydd[j] = _newmark_step(coeffs, y_new[j], y[j], yd[j], ydd[j])
 
 
 @njit
