@@ -19,7 +19,6 @@ and the checks all read it.
 
 from __future__ import annotations
 
-import fractions
 import functools
 import math
 
@@ -227,11 +226,20 @@ def grassie_band_rms(position_m, dip_m) -> dict[tuple[float, float], float]:
     """{(shortest mm, longest mm): rms µm} of the profile band-passed to each of
     GRASSIE_BANDS_MM (EN 13231-3's acceptance bands)."""
     wavenumber, mean_square = _periodogram(position_m, dip_m)
-    out = {}
-    for shortest, longest, _ in GRASSIE_BANDS_MM:
-        inside = _in_band(wavenumber, 1e-3 * longest, 1e-3 * shortest) & (wavenumber > 0)
-        out[shortest, longest] = 1e6 * math.sqrt(float(mean_square[inside].sum()))
-    return out
+    return {
+        (shortest, longest): 1e6 * math.sqrt(float(mean_square[inside].sum()))
+        for (shortest, longest, _), inside in zip(
+            GRASSIE_BANDS_MM, _acceptance_masks(wavenumber), strict=True
+        )
+    }
+
+
+def _acceptance_masks(wavenumber: np.ndarray) -> list[np.ndarray]:
+    """Per band of GRASSIE_BANDS_MM, the bins of `wavenumber` (cycles/m) inside it."""
+    return [
+        _in_band(wavenumber, 1e-3 * longest, 1e-3 * shortest) & (wavenumber > 0)
+        for shortest, longest, _ in GRASSIE_BANDS_MM
+    ]
 
 
 def _wavelengths_on(length_m: float, wavelength_m: float) -> tuple[int, float]:
@@ -239,7 +247,9 @@ def _wavelengths_on(length_m: float, wavelength_m: float) -> tuple[int, float]:
     quotient of the two floats: the leakage out of the corrugation's band is
     `∝ sin(πf)`, and `fl(L/λ)`'s rounding (half an ulp of `m`) would move it by
     `π cot(πf)` times that (3e-12 of it at `f` 0.02, `m` 862)."""
-    exact = fractions.Fraction(length_m) / fractions.Fraction(wavelength_m)
+    from fractions import Fraction  # here: imported with the module, every shard job paid ~4 ms
+
+    exact = Fraction(length_m) / Fraction(wavelength_m)
     whole = round(exact)
     return whole, float(exact - whole)
 
@@ -270,8 +280,7 @@ def _acceptance_bins(length_m: float, n: int) -> tuple:
     spacing = (n - 1) * (length_m / n) / (n - 1)
     wavenumber = np.fft.rfftfreq(n, d=spacing)
     runs = []
-    for shortest, longest, _ in GRASSIE_BANDS_MM:
-        inside = _in_band(wavenumber, 1e-3 * longest, 1e-3 * shortest) & (wavenumber > 0)
+    for inside in _acceptance_masks(wavenumber):
         bins = np.flatnonzero(inside)
         runs.append((int(bins[0]), int(bins[-1]) + 1) if bins.size else (1, 1))
     first = min((start for start, stop in runs if stop > start), default=1)

@@ -41,17 +41,12 @@ KEPT_STIFFNESS = 8
 
 
 def _content(matrix) -> tuple:
-    """A key equal for two matrices of equal shape, type and entries (as stored)."""
+    """A key equal for two blocks of equal shape and entries: a sparse block's CSR
+    arrays, a dense one's values."""
     if sp.issparse(matrix):
         csr = matrix.tocsr()
-        arrays = (csr.data, csr.indices, csr.indptr)
-    else:
-        arrays = (np.ascontiguousarray(matrix),)
-    return (
-        matrix.shape,
-        type(matrix).__name__,
-        *(a.dtype.str + str(a.size) for a in arrays),
-    ) + tuple(a.tobytes() for a in arrays)
+        return matrix.shape, csr.data.tobytes(), csr.indices.tobytes(), csr.indptr.tobytes()
+    return matrix.shape, np.ascontiguousarray(matrix).tobytes()
 
 
 def full_stiffness(system: TrackSystem) -> sp.csr_matrix:
