@@ -108,6 +108,9 @@ def test_a_background_goes_through_the_fft_analysis(monkeypatch):
         raise AssertionError("a rail with a background took the closed form")
 
     monkeypatch.setattr(metrics, "harmonic_band_rms", refused)
-    assert metrics.profile_band_rms(system) == expected
+    # The same analysis of the same samples; to rounding rather than to the bit, which
+    # the arrays' alignment could move in numpy's vectorised cos on another CPU.
+    assert metrics.profile_band_rms(system) == pytest.approx(expected, rel=1e-12)
     smooth_background = dataclasses.replace(system, depth_m=0.0)
-    assert metrics.profile_band_rms(smooth_background) == _fft_metrics(smooth_background)
+    expected = _fft_metrics(smooth_background)
+    assert metrics.profile_band_rms(smooth_background) == pytest.approx(expected, rel=1e-12)

@@ -231,9 +231,12 @@ def test_force_band_levels_put_a_sinusoid_in_its_band():
 
 
 @pytest.mark.parametrize("n", [4, 7, 1000, 192_000])
-def test_detrend_is_numpys_polyfit_line_bit_for_bit(n):
+def test_detrend_is_numpys_polyfit_line(n):
     """The analysis's trend removal reuses the fit's matrix per length: the profile less
-    `np.polyval(np.polyfit(j, r, 1), j)`, bit for bit, on profiles with a trend."""
+    `np.polyval(np.polyfit(j, r, 1), j)`, on profiles with a trend. The same solve on the
+    same matrix, so on this machine the same bits; held to 1e-14 of the profile rather
+    than to the bit, since the two calls' LAPACK paths may differ on another CPU (the
+    arrays' alignment picks the kernels)."""
     from corrugation.roughness import _detrended
 
     rng = np.random.default_rng(n)
@@ -241,5 +244,5 @@ def test_detrend_is_numpys_polyfit_line_bit_for_bit(n):
     for _ in range(3):
         r = 1e-4 * rng.normal(size=n) + rng.uniform(-1, 1) * 1e-7 * j + rng.uniform(0, 1e-3)
         expected = r - np.polyval(np.polyfit(j, r, 1), j)
-        assert np.array_equal(_detrended(r), expected)
+        assert np.abs(_detrended(r) - expected).max() <= 1e-14 * np.abs(r).max()
         assert abs(np.polyfit(j, _detrended(r), 1)[0]) < 1e-12 * np.abs(r).max()
