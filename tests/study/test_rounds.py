@@ -7,15 +7,19 @@ import pandas as pd
 import pytest
 from SALib.sample import sobol as sobol_sample
 
+from corrugation.study.load import load_study
 from corrugation.study.rounds import (
     check_until,
     decision,
+    earlier_round_shards,
     output_status,
     overlapping_neighbours,
     round_n,
+    round_spec,
     rounds_frame,
     suggested_n,
 )
+from corrugation.study.shards import sharded_design
 
 PROBLEM = {"num_vars": 3, "names": ["a", "b", "c"], "bounds": [[0.0, 1.0]] * 3}
 
@@ -163,3 +167,41 @@ def test_until_with_variants_refused_and_absent_until_passes():
     assert check_until({"n": 16}, ["y"]) == []
     assert check_until({"n": 16, "until": {}}, ["y"]) == []
     assert "not with variants" in check_until({"n": 16, "until": {}}, ["y"], variants=True)[0]
+
+
+def ishigami_until(shard_size: int, **designs) -> dict:
+    sobol = {"n": 32, "seed": 1, "until": {"rule": "width", "width": 0.01}}
+    return {"study": "t", "model": "ishigami", "outputs": ["y"], "shard_size": shard_size,
+            "parameters": {x: {"min": -3.0, "max": 3.0} for x in ("x1", "x2", "x3")},
+            "base": {"x1": 0.0, "x2": 0.0, "x3": 0.0},
+            "designs": {"sobol": sobol, **designs}}  # fmt: skip
+
+
+def shard_runs(spec, k: int) -> dict[int, set]:
+    """{shard: its run ids} of round k, round 0 being the study's own design."""
+    design = sharded_design(spec if k == 0 else round_spec(spec, k))
+    return {s: set(rows["run_id"]) for s, rows in design.groupby("shard")}
+
+
+@pytest.mark.parametrize(("shard_size", "oat"), [(48, False), (40, False), (48, True)])
+def test_a_rounds_shards_of_earlier_runs_are_the_earlier_rounds_own(shard_size, oat):
+    """Every shard `earlier_round_shards` names holds exactly the runs of the same shard of
+    the round it names, and no other shard is the same as an earlier round's of its
+    number: nothing is reused that differs, and no such file is run again. A study whose
+    own design has more than the Sobol' rows (an OAT design) shares no shard with round 1."""
+    designs = {"oat": {"levels": {"x1": [-1.0, 1.0]}}} if oat else {}
+    spec = load_study(ishigami_until(shard_size, **designs))
+    runs = {k: shard_runs(spec, k) for k in range(4)}
+    for k in range(1, 4):
+        sources = earlier_round_shards(spec, k)
+        for shard, shard_ids in runs[k].items():
+            if shard in sources:
+                assert sources[shard] < k and runs[sources[shard]][shard] == shard_ids
+            else:
+                assert all(runs[j].get(shard) != shard_ids for j in range(k)), (k, shard)
+    assert earlier_round_shards(spec, 0) == {}
+    if oat:
+        assert earlier_round_shards(spec, 1) == {}
+        assert set(earlier_round_shards(spec, 2).values()) == {1}
+    else:  # 160 runs a round at n = 32: shards of 48 leave 3 full ones, of 40 all 4
+        assert earlier_round_shards(spec, 1) == dict.fromkeys(range(160 // shard_size), 0)

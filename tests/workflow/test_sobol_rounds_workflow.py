@@ -71,3 +71,27 @@ def test_a_round_the_budget_refuses_is_not_run(workdir):
     assert list(rounds["round"].unique()) == [0]
     assert set(rounds["reason"]) == {"max_runs"} and not rounds["resolved"].any()
     assert not (workdir.results("ish") / "rounds").exists()
+
+
+def test_a_round_reads_the_shards_an_earlier_round_ran(workdir):
+    """With shards of 40, round 0's 160 runs fill 4 shards, and round 1's first 4 shards
+    are those same runs: the round runs jobs for its 4 new shards alone and gathers the
+    other 4 from round 0's files, its earlier runs marked cached as before."""
+    workdir.write_config(ishigami_config(designs={"sobol": rounds_config()["designs"]["sobol"]},
+                                         shard_size=40))  # fmt: skip
+    targets = ("results/ish/analysis/sobol.parquet", "results/ish/analysis/sobol_rounds.parquet")
+    workdir.run(*targets)
+
+    root = workdir.results("ish")
+    ran = sorted(p.name for p in (root / "rounds" / "round-1" / "runs").glob("shard-*"))
+    assert ran == [f"shard-{i:05d}.parquet" for i in range(4, 8)]
+    previous = read_parquet_checked(root / "results.parquet", "results")
+    results = read_parquet_checked(root / "rounds" / "round-1" / "results.parquet", "results")
+    assert len(results) == 2 * len(previous) == 320
+    head = results.iloc[: len(previous)]
+    assert list(head["run_id"]) == list(previous["run_id"])
+    assert list(head["y"]) == list(previous["y"])
+    assert head["cached"].all() and not results["cached"].iloc[len(previous) :].any()
+    log = (root / "rounds" / "round-1" / "logs" / "gather.log").read_text()
+    assert "160 computed, 160 reused" in log
+    assert "Nothing to be done" in workdir.run("-n", *targets).output

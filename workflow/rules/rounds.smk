@@ -1,6 +1,7 @@
 # Sobol' until resolved (designs.sobol.until; corrugation.study.rounds): round 0 is the
 # study's own Sobol' design; round k runs the first n 2^k base samples of the same
-# sequence (every earlier round's runs come from the run cache), and the checkpoint
+# sequence (a shard holding only earlier rounds' runs is read from the round that ran it,
+# the rest of them come from the run cache), and the checkpoint
 # judge_round decides after each round whether another runs. `snakemake -n` shows the
 # rounds known so far; a killed round resumes with the same command.
 
@@ -71,6 +72,7 @@ rule gather_round:
         outputs=config["outputs"],
         made_from=round_shard_made_from,
         spectra_made_from=round_shard_made_from,
+        earlier_shards=round_earlier_shards,
     script:
         "../scripts/gather.py"
 

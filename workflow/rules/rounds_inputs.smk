@@ -1,7 +1,9 @@
 # Paths and input functions of the Sobol' rounds (rounds.smk), apart from the rule file,
 # which `snakemake --lint` wants free of functions.
+import functools
+
 from corrugation.study.identity import design_settings
-from corrugation.study.rounds import round_spec, until_settings
+from corrugation.study.rounds import earlier_round_shards, round_spec, until_settings
 
 
 def round_design_settings(wildcards):
@@ -14,18 +16,38 @@ def round_shard_made_from(wildcards):
     return made_from(round_spec(SPEC, int(wildcards.round)).raw, "design")
 
 
-def round_shards(wildcards):
-    """Every shard file of round k (its count from its config alone, as the study's)."""
-    k = int(wildcards.round)
+def round_dir(k):
+    """Where round k's files are: round 0 is the study's own."""
+    return RESULTS if k == 0 else f"{ROUNDS_DIR}/round-{k}"
+
+
+@functools.cache
+def round_files(k):
+    """Round k's shard and spectra files (their count from its config alone, as the
+    study's), and the shard files among them that an earlier round computed: a shard
+    holding only earlier rounds' runs is read from the round that ran it
+    (`rounds.earlier_round_shards`), so it is no job of this round's."""
     count = shard_count(round_spec(SPEC, k), f"{ROUNDS_DIR}/round-{k}/design.parquet")
-    return shard_paths(f"{ROUNDS_DIR}/round-{k}", count)
+    earlier = earlier_round_shards(SPEC, k)
+    dirs = [round_dir(earlier.get(i, k)) for i in range(count)]
+    shards = [shard_paths(d, count)[i] for i, d in enumerate(dirs)]
+    spectra = [spectra_paths(d, count)[i] for i, d in enumerate(dirs)]
+    return shards, spectra, [shards[i] for i in sorted(earlier)]
+
+
+def round_shards(wildcards):
+    """Every shard file of round k's results."""
+    return round_files(int(wildcards.round))[0]
 
 
 def round_spectra(wildcards):
     """Every shard's spectra file of round k."""
-    k = int(wildcards.round)
-    count = shard_count(round_spec(SPEC, k), f"{ROUNDS_DIR}/round-{k}/design.parquet")
-    return spectra_paths(f"{ROUNDS_DIR}/round-{k}", count)
+    return round_files(int(wildcards.round))[1]
+
+
+def round_earlier_shards(wildcards):
+    """The shard files of round k that earlier rounds computed (`round_files`)."""
+    return round_files(int(wildcards.round))[2]
 
 
 def round_results(wildcards):

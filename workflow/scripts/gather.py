@@ -17,4 +17,6 @@ with logged_job(snakemake.log[0], "gather") as logger:  # noqa: F821 (snakemake 
         spectra_output=snakemake.output.spectra,  # noqa: F821
         outputs=list(snakemake.params.outputs),  # noqa: F821
         spectra_made_from=snakemake.params.spectra_made_from,  # noqa: F821
+        # a Sobol' round's shards that an earlier round ran (rounds.smk); none elsewhere
+        earlier_shards=list(snakemake.params.get("earlier_shards", [])),  # noqa: F821
     )

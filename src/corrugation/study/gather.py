@@ -76,6 +76,7 @@ def gather(
     spectra_output: str | os.PathLike | None = None,
     outputs: list[str] | None = None,
     spectra_made_from: str | None = None,
+    earlier_shards: list[str] | None = None,
 ) -> dict:
     """`results.parquet`: the design's rows with each run's metrics and status.
 
@@ -84,11 +85,16 @@ def gather(
     files) and `spectra_output`, `spectra.parquet` too (`spectra_table`), and each of
     the study's `outputs` that is a contact-force band (`contact_force_band_63hz_db`)
     becomes a column of results.parquet: the run's level in that band, NaN for a run
-    that failed or does not resolve it."""
+    that failed or does not resolve it. `earlier_shards` (some of `shard_paths`) were
+    run for an earlier Sobol' round: their runs are reused here, `cached` true, as
+    those the run cache returns."""
     design = read_parquet_checked(design_path, "design", [*DESIGN_COLUMNS, "shard"])
     if fixed is not None:
         verify_run_ids(design, model, fixed, design_path, variants)
-    runs = pd.concat([read_shard(p, model) for p in shard_paths], ignore_index=True)
+    reused = set(earlier_shards or [])
+    shards = [read_shard(p, model) for p in shard_paths]
+    shards = [_reused(s) if p in reused else s for p, s in zip(shard_paths, shards, strict=True)]
+    runs = pd.concat(shards, ignore_index=True)
     if runs["run_id"].duplicated().any():
         dup = runs.loc[runs["run_id"].duplicated(), "run_id"].iloc[0]
         raise ValueError(f"run {dup} appears in more than one shard file")
@@ -121,6 +127,11 @@ def gather(
     for row in runs.loc[runs["status"] == "failed"].itertuples():
         _log(log, f"failed: {row.run_id}: {row.error}")
     return counts
+
+
+def _reused(shard: pd.DataFrame) -> pd.DataFrame:
+    """An earlier round's shard as this round sees it: every successful run reused."""
+    return shard.assign(cached=shard["cached"] | (shard["status"] == "ok"))
 
 
 def spectra_table(design: pd.DataFrame, spectra: pd.DataFrame) -> pd.DataFrame:

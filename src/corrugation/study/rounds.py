@@ -2,8 +2,9 @@
 
 Round `k` runs the first `n 2^k` base samples of one scrambled Sobol' sequence. The
 sequence is nested (its first `m` points do not depend on how many follow), so a round's
-runs include every earlier round's, which the run cache returns without computing them
-again. After each round the indices of the listed outputs are judged by the study's rule:
+runs include every earlier round's: a shard of only earlier runs is gathered from the round
+that ran it (`earlier_round_shards`), and the run cache returns the rest without computing
+them again. After each round the indices of the listed outputs are judged by the study's rule:
 
 - `ranked`: among the inputs with `ST >= NEGLIGIBLE_ST`, no two neighbours in the ranking
   by ST have overlapping 95 % intervals, unless both intervals are `width` or narrower,
@@ -26,8 +27,10 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
+from corrugation.study.identity import made_from
 from corrugation.study.io import read_footer, read_parquet_checked, write_parquet_atomic
 from corrugation.study.sensitivity import log_failures, sobol_block_size, sobol_table
+from corrugation.study.shards import count_distinct_runs
 from corrugation.study.spec import StudySpec, study_spec
 
 __all__ = [
@@ -38,6 +41,7 @@ __all__ = [
     "OutputStatus",
     "check_until",
     "decision",
+    "earlier_round_shards",
     "judge_round",
     "output_status",
     "overlapping_neighbours",
@@ -262,6 +266,37 @@ def round_spec(spec: StudySpec, k: int) -> StudySpec:
         made.pop(key, None)
     made["histories"] = []  # in no design hash (`identity.DESIGN_KEYS`)
     return study_spec(made)
+
+
+def _full_shards(spec: StudySpec, k: int) -> int:
+    """How many of round `k`'s first shards are full (`shard_size` distinct runs each)
+    and hold its design's first runs in order: every shard but a short last one. Round
+    0 is the study's own design, whose shards are a round's only when that design is
+    the Sobol' design alone (the same design settings as `round_spec(spec, 0)`); else 0."""
+    this = round_spec(spec, k)
+    if k == 0 and made_from(spec.raw, "design") != made_from(this.raw, "design"):
+        return 0
+    return count_distinct_runs(this) // this.shard_size
+
+
+def earlier_round_shards(spec: StudySpec, k: int) -> dict[int, int]:
+    """`{shard: round}` for round `k`'s shards that hold only runs of earlier rounds:
+    the round whose shard of the same number was computed with exactly those runs.
+
+    Shards take distinct runs in design order, `shard_size` each, and the sequence is
+    nested, so round `k`'s first runs are round `k - 1`'s in the same order: a full
+    shard of round `k - 1` is round `k`'s shard of that number, run for run. Such a
+    shard needs no job of its own (each would start a process only to read the run
+    cache); the round's results are gathered from the earlier file, traced back to the
+    round that computed it."""
+    sources: dict[int, int] = {}
+    full = [_full_shards(spec, j) for j in range(k)]
+    for shard in range(full[-1] if full else 0):
+        source = k
+        while source >= 1 and shard < full[source - 1]:
+            source -= 1
+        sources[shard] = source
+    return sources
 
 
 def judge_round(
