@@ -227,3 +227,27 @@ def test_a_run_within_a_raised_study_budget_runs_in_its_shard_and_history(tmp_pa
     entry = {"name": "crawl", **crawl}
     write_history(entry, config["fixed"], tmp_path / "h.parquet", budget=config["budget"])
     assert len(read_parquet_checked(tmp_path / "h.parquet", "history")) == 216_001
+
+
+def _apply_crash_once(flag, barrier):
+    from corrugation.study.faults import apply_faults
+
+    barrier.wait()  # all at once: the flag's test and its creation must be one step
+    apply_faults(parse_faults(f"crash_once={flag}@always", ("x1",)), {"x1": 0.0})
+
+
+def test_crash_once_kills_exactly_one_of_the_shards_that_race_for_it(tmp_path):
+    """Shards running side by side reach `crash_once` together: the flag is created
+    atomically, so one of them dies (its retry then succeeds) and the others run on."""
+    import multiprocessing
+
+    context = multiprocessing.get_context("fork")
+    barrier = context.Barrier(8)
+    flag = tmp_path / "crashed-once"
+    workers = [context.Process(target=_apply_crash_once, args=(flag, barrier)) for _ in range(8)]
+    for worker in workers:
+        worker.start()
+    for worker in workers:
+        worker.join(30)
+    assert sorted(worker.exitcode for worker in workers) == [-9] + [0] * 7
+    assert flag.exists()

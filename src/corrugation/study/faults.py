@@ -13,7 +13,6 @@ import resource
 import signal
 import time
 from dataclasses import dataclass
-from pathlib import Path
 
 __all__ = ["FAULT_ENV", "Fault", "apply_faults", "parse_faults"]
 
@@ -42,14 +41,25 @@ _CONDITION = re.compile(r"^(\w+)(<=|>=|==|<|>)([-+0-9.eE]+)$")
 _ACTIONS = ("raise", "crash", "crash_once", "delay", "fsize")
 
 
+def _first_to_create(flag: str) -> bool:
+    """Create the flag file, True if this process made it: atomic (`O_EXCL`), so of
+    shards running side by side exactly one crashes (a test and a touch let two)."""
+    try:
+        os.close(os.open(flag, os.O_CREAT | os.O_EXCL | os.O_WRONLY))
+    except FileExistsError:
+        return False
+    return True
+
+
 def parse_faults(spec: str, inputs: tuple[str, ...]) -> list[Fault]:
     """Parse `action[=argument]@condition` clauses separated by `;`.
 
     `action`: `raise` (the run raises `RuntimeError`), `crash` (SIGKILL the shard
     process), `crash_once=<flag file>` (crash unless the flag file exists, creating it
-    first: the retry then succeeds), `delay=<seconds>` (sleep before the run),
-    `fsize=<bytes>` (from this run on, the shard process cannot write a file beyond
-    that size, `RLIMIT_FSIZE`: a disk that fills up mid-shard).
+    first, atomically: of the shards running at once one crashes, and its retry
+    succeeds), `delay=<seconds>` (sleep before the run), `fsize=<bytes>` (from this
+    run on, the shard process cannot write a file beyond that size, `RLIMIT_FSIZE`: a
+    disk that fills up mid-shard).
     `condition`: `always`, or `<input><op><number>` with op in `< <= == >= >`.
     Example: `raise@x1>2.5;delay=0.05@always`.
     """
@@ -93,6 +103,5 @@ def apply_faults(faults: list[Fault], inputs: dict) -> None:
             raise RuntimeError(f"injected fault ({FAULT_ENV}) at {inputs}")
         elif fault.action == "crash":
             os.kill(os.getpid(), signal.SIGKILL)
-        elif fault.action == "crash_once" and not Path(fault.argument).exists():
-            Path(fault.argument).touch()
+        elif fault.action == "crash_once" and _first_to_create(fault.argument):
             os.kill(os.getpid(), signal.SIGKILL)
