@@ -29,10 +29,12 @@ def round_files(k):
     (`rounds.earlier_round_shards`), so it is no job of this round's."""
     count = shard_count(round_spec(SPEC, k), f"{ROUNDS_DIR}/round-{k}/design.parquet")
     earlier = earlier_round_shards(SPEC, k)
-    dirs = [round_dir(earlier.get(i, k)) for i in range(count)]
-    shards = [shard_paths(d, count)[i] for i, d in enumerate(dirs)]
-    spectra = [spectra_paths(d, count)[i] for i, d in enumerate(dirs)]
-    return shards, spectra, [shards[i] for i in sorted(earlier)]
+    source = [earlier.get(i, k) for i in range(count)]
+    shards = {j: shard_paths(round_dir(j), count) for j in set(source)}
+    spectra = {j: spectra_paths(round_dir(j), count) for j in set(source)}
+    shard_files = [shards[j][i] for i, j in enumerate(source)]
+    spectra_files = [spectra[j][i] for i, j in enumerate(source)]
+    return shard_files, spectra_files, [shard_files[i] for i in sorted(earlier)]
 
 
 def round_shards(wildcards):
