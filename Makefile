@@ -1,6 +1,7 @@
 # Two commands do all the set-up on a fresh machine with only python3:
 #   make run    create .venv, install, run the default study end to end
 #   make test   create .venv, install, run the test suite
+# and `make setup` creates and installs .venv alone.
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
@@ -11,7 +12,7 @@ STAMP := $(VENV)/.installed
 # being in the lock too.
 LOCK := requirements.lock
 
-.PHONY: run test test-fast browser-test slurm-test lint format bench clean-results lock
+.PHONY: setup run test test-fast browser-test slurm-test lint format bench clean-results lock
 
 $(STAMP): $(LOCK) pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -24,6 +25,9 @@ $(STAMP): $(LOCK) pyproject.toml
 lock: $(STAMP)
 	$(BIN)/uv pip compile pyproject.toml --extra dev --generate-hashes --universal \
 		--python-version 3.11 --fork-strategy fewest --quiet -o $(LOCK)
+
+# The environment alone: .venv from the lock, the package in editable mode.
+setup: $(STAMP)
 
 run: $(STAMP)
 	$(BIN)/snakemake --cores $(CORES)
