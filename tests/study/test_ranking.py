@@ -8,7 +8,7 @@ import pytest
 from spec_helpers import as_spec
 
 from corrugation.report.findings.ranking import ranking_findings, ranking_words
-from corrugation.study.ranking import verdicts
+from corrugation.study.ranking import Block, ranking_blocks, verdict_table, verdicts
 
 PARAMS = ["a", "b", "c"]
 
@@ -78,7 +78,7 @@ def test_findings_name_the_estimator_and_the_reason(config):
     assert list(head.table["ranked by"]) == ["Sobol' ST", "none yet"]
     assert "(640 runs)" in y.text and not y.warning
     assert z.warning and "cannot be ranked yet" in z.text
-    assert "Q² = 0.50 < 0.9" in z.text and "along a – b at 640 runs" in z.text
+    assert "Q² = 0.500 < 0.9" in z.text and "along a – b at 640 runs" in z.text
 
 
 def test_ranking_words_join_ties():
@@ -103,3 +103,51 @@ def test_a_sobol_warning_is_no_warning_where_the_surrogate_ranks(config):
     both = {"sobol": sobol, "surrogate": table(RESOLVED, 256, q2=0.95)}
     (beside,) = [f for f in findings(spec, results, both) if "too small" in f.text]
     assert not beside.warning and "surrogate's ST ranks it instead" in beside.text
+
+
+# A clear leader over two that overlap (issue 25, case 6): depth's ST 0.54 ± 0.03, the
+# pad stiffness and the speed overlapping below it.
+PAD = "supports.pad_stiffness_n_per_m"
+LEADER = {"depth_mm": (0.54, 0.03), PAD: (0.20, 0.10), "speed_kmh": (0.15, 0.08)}
+
+
+def test_blocks_cut_where_every_input_above_clears_every_input_below():
+    st = {"a": (0.6, 0.05), "b": (0.4, 0.05), "c": (0.35, 0.04), "d": (0.2, 0.03),
+          "e": (0.02, 0.01), "f": (0.01, 0.01)}  # fmt: skip
+    blocks = ranking_blocks(table(st, 128), "y", width=0.05)
+    assert blocks == (Block(("a",), "ranked", 1), Block(("b", "c"), "tied", 2),
+                      Block(("d",), "ranked", 4))  # fmt: skip
+    wide = ranking_blocks(table(st | {"c": (0.35, 0.15)}, 128), "y", width=0.05)
+    # c's interval now reaches d's: b, c and d are one block, not tied (c is too wide)
+    assert [b.kind for b in wide] == ["ranked", "unresolved"] and wide[1].names == ("b", "c", "d")
+
+
+def test_a_clear_leader_is_ranked_and_the_rest_named_unresolved():
+    (v,) = verdicts(["y"], table(LEADER, 128), table(LEADER, 256, q2=0.95), num_vars=3)
+    assert v.chosen is None and v.verdict == "partial" and v.partial.estimator == "sobol"
+    assert v.partial.blocks == (Block(("depth_mm",), "ranked", 1),
+                                Block((PAD, "speed_kmh"), "unresolved", 2))  # fmt: skip
+    (row,) = verdict_table([v]).to_dict("records")
+    assert (row["verdict"], row["ranked"], row["unresolved"]) == (
+        "partial",
+        "depth_mm",
+        f"{PAD}, speed_kmh",
+    )
+    untrusted = verdicts(["y"], table(OPEN, 128), table(LEADER, 256, q2=0.5), num_vars=3)
+    assert untrusted[0].verdict == "none"  # an untrusted surrogate gives no partial verdict
+
+
+def test_findings_word_a_partial_ranking():
+    config = {"outputs": ["y"], "parameters": dict.fromkeys(LEADER, {}),
+              "designs": {"sobol": {"n": 128}}}  # fmt: skip
+    head, y = ranking_findings(
+        as_spec(config), pd.DataFrame(),
+        {"sobol": table(LEADER, 128), "surrogate": table(LEADER, 256, q2=0.95)},
+    )  # fmt: skip
+    assert list(head.table["ranked by"]) == ["Sobol' ST (in part)"]
+    assert list(head.table["ranking (= tied)"]) == ["d > (supports pad stiffness, v unresolved)"]
+    assert (
+        "corrugation depth d (0.54 ± 0.03) first; supports pad stiffness (0.20 ± 0.10) and "
+        in y.text
+    )
+    assert "train speed v (0.15 ± 0.08) unresolved" in y.text and y.warning

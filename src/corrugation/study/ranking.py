@@ -13,6 +13,14 @@ verdict takes, in this order:
 3. else none, with every estimator's reason: which neighbours overlap and the n the
    1/√n trend asks for, or the surrogate's Q².
 
+Where no estimator ranks an output, its verdict may still be *partial*: the inputs
+sorted by ST fall into blocks, cut wherever every input above the cut is separated from
+every input below it (`ST_i − c_i ≥ ST_j + c_j`); a block of one input is ranked, a block
+of several is tied (every interval `width` or narrower) or unresolved. The trusted
+estimator with the most inputs in ranked or tied blocks gives the partial verdict
+("depth first; pad stiffness and speed unresolved"). Blocks wholly under
+`NEGLIGIBLE_ST` are left out.
+
 Nothing here draws or words a sentence (`report/findings/ranking.py` does).
 """
 
@@ -26,9 +34,34 @@ from corrugation.study.rounds import NEGLIGIBLE_ST, UNTIL_DEFAULTS, OutputStatus
 from corrugation.study.sensitivity import sobol_block_size
 from corrugation.study.surrogate import Q2_TRUSTED
 
-__all__ = ["ESTIMATORS", "Judged", "Verdict", "judge", "ranking_groups", "verdicts"]
+__all__ = [
+    "BLOCK_KINDS",
+    "ESTIMATORS",
+    "VERDICTS",
+    "Block",
+    "Judged",
+    "Verdict",
+    "judge",
+    "ranking_blocks",
+    "ranking_groups",
+    "verdict_table",
+    "verdicts",
+]
 
 ESTIMATORS = ("sobol", "surrogate")
+BLOCK_KINDS = ("ranked", "tied", "unresolved")
+VERDICTS = ("ranked", "partial", "none")
+
+
+@dataclass(frozen=True)
+class Block:
+    """Inputs whose intervals no cut separates: `ranked` (one input), `tied` (several,
+    every interval `width` or narrower) or `unresolved`; `position` is the rank of its
+    first input (1 for the top)."""
+
+    names: tuple[str, ...]
+    kind: str
+    position: int
 
 
 @dataclass(frozen=True)
@@ -43,6 +76,13 @@ class Judged:
     status: OutputStatus
     groups: tuple[tuple[str, ...], ...]
     q2: float | None = None
+    blocks: tuple[Block, ...] = ()
+    st: tuple[tuple[str, float, float], ...] = ()  # (input, ST, half-width), by ST
+
+    @property
+    def settled(self) -> int:
+        """How many inputs sit in ranked or tied blocks."""
+        return sum(len(b.names) for b in self.blocks if b.kind != "unresolved")
 
     @property
     def trusted(self) -> bool:
@@ -61,6 +101,19 @@ class Verdict:
     output: str
     chosen: Judged | None
     judged: tuple[Judged, ...]
+    partial: Judged | None = None
+
+    @property
+    def verdict(self) -> str:
+        """`ranked`, `partial` (some inputs separated from all below them) or `none`."""
+        if self.chosen is not None:
+            return "ranked"
+        return "partial" if self.partial is not None else "none"
+
+    @property
+    def shown(self) -> Judged | None:
+        """The judgement the verdict gives: the chosen one, else the partial one."""
+        return self.chosen or self.partial
 
 
 def ranking_groups(table: pd.DataFrame, output: str, status: OutputStatus) -> tuple:
@@ -78,6 +131,33 @@ def ranking_groups(table: pd.DataFrame, output: str, status: OutputStatus) -> tu
     return tuple(tuple(g) for g in groups)
 
 
+def _sorted_st(table: pd.DataFrame, output: str) -> pd.DataFrame:
+    rows = table[(table["output"] == output) & (table["index"] == "ST")]
+    rows = rows.dropna(subset=["value"])
+    return rows.sort_values("value", ascending=False, kind="stable")
+
+
+def ranking_blocks(table: pd.DataFrame, output: str, width: float) -> tuple[Block, ...]:
+    """The blocks of `output`'s inputs by ST (module docstring): a cut after position k
+    wherever `min(ST_i − c_i, i ≤ k) ≥ max(ST_j + c_j, j > k)`."""
+    rows = _sorted_st(table, output)
+    names = list(rows["parameter"])
+    values, confs = rows["value"].to_numpy(float), rows["conf_95"].to_numpy(float)
+    low, high = values - confs, values + confs
+    blocks, start = [], 0
+    for k in range(len(names)):
+        if k + 1 < len(names) and not low[: k + 1].min() >= high[k + 1 :].max():
+            continue
+        members = slice(start, k + 1)
+        if values[members].max() >= NEGLIGIBLE_ST:
+            kind = "ranked" if k == start else "unresolved"
+            if kind == "unresolved" and (confs[members] <= width).all():
+                kind = "tied"
+            blocks.append(Block(tuple(names[members]), kind, start + 1))
+        start = k + 1
+    return tuple(blocks)
+
+
 def judge(
     table: pd.DataFrame, output: str, estimator: str, runs_per_sample: int, width: float
 ) -> Judged | None:
@@ -91,8 +171,12 @@ def judge(
                            output, "ranked", width)  # fmt: skip
     n = int(rows["n"].max())
     q2 = float(rows["q2"].iloc[0]) if "q2" in rows else None
+    ordered = _sorted_st(table, output)
+    st = tuple(zip(ordered["parameter"], ordered["value"].astype(float),
+                   ordered["conf_95"].astype(float), strict=True))  # fmt: skip
     return Judged(estimator, n * runs_per_sample, n, status,
-                  ranking_groups(table, output, status), q2)  # fmt: skip
+                  ranking_groups(table, output, status), q2,
+                  ranking_blocks(table, output, width), st)  # fmt: skip
 
 
 def verdicts(
@@ -117,5 +201,37 @@ def verdicts(
             judged.append(judge(surrogate, output, "surrogate", 1, width))
         judged = tuple(j for j in judged if j is not None)
         chosen = next((j for j in judged if j.ranks), None)
-        out.append(Verdict(output, chosen, judged))
+        out.append(Verdict(output, chosen, judged, None if chosen else _partial(judged)))
     return out
+
+
+def _partial(judged: tuple[Judged, ...]) -> Judged | None:
+    """The trusted judgement with the most inputs settled (the first on a draw), or None
+    when no trusted one settles any."""
+    trusted = [j for j in judged if j.trusted and j.settled]
+    return max(trusted, key=lambda j: j.settled, default=None)
+
+
+def verdict_table(found: list[Verdict]) -> pd.DataFrame:
+    """One row per output: its `verdict` (`VERDICTS`), the estimator behind it, its runs
+    and Q², and its blocks as `ranked` (inputs by rank, `>` between blocks, `=` within a
+    tied one) and `unresolved` (the inputs of unresolved blocks, `;` between blocks)."""
+    rows = []
+    for v in found:
+        shown = v.shown
+        blocks = shown.blocks if v.verdict == "partial" else ()
+        if v.verdict == "ranked":
+            ranked = " > ".join(" = ".join(g) for g in shown.groups)
+        else:
+            ranked = " > ".join(" = ".join(b.names) for b in blocks if b.kind != "unresolved")
+        rows.append({
+            "output": v.output,
+            "verdict": v.verdict,
+            "estimator": shown.estimator if shown else "",
+            "runs": shown.runs if shown else 0,
+            "q2": shown.q2 if shown and shown.q2 is not None else float("nan"),
+            "ranked": ranked,
+            "unresolved": "; ".join(", ".join(b.names) for b in blocks if b.kind == "unresolved"),
+        })  # fmt: skip
+    columns = ["output", "verdict", "estimator", "runs", "q2", "ranked", "unresolved"]
+    return pd.DataFrame(rows, columns=columns)

@@ -7,12 +7,13 @@ import pandas as pd
 
 from corrugation.report.findings import words as w
 from corrugation.report.findings.base import Finding
-from corrugation.study.ranking import Judged, Verdict, verdicts
+from corrugation.study.ranking import Block, Judged, Verdict, verdicts
 from corrugation.study.rounds import UNTIL_DEFAULTS
 from corrugation.study.spec import SobolDesign, StudySpec
 from corrugation.study.surrogate import Q2_TRUSTED
 
-__all__ = ["ranked_elsewhere", "ranking_findings", "ranking_words", "tie_width"]
+__all__ = ["block_words", "has_verdicts", "ranked_elsewhere", "ranking_findings", "ranking_words",
+           "tie_width"]  # fmt: skip
 
 ESTIMATOR_WORDS = {"sobol": "Sobol' ST", "surrogate": "the PCE surrogate's ST"}
 TABLE_WORDS = {"sobol": "Sobol' ST", "surrogate": "PCE ST"}
@@ -32,6 +33,41 @@ def ranking_words(groups: tuple[tuple[str, ...], ...], short: bool = False) -> s
     return " > ".join(" = ".join(label(p) for p in group) for group in groups)
 
 
+def block_words(blocks: tuple[Block, ...], st: dict | None = None, short: bool = False) -> str:
+    """A partial ranking: `depth d first; pad stiffness and train speed v unresolved`
+    (with `st`, {input: (ST, half-width)}, each input's ST beside it); `short`, for a
+    table cell: `d > (k, v unresolved)`."""
+    if short:
+        parts = []
+        for block in blocks:
+            names = [_symbol(p) for p in block.names]
+            parts.append({"ranked": names[0], "tied": " = ".join(names)}.get(
+                block.kind, f"({', '.join(names)} unresolved)"))  # fmt: skip
+        return " > ".join(parts)
+
+    def named(parameter: str) -> str:
+        if st is None:
+            return w.name(parameter)
+        return f"{w.name(parameter)} ({w.plus_minus(*st[parameter])})"
+
+    parts = []
+    for block in blocks:
+        names = w.join([named(p) for p in block.names])
+        place = w.ordinal(block.position)
+        parts.append({"ranked": f"{names} {place}", "tied": f"{names} tied {place}"}.get(
+            block.kind, f"{names} unresolved"))  # fmt: skip
+    return "; ".join(parts)
+
+
+def _numbers(judged: Judged) -> str:
+    """The ranking with each input's ST: `axle load Q (0.88 ± 0.17) > depth d (…)`."""
+    st = {name: (value, conf) for name, value, conf in judged.st}
+    return " > ".join(
+        " = ".join(f"{w.name(p)} ({w.plus_minus(*st[p])})" for p in group)
+        for group in judged.groups
+    )
+
+
 def _symbol(parameter: str) -> str:
     """`λ` for the corrugation wavelength λ; the whole name where it ends in no symbol."""
     name = w.name(parameter)
@@ -44,11 +80,16 @@ def _chains(pairs: tuple[tuple[str, str], ...]) -> str:
     return "; ".join(" – ".join(w.name(p) for p in chain) for chain in w.chains(pairs))
 
 
+def _q2(judged: Judged) -> str:
+    """`Q² = 0.930`: three decimals, more where they would round onto `Q2_TRUSTED`."""
+    return f"Q² = {w.against(judged.q2, Q2_TRUSTED)}"
+
+
 def _why_not(judged: Judged) -> str:
     """Why one estimator does not rank an output."""
     label = ESTIMATOR_WORDS[judged.estimator]
     if not judged.trusted:
-        return f"the PCE surrogate is untrusted (Q² = {judged.q2:.2f} < {Q2_TRUSTED})"
+        return f"the PCE surrogate is untrusted ({_q2(judged)} < {Q2_TRUSTED})"
     text = f"{label}'s intervals overlap along {_chains(judged.status.open)} at {judged.runs} runs"
     needed = judged.status.needed_n
     if judged.estimator == "sobol" and needed:
@@ -57,17 +98,27 @@ def _why_not(judged: Judged) -> str:
 
 
 def _verdict_finding(verdict: Verdict) -> Finding:
-    chosen, name = verdict.chosen, w.name(verdict.output)
-    if chosen is None:
+    """The one bullet of an output: its ranking with the numbers behind it, and the
+    estimator (`Verdict.verdict`: ranked, partial or none)."""
+    shown, name = verdict.shown, w.name(verdict.output)
+    if shown is None:
         reasons = "; ".join(_why_not(j) for j in verdict.judged)
         text = f"The parameters of the {name} cannot be ranked yet: {reasons}."
         return Finding("sensitivity", text, verdict.output, warning=True)
-    q2 = f", Q² = {chosen.q2:.2f}" if chosen.q2 is not None else ""
+    q2 = f", {_q2(shown)}" if shown.q2 is not None else ""
+    label = w.sentence(ESTIMATOR_WORDS[shown.estimator])
+    if verdict.verdict == "partial":
+        st = {p: (value, conf) for p, value, conf in shown.st}
+        text = (
+            f"{label} ranks the parameters of the {name} in part ({shown.runs} runs{q2}): "
+            f"{block_words(shown.blocks, st)}. Why not all: {_why_not(shown)}."
+        )
+        return Finding("sensitivity", text, verdict.output, warning=True)
     text = (
-        f"{w.sentence(ESTIMATOR_WORDS[chosen.estimator])} ranks the parameters of the {name} "
-        f"({chosen.runs} runs{q2}): {ranking_words(chosen.groups) or 'none reaches 0.05'}."
+        f"{label} ranks the parameters of the {name} ({shown.runs} runs{q2}): "
+        f"{_numbers(shown) or 'none reaches 0.05'}."
     )
-    others = [j for j in verdict.judged if j is not chosen and not j.ranks]
+    others = [j for j in verdict.judged if j is not shown and not j.ranks]
     if others:
         text += f" Not by the other: {_why_not(others[0])}."
     return Finding("sensitivity", text, verdict.output)
@@ -76,12 +127,19 @@ def _verdict_finding(verdict: Verdict) -> Finding:
 def _table(found: list[Verdict]) -> pd.DataFrame:
     rows = []
     for v in found:
-        chosen = v.chosen
+        shown = v.shown
+        if v.verdict == "ranked":
+            by, ranking = TABLE_WORDS[shown.estimator], ranking_words(shown.groups, short=True)
+        elif v.verdict == "partial":
+            by = f"{TABLE_WORDS[shown.estimator]} (in part)"
+            ranking = block_words(shown.blocks, short=True)
+        else:
+            by, ranking = "none yet", "–"
         rows.append({
             "output": w.name(v.output),
-            "ranked by": TABLE_WORDS[chosen.estimator] if chosen else "none yet",
-            "ranking (= tied)": ranking_words(chosen.groups, short=True) if chosen else "–",
-            "runs": str(chosen.runs) if chosen else "–",
+            "ranked by": by,
+            "ranking (= tied)": ranking,
+            "runs": str(shown.runs) if shown else "–",
         })  # fmt: skip
     return pd.DataFrame(rows)
 
@@ -106,6 +164,11 @@ def _study_verdicts(spec: StudySpec, tables: dict) -> list[Verdict]:
     return [v for v in found if v.judged]
 
 
+def has_verdicts(spec: StudySpec, tables: dict) -> bool:
+    """Whether the findings give a verdict per output (the study has both estimators)."""
+    return bool(_study_verdicts(spec, tables))
+
+
 def ranked_elsewhere(spec: StudySpec, tables: dict) -> dict[str, str]:
     """Outputs that an estimator other than Sobol' ranks: output -> its words."""
     return {
@@ -122,10 +185,12 @@ def ranking_findings(spec: StudySpec, results: pd.DataFrame, tables: dict) -> li
     if not found:
         return []
     ranked = sum(v.chosen is not None for v in found)
+    partial = sum(v.verdict == "partial" for v in found)
+    part = f" ({partial} in part)" if partial else ""
     head = Finding(
         "sensitivity",
-        f"{ranked} of {len(found)} outputs have a ranking that resolves; the table names the "
-        f"estimator behind each (Sobol' ST first, the surrogate where Q² ≥ {Q2_TRUSTED}).",
+        f"{ranked} of {len(found)} outputs have a ranking that resolves{part}; the table names "
+        f"the estimator behind each (Sobol' ST first, the surrogate where Q² ≥ {Q2_TRUSTED}).",
         table=_table(found),
         warning=ranked < len(found),
     )

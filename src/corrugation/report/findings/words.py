@@ -6,8 +6,8 @@ import numpy as np
 
 from corrugation.report.figures import quantity_words
 
-__all__ = ["chains", "fmt", "join", "name", "percent", "plus_minus", "sentence", "unit",
-           "with_unit"]  # fmt: skip
+__all__ = ["against", "chains", "fmt", "join", "name", "ordinal", "percent", "plus_minus",
+           "sentence", "unit", "with_unit"]  # fmt: skip
 
 
 def name(quantity: str) -> str:
@@ -50,6 +50,25 @@ def fmt(value: float | str) -> str:
 
 def plus_minus(value: float, conf: float) -> str:
     return f"{value:.2f} ± {conf:.2f}"
+
+
+def against(value: float, threshold: float, decimals: int = 3) -> str:
+    """`value` to `decimals` decimals, or as many more as it takes for the printed number
+    to fall on the same side of `threshold` as `value` (0.8996 against 0.9: "0.8996",
+    never "0.900 < 0.9"): for a verdict that turns on the threshold."""
+    side = np.sign(value - threshold)
+    for places in range(decimals, 10):
+        text = f"{value:.{places}f}"
+        if np.sign(float(text) - threshold) == side:
+            return text
+    return repr(float(value))
+
+
+def ordinal(position: int) -> str:
+    """`first`, `second`, … (`11th` beyond the tenth)."""
+    words = ("first", "second", "third", "fourth", "fifth", "sixth", "seventh", "eighth",
+             "ninth", "tenth")  # fmt: skip
+    return words[position - 1] if 1 <= position <= len(words) else f"{position}th"
 
 
 def percent(part: int, whole: int) -> str:
