@@ -347,3 +347,30 @@ def test_critical_speeds_name_only_the_factor_that_differs():
     found = texts(items, "critical_speed")
     assert len(found) == 2
     assert all("corrugation depth d" in text and "axle load" not in text for text in found)
+
+
+# --- the default report's findings list -------------------------------------------------------
+
+
+def test_the_default_report_lists_one_bullet_per_output():
+    """The default study's findings held 18 bullets (each output's ranking said by the
+    verdict, by Sobol' with its warning and by the surrogate); now one bullet per output,
+    the rest in the sensitivity section's detail."""
+    from default_study import OUTPUTS, default_study
+
+    from corrugation.report.content import collect_content
+    from corrugation.report.findings import detail, listed
+
+    spec, results, tables = default_study()
+    found = findings(spec, results, tables)
+    bullets = listed(found)
+    for output in OUTPUTS:
+        (mine,) = [f for f in bullets if f.topic == "sensitivity" and f.output == output]
+        assert "ranks the parameters" in mine.text and " ± " in mine.text  # its numbers
+    assert len(bullets) <= 8, [f.text for f in bullets]
+    assert not any("too small" in f.text for f in bullets)
+    assert any("too small" in f.text for f in detail(found))  # kept, in the detail
+    content = collect_content(spec, results, tables, None)
+    assert content.findings == bullets
+    (entry,) = [t for t in content.tables if t.key == "sensitivity_detail"]
+    assert len(entry.frame) == len(detail(found))

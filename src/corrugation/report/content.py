@@ -22,7 +22,7 @@ import yaml
 from corrugation import MODEL_VERSION
 from corrugation.report.calibration import calibration_tables
 from corrugation.report.figures import describe_figure, figure_sort_key
-from corrugation.report.findings import Finding, findings, grouped, reading_rules
+from corrugation.report.findings import Finding, detail, findings, grouped, listed, reading_rules
 from corrugation.report.findings.calibration import calibration_sentences
 from corrugation.report.findings.paper import VERDICT_RULE, paper_sentences
 from corrugation.report.findings.variance_share import track_share_sentences
@@ -339,6 +339,18 @@ def _comparison_cells(table: pd.DataFrame) -> pd.DataFrame:
     return out
 
 
+def _detail_entry(items: list[Finding]) -> list[TableEntry]:
+    """The sentences behind the findings' one bullet per output (each estimator's
+    numbers, its sample's adequacy, interactions), as the sensitivity section's first
+    table."""
+    found = detail(items)
+    if not found:
+        return []
+    frame = pd.DataFrame({"finding": [("Warning: " if f.warning else "") + f.text for f in found]})
+    note = "What each estimator says of each output; the findings above give the verdict."
+    return [TableEntry("sensitivity_detail", "Sensitivity: each estimator", frame, note)]
+
+
 def _figure_entries(figure_dir: str | os.PathLike | None) -> list[FigureEntry]:
     if figure_dir is None:
         return []
@@ -374,6 +386,7 @@ def collect_content(
     `extra_findings` follow the generated ones (`corrugation.report.findings`)."""
     failed = failed_runs_table(results, spec)
     now = dt.datetime.now(dt.UTC).strftime("%Y-%m-%d %H:%M UTC")
+    found = findings(spec, results, tables, extra_findings)
     return ReportContent(
         study=spec.study,
         model=spec.model,
@@ -390,13 +403,14 @@ def collect_content(
         figures=_figure_entries(figure_dir),
         tables=[
             *paper_check(tables),
+            *_detail_entry(found),
             *_analysis_tables(tables),
             *_calibration_entries(spec.calibration, tables),
         ],
         seeds=TableEntry("seeds", "Seeds", format_table(study_seeds(spec.designs))),
         versions=TableEntry("versions", "Versions", format_table(package_versions())),
         config_yaml=config_yaml(spec.raw),
-        findings=findings(spec, results, tables, extra_findings),
+        findings=listed(found),
     )
 
 

@@ -27,6 +27,7 @@ The rules the sentences apply, each stated where it is used:
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Iterable
 
 import pandas as pd
@@ -35,7 +36,7 @@ from corrugation.report.findings.base import Finder, Finding
 from corrugation.report.findings.calibration import calibration_findings
 from corrugation.report.findings.critical_speed import POOR_FIT_SHARE, critical_speed_findings
 from corrugation.report.findings.paper import paper_findings
-from corrugation.report.findings.ranking import ranking_findings
+from corrugation.report.findings.ranking import has_verdicts, ranking_findings
 from corrugation.report.findings.robust import robust_findings, surrogate_findings
 from corrugation.report.findings.roughness import (
     acceptance_findings,
@@ -68,8 +69,10 @@ __all__ = [
     "calibration_findings",
     "contact_loss_findings",
     "critical_speed_findings",
+    "detail",
     "findings",
     "grouped",
+    "listed",
     "morris_findings",
     "overlapping_neighbours",
     "paper_findings",
@@ -112,6 +115,17 @@ FINDERS: list[Finder] = [
 ]
 
 
+# Where the study has a verdict per output (`ranking_findings`: one bullet each, with
+# its estimator and numbers), these finders' sentences are its detail, not bullets.
+DETAIL_BESIDE_VERDICTS: tuple[Finder, ...] = (
+    sobol_findings,
+    rounds_findings,
+    morris_findings,
+    robust_findings,
+    surrogate_findings,
+)
+
+
 def findings(
     spec: StudySpec,
     results: pd.DataFrame,
@@ -119,10 +133,27 @@ def findings(
     extra: Iterable[Finding | str] = (),
 ) -> list[Finding]:
     """Every finder's sentences in `FINDERS` order, then `extra` (a `str` goes under
-    the topic "study")."""
-    out = [finding for finder in FINDERS for finding in finder(spec, results, tables)]
+    the topic "study"); beside a verdict per output, the `DETAIL_BESIDE_VERDICTS`
+    finders' sentences are marked `detail`."""
+    verdicts = has_verdicts(spec, tables)
+    out = []
+    for finder in FINDERS:
+        found = finder(spec, results, tables)
+        if verdicts and finder in DETAIL_BESIDE_VERDICTS:
+            found = [dataclasses.replace(f, detail=True) for f in found]
+        out += found
     out += [e if isinstance(e, Finding) else Finding("study", str(e)) for e in extra]
     return out
+
+
+def listed(items: list[Finding]) -> list[Finding]:
+    """The findings the report lists (its opening bullets)."""
+    return [f for f in items if not f.detail]
+
+
+def detail(items: list[Finding]) -> list[Finding]:
+    """The findings the report gives in its sensitivity section instead."""
+    return [f for f in items if f.detail]
 
 
 def reading_rules(items: list[Finding]) -> str:

@@ -31,13 +31,15 @@ def longest_sentence_words(text: str) -> int:
 class Finding:
     """One generated sentence: under which topic, about which output, a warning or not;
     `table` (cells as strings) when the sentence says what a compact table beside it
-    shows, instead of listing every group in words."""
+    shows, instead of listing every group in words; `detail` when the findings list
+    says it in short already (the report gives it in its sensitivity section instead)."""
 
     topic: str
     text: str
     output: str = ""
     warning: bool = False
     table: pd.DataFrame | None = field(default=None, compare=False)
+    detail: bool = False
 
 
 Finder = Callable[[dict, pd.DataFrame, dict[str, pd.DataFrame]], list[Finding]]
