@@ -77,6 +77,15 @@ def test_heavy_tails_and_contact_loss_make_delta_the_one_to_believe():
 def test_surrogate_below_q2_09_is_untrusted_and_not_ranked():
     table = sobol([0.6, 0.4, 0.2]).assign(q2=0.62, method="pce")
     (found,) = surrogate_findings(as_spec(CONFIG), None, {"surrogate": table})
-    assert "untrusted" in found.text and "Q² = 0.62 < 0.9" in found.text and found.warning
+    assert "untrusted" in found.text and "Q² = 0.620 < 0.9" in found.text and found.warning
     (found,) = surrogate_findings(as_spec(CONFIG), None, {"surrogate": table.assign(q2=0.97)})
     assert "ranks the parameters" in found.text and found.text.index("x1") < found.text.index("x3")
+
+
+def test_a_q2_just_under_the_threshold_does_not_print_as_it():
+    """Q² = 0.8996 read "0.90 < 0.9": the digits go on until the sides differ."""
+    table = sobol([0.6, 0.4, 0.2]).assign(q2=0.8996, method="pce")
+    (found,) = surrogate_findings(as_spec(CONFIG), None, {"surrogate": table})
+    assert "Q² = 0.8996 < 0.9" in found.text
+    (found,) = surrogate_findings(as_spec(CONFIG), None, {"surrogate": table.assign(q2=0.9004)})
+    assert "Q² = 0.9004," in found.text and "untrusted" not in found.text

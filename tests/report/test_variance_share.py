@@ -8,6 +8,7 @@ import pandas as pd
 from spec_helpers import as_spec
 
 from corrugation.report.content import collect_content
+from corrugation.report.findings.variance_share import track_share_sentences
 from corrugation.study.sensitivity import variance_share_table
 
 
@@ -70,3 +71,26 @@ def test_no_track_share_without_model_parameter_factors():
     assert variance_share_table(sobol).empty
     content = _content(sobol)
     assert "variance_share" not in [t.key for t in content.tables]
+
+
+def test_a_bound_printed_below_its_estimate_is_called_sampling_noise():
+    """ΣST (60 %) under ΣS1 (61 %) cannot be a bound: the sentence says it is noise."""
+    shares = pd.DataFrame({"output": ["y"], "group": [K_S], "group_s1": [0.61],
+                           "group_st": [0.60], "rest_s1": [0.30], "rest_st": [0.28]})  # fmt: skip
+    (text,) = track_share_sentences(shares)
+    assert "take part in at most 60 %" not in text
+    assert "about as much (ΣST 60 %, below ΣS1 by sampling noise alone" in text
+    assert "the scenario inputs 30 % and about as much (ΣST 28 %, sampling noise)" in text
+
+
+def test_the_profile_scale_is_no_track_parameter():
+    """A measured profile's `profile.scale` is an excitation input (issue 25, case 4)."""
+    sobol = ishigami_sobol(["x1", K_S, "profile.scale"])
+    content = _content(sobol)
+    (finding,) = [f for f in content.findings if f.topic == "variance share"]
+    assert "track and vehicle parameters with the profile's (the excitation)" in finding.text
+    (entry,) = [t for t in content.tables if t.key == "variance_share"]
+    assert "track" not in entry.title and "factors ΣS1" in entry.frame.columns
+    alone = _content(ishigami_sobol(["x1", "x2", "profile.scale"]))
+    (finding,) = [f for f in alone.findings if f.topic == "variance share"]
+    assert "track" not in finding.text and "the profile's parameters" in finding.text

@@ -274,10 +274,15 @@ def _track_share(shares: pd.DataFrame | None) -> TableEntry | None:
     varies both model parameters and scenario inputs."""
     if shares is None or shares.empty:
         return None
+    factors = [name.strip() for group in shares["group"] for name in group.split(",")]
+    profile = sum(name.startswith("profile.") for name in factors)
+    label, title = ("track", "track and vehicle")
+    if profile:  # the profile's factors are the excitation, not the track
+        label, title = ("profile", "profile") if profile == len(factors) else ("factors",) * 2
     frame = shares.drop(columns="group").rename(
         columns={
-            "group_s1": "track ΣS1",
-            "group_st": "track ΣST",
+            "group_s1": f"{label} ΣS1",
+            "group_st": f"{label} ΣST",
             "rest_s1": "scenario ΣS1",
             "rest_st": "scenario ΣST",
         }
@@ -289,7 +294,7 @@ def _track_share(shares: pd.DataFrame | None) -> TableEntry | None:
     )
     return TableEntry(
         "variance_share",
-        "Variance share: track and vehicle against the scenario",
+        f"Variance share: {title} against the scenario",
         format_table(frame, 3),
         note + " ".join(track_share_sentences(shares)),
     )

@@ -122,7 +122,8 @@ def surrogate_findings(
         if not q2 >= Q2_TRUSTED:
             text = (
                 f"The surrogate of the {w.name(output)} is untrusted (leave-one-out Q² = "
-                f"{q2:.2f} < {Q2_TRUSTED}, {n} runs): its indices are not used to rank."
+                f"{w.against(q2, Q2_TRUSTED)} < {Q2_TRUSTED}, {n} runs): its indices are not "
+                "used to rank."
             )
             out.append(Finding("sensitivity", text, output, warning=True))
             continue
@@ -133,7 +134,8 @@ def surrogate_findings(
             for r in major.itertuples()
         )
         text = (
-            f"The surrogate (PCE, Q² = {q2:.2f}, {n} runs) ranks the parameters of the "
+            f"The surrogate (PCE, Q² = {w.against(q2, Q2_TRUSTED)}, {n} runs) ranks the "
+            f"parameters of the "
             f"{w.name(output)} by ST: {ranked or 'none reaches ' + str(NEGLIGIBLE_ST)}."
         )
         out.append(Finding("sensitivity", text, output))

@@ -9,30 +9,49 @@ import pandas as pd
 from corrugation.report.findings.base import Finding
 from corrugation.study.spec import StudySpec
 
-__all__ = ["track_share_sentences", "variance_share_findings"]
+__all__ = ["group_words", "track_share_sentences", "variance_share_findings"]
 
 
 def _pct(x: float) -> str:
     return f"{100 * min(max(x, 0.0), 1.0):.0f} %"
 
 
-def _group_words(group: str) -> str:
-    """What the factors of `group` ("a.b, c.d") are: the roughness's (all `profile.*`),
-    or the track's and the vehicle's."""
+def group_words(group: str) -> str:
+    """What the factors of `group` ("a.b, c.d") are: the track's and the vehicle's, the
+    profile's (`profile.*`: the excitation, not the track), or both."""
     factors = [name.strip() for name in group.split(",")]
-    if all(name.startswith("profile.") for name in factors):
-        return "the roughness parameters"
+    profile = [name for name in factors if name.startswith("profile.")]
+    if len(profile) == len(factors):
+        return "the profile's parameters (the excitation)"
+    if profile:
+        return "the track and vehicle parameters with the profile's (the excitation)"
     return "the track and vehicle parameters"
+
+
+def _bounds(s1: float, st: float) -> str:
+    """`61 % on their own (ΣS1) and take part in at most 70 % (ΣST)`; where the bound
+    prints below the estimate it bounds, that it is sampling noise."""
+    if _pct(st) != _pct(s1) and st < s1:
+        return (
+            f"{_pct(s1)} on their own (ΣS1) and take part in about as much (ΣST {_pct(st)}, "
+            "below ΣS1 by sampling noise alone: no interaction shows)"
+        )
+    return f"{_pct(s1)} on their own (ΣS1) and take part in at most {_pct(st)} (ΣST)"
+
+
+def _rest(s1: float, st: float) -> str:
+    if _pct(st) != _pct(s1) and st < s1:
+        return f"{_pct(s1)} and about as much (ΣST {_pct(st)}, sampling noise)"
+    return f"{_pct(s1)} and {_pct(st)}"
 
 
 def track_share_sentences(shares: pd.DataFrame) -> list[str]:
     """One sentence per output: how much of its variance the model parameters varied
     as factors (the `group`) explain, against the scenario inputs."""
     return [
-        f"Of the variance of {row.output}, {_group_words(row.group)} ({row.group}) "
-        f"explain {_pct(row.group_s1)} on their own (ΣS1) and take part in at most "
-        f"{_pct(row.group_st)} (ΣST); the scenario inputs {_pct(row.rest_s1)} and "
-        f"{_pct(row.rest_st)}."
+        f"Of the variance of {row.output}, {group_words(row.group)} ({row.group}) "
+        f"explain {_bounds(row.group_s1, row.group_st)}; the scenario inputs "
+        f"{_rest(row.rest_s1, row.rest_st)}."
         for row in shares.itertuples()
     ]
 
