@@ -117,3 +117,46 @@ def test_axis_labels_carry_units():
     assert quantity_label("speed_kmh") == "train speed v (km/h)"
     assert quantity_label("contact_force_max_kN").endswith("(kN)")
     assert quantity_label("unknown_metric") == "unknown_metric (–)"
+
+
+# --- the critical-speed figure's legend and what its maxima follow (issue 25, cases 9, 11) ---
+
+
+def _critical_lines(n_depths: int) -> tuple[pd.DataFrame, pd.DataFrame]:
+    from corrugation.study.critical_speed import critical_speed_table, resonance_fit_table
+
+    speeds = list(range(40, 301, 20))
+    rows = pd.MultiIndex.from_product(
+        [[0.2, 0.4, 0.6, 0.8], speeds, [0.1 * (k + 1) for k in range(n_depths)]],
+        names=["wavelength_m", "speed_kmh", "depth_mm"],
+    ).to_frame(index=False)
+    f = rows.speed_kmh / 3.6 / rows.wavelength_m
+    rows = rows.assign(design="grid", status="ok", y=rows.depth_mm / (1 + ((f - 40) / 15) ** 2))
+    critical = critical_speed_table(rows, ["y"], ["depth_mm"])
+    return critical, resonance_fit_table(critical, ["depth_mm"])
+
+
+def test_the_critical_speed_legend_stays_inside_the_canvas(tmp_path):
+    from corrugation.report.figures.grid import critical_speed_figure
+    from corrugation.report.figures.style import write_figure
+
+    critical, fit = _critical_lines(6)  # six long labels: two columns would not fit
+    ((_, fig),) = critical_speed_figure(critical, fit, ["depth_mm"])
+    write_figure(fig, tmp_path, "critical_speed")
+    (legend,) = fig.legends
+    box, canvas = legend.get_window_extent(), fig.bbox
+    assert canvas.x0 <= box.x0 and box.x1 <= canvas.x1
+    assert canvas.y0 <= box.y0 and box.y1 <= canvas.y1
+
+
+def test_the_critical_speed_figure_names_no_resonance_where_there_is_none():
+    from corrugation.report.figures.grid import critical_speed_figure
+
+    critical, fit = _critical_lines(1)
+    fit = fit.assign(explained_by="sleeper_passing", speed_mean_kmh=100.0, sleeper_passing_hz=46.3)
+    ((_, fig),) = critical_speed_figure(critical, fit, ["depth_mm"])
+    (legend,) = fig.legends
+    (label,) = [t.get_text() for t in legend.get_texts()]
+    assert "f_res" not in label and "v/a = 46.3 Hz" in label
+    none = critical.assign(wavelength_m=float("nan"))  # no corrugation: no wavelength to plot
+    assert critical_speed_figure(none, fit, ["depth_mm"]) == []

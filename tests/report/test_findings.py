@@ -374,3 +374,58 @@ def test_the_default_report_lists_one_bullet_per_output():
     assert content.findings == bullets
     (entry,) = [t for t in content.tables if t.key == "sensitivity_detail"]
     assert len(entry.frame) == len(detail(found))
+
+
+# --- critical speeds that are no corrugation resonance (issue 25, cases 11, 12 and 4) ---------
+
+
+def _critical(wavelengths, speeds, output="rail_disp_max_mm"):
+    from corrugation.study.critical_speed import KMH_PER_MS
+
+    lam = np.asarray(wavelengths, float)
+    v = np.asarray(speeds, float)
+    return pd.DataFrame({"output": output, "wavelength_m": lam, "speed_critical_kmh": v,
+                         "response_critical": 2.0, "resonance_frequency_hz": v / KMH_PER_MS / lam,
+                         "on_edge": False, "n_speeds": 9})  # fmt: skip
+
+
+def _critical_texts(critical: pd.DataFrame) -> list[Finding]:
+    from corrugation.study.critical_speed import resonance_fit_table
+
+    tables = {"critical_speed": critical, "critical_speed_fit": resonance_fit_table(critical, [])}
+    config = {"designs": {"grid": {"factors": {"speed_kmh": [40.0, 120.0]}}}}
+    return [
+        f for f in findings(as_spec(config), ok_results(), tables) if f.topic == "critical_speed"
+    ]
+
+
+def test_maxima_at_one_speed_are_no_resonance_frequency():
+    """The heavy-haul study: 99/100/99/100 km/h at λ = 0.03–0.2 m, a speed effect."""
+    (found,) = _critical_texts(_critical([0.03, 0.05, 0.1, 0.2], [99.0, 100.0, 99.0, 100.0]))
+    assert "f_res =" not in found.text
+    assert "about the same speed at every wavelength (mean 100 km/h" in found.text
+    assert "sleeper passing (v/a = 46.1 Hz), not a corrugation resonance" in found.text
+
+
+def test_maxima_that_follow_nothing_say_so():
+    (found,) = _critical_texts(_critical([0.1, 0.2, 0.5, 1.0], [110.0, 60.0, 115.0, 55.0]))
+    assert "f_res =" not in found.text and "they follow no single resonance" in found.text
+
+
+def test_a_compact_table_of_one_line_names_no_empty_factor():
+    """Six wavelengths on one speed line: 'for 1 combinations of ;' and a range of one."""
+    lams = [0.03, 0.05, 0.08, 0.1, 0.2, 0.3]
+    (found,) = _critical_texts(_critical(lams, [3.6 * 110.0 * lam for lam in lams]))
+    assert found.table is not None
+    assert "combinations" not in found.text and " of ;" not in found.text
+    assert "f_res = 110.0 Hz" in found.text and "runs from" not in found.text
+    (speed,) = _critical_texts(_critical(lams, [99.0, 100.0, 99.0, 100.0, 99.0, 100.0]))
+    assert list(speed.table["maxima follow"]) == ["one speed"]
+    assert list(speed.table["f_res (Hz)"]) == ["–"] and "sleeper passing" in speed.text
+
+
+def test_a_measured_profile_shows_no_wavelength():
+    """depth 0 (a measured profile): the critical speed table carries no wavelength."""
+    (found,) = _critical_texts(_critical([np.nan], [95.0]))
+    assert "λ =" not in found.text and "Hz" not in found.text
+    assert "95 km/h (no corrugation: no wavelength)" in found.text

@@ -124,4 +124,50 @@ def test_tables_written_with_their_kinds(tmp_path, grid_rows):
     fit = read_parquet_checked(tmp_path / "critical_speed_fit.parquet", "critical_speed_fit")
     assert len(critical) == len(WAVELENGTHS_M) * len(DEPTHS_MM)
     assert {"output", "wavelength_m", "depth_mm", "on_edge"} <= set(critical.columns)
-    assert list(fit.columns) == ["output", "depth_mm", "f_res_hz", "residual_rms_kmh", "n_points"]
+    assert list(fit.columns) == ["output", "depth_mm", "f_res_hz", "residual_rms_kmh", "n_points",
+                                 "speed_mean_kmh", "sleeper_passing_hz",
+                                 "speed_residual_rms_kmh", "explained_by"]  # fmt: skip
+
+
+# --- which effect the maxima follow (issue 25, case 11) ---------------------------------------
+
+
+def speed_effect_rows(wavelengths_m, peak_kmh=100.0) -> pd.DataFrame:
+    """A response that peaks at one speed whatever the wavelength (a speed effect, as
+    sleeper passing at `v / a`), on the heavy-haul study's grid: 40–120 km/h."""
+    index = pd.MultiIndex.from_product(
+        [wavelengths_m, np.arange(40.0, 121.0, 10.0)], names=["wavelength_m", "speed_kmh"]
+    )
+    rows = index.to_frame(index=False)
+    response = 1.0 / (1.0 + ((rows.speed_kmh - peak_kmh) / 15.0) ** 2)
+    return rows.assign(design="grid", status="ok", response=response, depth_mm=0.3)
+
+
+def test_maxima_at_one_speed_follow_sleeper_passing_not_a_resonance(critical):
+    line = critical_speed_table(speed_effect_rows([0.03, 0.05, 0.1, 0.2]), ["response"], [])
+    assert_allclose(line["speed_critical_kmh"], 100.0, atol=0.5)
+    (fit,) = resonance_fit_table(line, [], sleeper_spacing_m=0.6).to_dict("records")
+    assert fit["residual_rms_kmh"] > 0.2 * fit["speed_mean_kmh"]  # v = f λ fits poorly
+    assert fit["explained_by"] == "sleeper_passing"
+    assert_allclose(fit["sleeper_passing_hz"], 100.0 / KMH_PER_MS / 0.6, rtol=0.01)  # 46 Hz
+    resonance = resonance_fit_table(critical, ["depth_mm"])
+    assert set(resonance["explained_by"]) == {"corrugation_resonance"}
+
+
+def test_maxima_that_follow_neither_are_explained_by_none():
+    scattered = pd.DataFrame({"output": "y", "wavelength_m": [0.1, 0.2, 0.5, 1.0],
+                              "speed_critical_kmh": [150.0, 60.0, 170.0, 80.0],
+                              "on_edge": False})  # fmt: skip
+    (fit,) = resonance_fit_table(scattered, []).to_dict("records")
+    assert fit["explained_by"] == "none"
+    (one,) = resonance_fit_table(scattered.iloc[:1], []).to_dict("records")
+    assert one["explained_by"] == "too_few_maxima"  # any one point fits both
+
+
+def test_a_rail_without_corrugation_has_no_wavelength():
+    """A measured profile at depth 0: the base wavelength (0.05 m) is no excitation."""
+    rows = speed_effect_rows([0.05]).assign(depth_mm=0.0)
+    (row,) = critical_speed_table(rows, ["response"], []).to_dict("records")
+    assert np.isnan(row["wavelength_m"]) and np.isnan(row["resonance_frequency_hz"])
+    (fit,) = resonance_fit_table(pd.DataFrame([row]), []).to_dict("records")
+    assert fit["n_points"] == 0 and fit["explained_by"] == "too_few_maxima"

@@ -13,13 +13,17 @@ import os
 import numpy as np
 import pandas as pd
 
+from corrugation.model.rail import RailParameters
 from corrugation.names import KMH_PER_MS
 from corrugation.study.io import read_parquet_checked, write_parquet_atomic
 from corrugation.study.sensitivity import failed_runs_mask
 
 __all__ = [
+    "EXPLANATIONS",
     "KMH_PER_MS",
+    "POOR_FIT_SHARE",
     "critical_speed_table",
+    "explained_by",
     "grid_other_factors",
     "parabola_vertex",
     "peak_on_grid",
@@ -31,6 +35,10 @@ log = logging.getLogger(__name__)
 
 SPEED = "speed_kmh"
 WAVELENGTH = "wavelength_m"
+DEPTH = "depth_mm"
+SPACING = "rail.sleeper_spacing_m"
+POOR_FIT_SHARE = 0.2  # an RMS residual over this share of the mean v_cr: the fit is poor
+EXPLANATIONS = ("corrugation_resonance", "sleeper_passing", "none", "too_few_maxima")
 
 
 def grid_other_factors(factors: list[str]) -> list[str]:
@@ -81,10 +89,14 @@ def critical_speed_table(
     non-finite response) are left out of the speed line they belong to.
     """
     keys = [WAVELENGTH, *other_factors]
+    rows = rows.assign(**{WAVELENGTH: rows[WAVELENGTH].astype(float)})
+    if DEPTH in rows:  # no corrugation: no wavelength, one speed line for all of them
+        rows.loc[rows[DEPTH].astype(float) == 0.0, WAVELENGTH] = np.nan
+        rows = rows.drop_duplicates(subset=[*keys, SPEED])
     records = []
     for output in outputs:
         ok = rows[~failed_runs_mask(rows, [output])]
-        for key, line in ok.groupby(keys, sort=True):
+        for key, line in ok.groupby(keys, sort=True, dropna=False):
             v_cr, r_cr, on_edge = peak_on_grid(line[SPEED].to_numpy(), line[output].to_numpy())
             values = dict(zip(keys, key, strict=True))
             records.append(
@@ -124,19 +136,54 @@ def _fit_through_origin(wavelength_m: np.ndarray, speed_kmh: np.ndarray) -> dict
     }
 
 
-def resonance_fit_table(critical: pd.DataFrame, other_factors: list[str]) -> pd.DataFrame:
-    """`f_res` per output and combination of `other_factors`, from interior maxima only."""
+def _fit_one_speed(speed_kmh: np.ndarray, sleeper_spacing_m: float) -> dict:
+    """Least squares `v = f_sp a`, one speed for every wavelength: `f_sp = mean(v) / a`."""
+    if speed_kmh.size == 0:
+        return {"speed_mean_kmh": np.nan, "sleeper_passing_hz": np.nan,
+                "speed_residual_rms_kmh": np.nan}  # fmt: skip
+    mean = float(np.mean(speed_kmh))
+    return {
+        "speed_mean_kmh": mean,
+        "sleeper_passing_hz": mean / KMH_PER_MS / sleeper_spacing_m,
+        "speed_residual_rms_kmh": float(np.sqrt(np.mean((speed_kmh - mean) ** 2))),
+    }
+
+
+def explained_by(fit: dict) -> str:
+    """Which of `EXPLANATIONS` the two fits of one speed line give (module docstring)."""
+    if fit["n_points"] < 2:
+        return "too_few_maxima"
+    limit = POOR_FIT_SHARE * fit["speed_mean_kmh"]
+    resonance, speed = fit["residual_rms_kmh"], fit["speed_residual_rms_kmh"]
+    if resonance <= limit and resonance < speed:
+        return "corrugation_resonance"
+    if speed <= limit and speed <= resonance:
+        return "sleeper_passing"
+    return "none"
+
+
+FIT_COLUMNS = ["f_res_hz", "residual_rms_kmh", "n_points", "speed_mean_kmh",
+               "sleeper_passing_hz", "speed_residual_rms_kmh", "explained_by"]  # fmt: skip
+
+
+def resonance_fit_table(
+    critical: pd.DataFrame,
+    other_factors: list[str],
+    sleeper_spacing_m: float = RailParameters().sleeper_spacing_m,
+) -> pd.DataFrame:
+    """`f_res` per output and combination of `other_factors`, from interior maxima only,
+    the one-speed fit beside it (`sleeper_spacing_m` gives its `v / a`; a grid factor
+    `rail.sleeper_spacing_m` its own) and `explained_by`."""
     keys = ["output", *other_factors]
     records = []
     for key, group in critical.groupby(keys, sort=True):
-        interior = group[~group["on_edge"].astype(bool)]
-        fit = _fit_through_origin(
-            interior[WAVELENGTH].to_numpy(float), interior["speed_critical_kmh"].to_numpy(float)
-        )
-        records.append({**dict(zip(keys, key, strict=True)), **fit})
-    return pd.DataFrame.from_records(
-        records, columns=[*keys, "f_res_hz", "residual_rms_kmh", "n_points"]
-    )
+        values = dict(zip(keys, key, strict=True))
+        interior = group[~group["on_edge"].astype(bool)].dropna(subset=[WAVELENGTH])
+        speed = interior["speed_critical_kmh"].to_numpy(float)
+        fit = _fit_through_origin(interior[WAVELENGTH].to_numpy(float), speed)
+        fit |= _fit_one_speed(speed, float(values.get(SPACING, sleeper_spacing_m)))
+        records.append({**values, **fit, "explained_by": explained_by(fit)})
+    return pd.DataFrame.from_records(records, columns=[*keys, *FIT_COLUMNS])
 
 
 def write_critical_speed_tables(
@@ -147,9 +194,11 @@ def write_critical_speed_tables(
     factors: list[str],
     outputs: list[str],
     made_from: str | None = None,
+    sleeper_spacing_m: float = RailParameters().sleeper_spacing_m,
 ) -> None:
     """Read the results table, write `critical_speed.parquet` and `critical_speed_fit.parquet`
-    (tagged `made_from`, the config hash of `identity.made_from`)."""
+    (tagged `made_from`, the config hash of `identity.made_from`; `sleeper_spacing_m` the
+    study's `rail.sleeper_spacing_m`)."""
     results = read_parquet_checked(results_path, "results")
     rows = results[results["design"] == "grid"]
     if rows.empty:
@@ -158,7 +207,7 @@ def write_critical_speed_tables(
     log.info("grid design: %d runs, %d ok, %d failed", len(rows), len(rows) - n_failed, n_failed)
     other = grid_other_factors(list(factors))
     critical = critical_speed_table(rows, outputs, other)
-    fit = resonance_fit_table(critical, other)
+    fit = resonance_fit_table(critical, other, sleeper_spacing_m)
     write_parquet_atomic(critical, critical_path, "critical_speed", made_from)
     write_parquet_atomic(fit, fit_path, "critical_speed_fit", made_from)
     log.info("critical speeds:\n%s", critical.to_string(index=False))

@@ -47,11 +47,34 @@ def _fit_row(fit: pd.DataFrame | None, output: str, values: pd.Series, other: li
     return None if match.empty else match.iloc[0]
 
 
+FOLLOWS_LABEL = {
+    "sleeper_passing": "one speed, v/a = {sleeper_passing_hz:.1f} Hz (no resonance in λ)",
+    "none": "no single resonance",
+    "too_few_maxima": "too few interior maxima",
+}
+
+
+def _fit_label(row) -> str:
+    """The legend's words for a speed line's fit: f_res where the maxima follow a
+    corrugation resonance (`explained_by`), else what they follow."""
+    if row is None or not np.isfinite(row["f_res_hz"]):
+        return "no interior maximum"
+    explained = row.get("explained_by", "corrugation_resonance")
+    if explained == "corrugation_resonance":
+        return f"f_res = {row['f_res_hz']:.1f} Hz"
+    return FOLLOWS_LABEL[explained].format(**row)
+
+
 def critical_speed_figure(
     critical: pd.DataFrame, fit: pd.DataFrame | None, other: list[str]
 ) -> list:
-    """Fig. 6 of the paper: critical speed against wavelength, with `v = 3.6 f_res λ`."""
+    """Fig. 6 of the paper: critical speed against wavelength, with `v = 3.6 f_res λ`
+    where the maxima follow a corrugation resonance, one speed where they follow
+    sleeper passing; speed lines without corrugation (no wavelength) are not drawn."""
     if critical is None or critical.empty:
+        return []
+    critical = critical.dropna(subset=["wavelength_m"])
+    if critical.empty:
         return []
     outputs = list(dict.fromkeys(critical["output"]))
     fig, axes = _panels(len(outputs))
@@ -61,8 +84,7 @@ def critical_speed_figure(
         for color, (label, group) in zip(colors, _combos(rows, other), strict=False):
             edge = group["on_edge"].astype(bool)
             row = _fit_row(fit, output, group.iloc[0], other)
-            fitted = row is not None and np.isfinite(row["f_res_hz"])
-            text = f"f_res = {row['f_res_hz']:.1f} Hz" if fitted else "no interior maximum"
+            text = _fit_label(row)
             ax.plot(
                 group.loc[~edge, "wavelength_m"],
                 group.loc[~edge, "speed_critical_kmh"],
@@ -77,9 +99,12 @@ def critical_speed_figure(
                 mfc="none",
                 color=color,
             )
-            if fitted:
-                lam = np.linspace(0.0, group["wavelength_m"].max() * 1.05, 50)
+            explained = "" if row is None else row.get("explained_by", "corrugation_resonance")
+            lam = np.linspace(0.0, group["wavelength_m"].max() * 1.05, 50)
+            if explained == "corrugation_resonance" and np.isfinite(row["f_res_hz"]):
                 ax.plot(lam, KMH_PER_MS * row["f_res_hz"] * lam, "-", color=color, linewidth=0.9)
+            elif explained == "sleeper_passing":
+                ax.axhline(row["speed_mean_kmh"], color=color, linestyle=":", linewidth=0.9)
         ax.set(
             title=_short_name(output),
             xlabel=quantity_label("wavelength_m"),
@@ -168,7 +193,10 @@ def _overlay_critical(ax, group, output, other, critical, fit) -> None:
         markersize=4.5,
     )
     row = _fit_row(fit, output, group.iloc[0], other)
-    if row is not None and np.isfinite(row["f_res_hz"]):
+    resonance = row is not None and row.get("explained_by", "corrugation_resonance") == (
+        "corrugation_resonance"
+    )
+    if resonance and np.isfinite(row["f_res_hz"]):
         lam = np.geomspace(*limits[1], 50)
         ax.plot(KMH_PER_MS * row["f_res_hz"] * lam, lam, "--", color="white", linewidth=1.0)
         ax.text(

@@ -99,10 +99,16 @@ def _panels(n_panels: int, panel_width_in: float = 3.3, panel_height_in: float =
 
 
 def _figure_legend(fig: Figure, ax: Axes, max_cols: int = 4) -> None:
-    """One legend for all panels, below them, from the entries of `ax`."""
+    """One legend for all panels, below them, from the entries of `ax`: in as many
+    columns (up to `max_cols`) as fit the figure's width, so none is cut off."""
     handles, labels = ax.get_legend_handles_labels()
-    if handles:
-        fig.legend(handles, labels, loc="outside lower center", ncols=min(len(labels), max_cols))
+    if not handles:
+        return
+    for ncols in range(min(len(labels), max_cols), 0, -1):
+        legend = fig.legend(handles, labels, loc="outside lower center", ncols=ncols)
+        if ncols == 1 or legend.get_window_extent().width <= 0.98 * fig.bbox.width:
+            return
+        legend.remove()
 
 
 def _ok(rows: pd.DataFrame) -> pd.DataFrame:
@@ -129,6 +135,7 @@ def write_figure(fig: Figure, out_dir: str | os.PathLike, name: str) -> list[Pat
         path = Path(out_dir) / f"{name}.{fmt}"
         metadata = {"png": {}, "svg": {"Date": None}, "pdf": {"CreationDate": None}}[fmt]
         with mpl.rc_context(STYLE), atomic_path(path) as tmp:
-            fig.savefig(tmp, format=fmt, dpi=PNG_DPI, metadata=metadata)
+            # tight: whatever sits outside the axes (a legend below them) stays inside
+            fig.savefig(tmp, format=fmt, dpi=PNG_DPI, metadata=metadata, bbox_inches="tight")
         paths.append(path)
     return paths

@@ -181,9 +181,11 @@ def reading_rules(items: list[Finding]) -> str:
     if "critical_speed" in topics:
         rules.append(
             "A critical speed is the speed of the largest response per wavelength, refined "
-            "by a parabola; f_res is the least-squares fit v_cr = f_res·λ over the interior "
-            f"maxima, called poor when its RMS residual passes {100 * POOR_FIT_SHARE:.0f} % "
-            "of the mean critical speed."
+            "by a parabola. The interior maxima are tested against v_cr = f_res·λ (a "
+            "corrugation resonance) and one speed at every wavelength (a speed effect such "
+            "as sleeper passing, v/a); a fit is poor when its RMS residual passes "
+            f"{100 * POOR_FIT_SHARE:.0f} % of the mean critical speed, and f_res is given "
+            "only where the first fits and better than the second."
         )
     if "contact_loss" in topics or "runs" in topics:
         rules.append(

@@ -1,11 +1,15 @@
-"""Findings on critical speeds: per wavelength, and the constant-frequency fit's f_res."""
+"""Findings on critical speeds: per wavelength, and what the maxima follow
+(`critical_speed_fit.parquet`'s `explained_by`): the constant-frequency fit's f_res
+where they follow a corrugation resonance, else a speed effect or no single resonance."""
 
 from __future__ import annotations
 
+import numpy as np
 import pandas as pd
 
 from corrugation.report.findings import words as w
 from corrugation.report.findings.base import MAX_SENTENCE_WORDS, Finding, longest_sentence_words
+from corrugation.study.critical_speed import POOR_FIT_SHARE
 from corrugation.study.spec import StudySpec
 
 __all__ = [
@@ -15,7 +19,6 @@ __all__ = [
     "critical_speed_findings",
 ]
 
-POOR_FIT_SHARE = 0.2  # RMS residual of the f_res fit, as a share of the mean v_cr
 # More speed lines than this, or more interior maxima on one, and the critical speeds
 # go into a compact table (one sentence on what it shows) instead of sentences.
 MAX_GROUPS_IN_WORDS = 3
@@ -38,6 +41,8 @@ def _critical_body(line: pd.DataFrame, fit: pd.DataFrame | None, span: tuple[flo
     parts = [
         f"{row.speed_critical_kmh:.0f} km/h at λ = {w.fmt(row.wavelength_m)} m "
         f"({row.resonance_frequency_hz:.1f} Hz)"
+        if np.isfinite(row.wavelength_m)
+        else f"{row.speed_critical_kmh:.0f} km/h (no corrugation: no wavelength)"
         for row in interior.itertuples()
     ]
     sentences = [w.join(parts)] if parts else []
@@ -46,9 +51,12 @@ def _critical_body(line: pd.DataFrame, fit: pd.DataFrame | None, span: tuple[flo
         if rows.empty:
             continue
         speed = rows["speed_critical_kmh"].iloc[0]
-        at = w.join([w.fmt(x) for x in rows["wavelength_m"]])
+        lams = rows["wavelength_m"].dropna()
+        at = f"At λ = {w.join([w.fmt(x) for x in lams])} m the" if len(lams) else "The"
+        if not sentences:
+            at = at[0].lower() + at[1:]
         sentences.append(
-            f"{'At' if sentences else 'at'} λ = {at} m the largest response "
+            f"{at} largest response "
             f"sits at the grid's {'top' if top else 'bottom'} speed ({speed:.0f} km/h), so the "
             f"critical speed lies {'above' if top else 'below'} the grid"
         )
@@ -57,14 +65,40 @@ def _critical_body(line: pd.DataFrame, fit: pd.DataFrame | None, span: tuple[flo
     return ". ".join(sentences)
 
 
+def _explained(fit: pd.Series) -> str:
+    """The fit's `explained_by`; a table written without it reads as a resonance."""
+    return str(fit.get("explained_by", "corrugation_resonance"))
+
+
 def _fit_sentence(fit: pd.Series, mean_speed_kmh: float) -> str:
-    """The f_res of the constant-frequency fit, and whether one frequency fits at all."""
-    n = int(fit["n_points"])
+    """What the maxima follow: f_res of `v_cr = f_res·λ` where that is a corrugation
+    resonance, else one speed (sleeper passing at v/a) or no single resonance."""
+    n, explained = int(fit["n_points"]), _explained(fit)
+    rms = f"RMS residual {fit['residual_rms_kmh']:.0f} km/h"
+    if explained == "too_few_maxima":
+        return (
+            "One interior maximum cannot tell a corrugation resonance (v = f·λ) from a speed "
+            "effect"
+        )
+    if explained == "sleeper_passing":
+        return (
+            f"These {n} maxima sit at about the same speed at every wavelength (mean "
+            f"{fit['speed_mean_kmh']:.0f} km/h, RMS {fit['speed_residual_rms_kmh']:.0f} km/h), "
+            f"not on v = f·λ ({rms}): a speed effect such as sleeper passing (v/a = "
+            f"{fit['sleeper_passing_hz']:.1f} Hz), not a corrugation resonance"
+        )
+    if explained == "none":
+        return (
+            f"Neither v = f·λ ({rms}) nor one speed (RMS "
+            f"{fit['speed_residual_rms_kmh']:.0f} km/h) fits these {n} maxima within "
+            f"{100 * POOR_FIT_SHARE:.0f} % of their mean ({fit['speed_mean_kmh']:.0f} km/h): "
+            "they follow no single resonance"
+        )
     if n == 1:
         return f"That one interior maximum puts the resonance at f_res = {fit['f_res_hz']:.1f} Hz"
     text = (
         f"The constant-frequency fit v_cr = f_res·λ over {n} interior maxima gives "
-        f"f_res = {fit['f_res_hz']:.1f} Hz (RMS residual {fit['residual_rms_kmh']:.0f} km/h)"
+        f"f_res = {fit['f_res_hz']:.1f} Hz ({rms})"
     )
     if fit["residual_rms_kmh"] > POOR_FIT_SHARE * mean_speed_kmh:
         text += (
@@ -156,22 +190,39 @@ def _cell(row: pd.Series, span: tuple[float, float]) -> str:
     return ("≥ " if row["speed_critical_kmh"] >= span[1] else "≤ ") + speed
 
 
+FOLLOWS = {
+    "corrugation_resonance": "v = f·λ",
+    "sleeper_passing": "one speed",
+    "none": "neither",
+    "too_few_maxima": "–",
+}
+
+
+def _column(wavelength_m: float) -> str:
+    return f"λ = {w.fmt(wavelength_m)} m" if np.isfinite(wavelength_m) else "no corrugation"
+
+
 def _compact_table(lines: list, varying: list[str], spans: list) -> pd.DataFrame:
     """One row per speed line: the factors that differ, the critical speed (km/h) per
-    wavelength, and the constant-frequency fit's f_res."""
+    wavelength, what the maxima follow, and f_res where that is a corrugation resonance."""
     rows = []
     for (_output, values, line, fit), span in zip(lines, spans, strict=True):
         row = {_header(f): w.fmt(values[f]) for f in varying}
         for _, point in line.iterrows():
-            row[f"λ = {w.fmt(point['wavelength_m'])} m"] = _cell(point, span)
+            row[_column(point["wavelength_m"])] = _cell(point, span)
         has_fit = fit is not None and len(fit) and fit["n_points"].iloc[0] > 0
-        row["f_res (Hz)"] = f"{fit['f_res_hz'].iloc[0]:.1f}" if has_fit else "–"
+        explained = _explained(fit.iloc[0]) if has_fit else "too_few_maxima"
+        row["maxima follow"] = FOLLOWS[explained]
+        resonance = has_fit and explained == "corrugation_resonance"
+        row["f_res (Hz)"] = f"{fit['f_res_hz'].iloc[0]:.1f}" if resonance else "–"
         rows.append(row)
     frame = pd.DataFrame(rows)
     speeds = [c for c in frame.columns if c.startswith("λ = ")]
     order = sorted(speeds, key=lambda c: float(c.removeprefix("λ = ").removesuffix(" m")))
-    columns = [c for c in frame.columns if c not in speeds and c != "f_res (Hz)"]
-    return frame[[*columns, *order, "f_res (Hz)"]].fillna("–")
+    tail = ["no corrugation"] if "no corrugation" in frame.columns else []
+    last = ["maxima follow", "f_res (Hz)"]
+    columns = [c for c in frame.columns if c not in [*speeds, *tail, *last]]
+    return frame[[*columns, *order, *tail, *last]].fillna("–")
 
 
 def _header(factor: str) -> str:
@@ -180,15 +231,25 @@ def _header(factor: str) -> str:
 
 
 def _table_sentence(names: list[str], frame: pd.DataFrame, varying: list[str]) -> str:
-    """What a compact table shows: whose critical speeds, over which factors, f_res."""
+    """What a compact table shows: whose critical speeds, over which factors, what the
+    maxima follow and f_res where they follow a corrugation resonance."""
     f_res = pd.to_numeric(frame["f_res (Hz)"], errors="coerce").dropna()
     edge = frame.apply(lambda r: r.astype(str).str.startswith(("≤", "≥")).any(), axis=1)
-    text = (
-        f"The table gives the critical speed (km/h) of {w.join(names)} per wavelength for "
-        f"{len(frame)} combinations of {w.join([w.name(f) for f in varying])}"
-    )
-    if len(f_res):
+    per = "per wavelength" if any(c.startswith("λ = ") for c in frame.columns) else ""
+    text = f"The table gives the critical speed (km/h) of {w.join(names)} {per}".rstrip()
+    if varying:
+        combos = "combination" if len(frame) == 1 else "combinations"
+        text += f" for {len(frame)} {combos} of {w.join([w.name(f) for f in varying])}"
+    if len(f_res) and f_res.min() == f_res.max():
+        text += f"; f_res = {f_res.min():.1f} Hz"
+    elif len(f_res):
         text += f"; f_res runs from {f_res.min():.1f} to {f_res.max():.1f} Hz"
+    other = int((frame["maxima follow"].isin([FOLLOWS["sleeper_passing"], FOLLOWS["none"]])).sum())
+    if other:
+        text += (
+            f"; in {other} the maxima follow one speed (a speed effect such as sleeper passing) "
+            "or neither, not a corrugation resonance"
+        )
     if edge.any():
         text += f"; in {int(edge.sum())} the largest response sits at the grid's edge (≤, ≥)"
     return text + "."
