@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pandas as pd
 import pytest
 from spec_helpers import as_spec
@@ -160,3 +161,50 @@ def test_the_critical_speed_figure_names_no_resonance_where_there_is_none():
     assert "f_res" not in label and "v/a = 46.3 Hz" in label
     none = critical.assign(wavelength_m=float("nan"))  # no corrugation: no wavelength to plot
     assert critical_speed_figure(none, fit, ["depth_mm"]) == []
+
+
+# --- a constant output, and a single Sobol' round (issue 25, review and case 9) ---------------
+
+
+def test_a_constant_output_is_drawn_not_failed(synthetic_study, tmp_path):
+    """`elements_per_bay` under `paper` is 1 in every run: NaN indices, which made the
+    convergence figure fail ("Data cannot be log-scaled") and so the whole report."""
+    constant = "elements_per_bay"
+    config = dict(synthetic_study["config"], histories=[])
+    config["outputs"] = [*config["outputs"], constant]
+    results = read_parquet_checked(synthetic_study["results"], "results").assign(**{constant: 1.0})
+    paths = {"results": tmp_path / "results.parquet"}
+    write_parquet_atomic(results, paths["results"], "results")
+    tables = {}
+    for kind in ("sobol", "sobol_convergence", "morris"):
+        table = read_parquet_checked(synthetic_study["tables"][kind], kind)
+        first = table[table["output"] == table["output"].iloc[0]].assign(output=constant)
+        numbers = [c for c in ("value", "conf_95", "mu", "mu_star", "sigma",
+                               "mu_star_conf_95") if c in first]  # fmt: skip
+        tables[kind] = tmp_path / f"{kind}.parquet"
+        write_parquet_atomic(pd.concat([table, first.assign(**dict.fromkeys(numbers, np.nan))]),
+                             tables[kind], kind)  # fmt: skip
+    written = make_figures(as_spec(config), paths["results"], tables, {}, tmp_path / "figures")
+    names = {p.stem for p in written}
+    assert {"sobol_indices", "sobol_s2", "sobol_convergence", "morris"} <= names
+
+
+def _rounds(ns: list[int]) -> pd.DataFrame:
+    rows = [{"round": k, "n": n, "output": "y", "parameter": p, "index": "ST", "value": v,
+             "conf_95": 0.02, "resolved": True, "reason": "resolved", "needed_n": 0}
+            for k, n in enumerate(ns) for p, v in (("x1", 0.6), ("x2", 0.3))]  # fmt: skip
+    return pd.DataFrame(rows)
+
+
+def test_a_single_round_draws_no_rounds_figure():
+    from corrugation.report.figures.rounds import rounds_figure
+    from corrugation.report.findings.rounds import rounds_findings
+
+    assert rounds_figure(_rounds([64])) == []
+    assert [name for name, _ in rounds_figure(_rounds([64, 128]))] == ["sobol_rounds"]
+    config = {"parameters": {"x1": {}, "x2": {}}, "designs": {"sobol": {"n": 64}}}
+    texts = [
+        f.text for f in rounds_findings(as_spec(config), None, {"sobol_rounds": _rounds([64])})
+    ]
+    assert any("one round only (n = 64), so the report draws no figure of the rounds" in t
+               for t in texts)  # fmt: skip

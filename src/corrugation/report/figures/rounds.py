@@ -6,7 +6,7 @@ import matplotlib as mpl
 import pandas as pd
 from matplotlib.figure import Figure
 
-from corrugation.report.figures.style import _figure_legend, _panels, _short_name
+from corrugation.report.figures.style import _figure_legend, _no_data, _panels, _short_name
 
 __all__ = ["ROUNDS_FIGURE_KINDS", "rounds_figure"]
 
@@ -21,8 +21,10 @@ ROUNDS_FIGURE_KINDS = {
 
 
 def rounds_figure(rounds: pd.DataFrame | None) -> list[tuple[str, Figure]]:
-    """One panel per listed output: ST ± its half-width against the round's n."""
-    if rounds is None or rounds.empty:
+    """One panel per listed output: ST ± its half-width against the round's n; no
+    figure after a single round (one point per input says nothing of a trend: the
+    findings say where the rounds stopped)."""
+    if rounds is None or rounds.empty or rounds["n"].nunique() < 2:
         return []
     total = rounds[rounds["index"] == "ST"]
     outputs = list(dict.fromkeys(total["output"]))
@@ -30,6 +32,10 @@ def rounds_figure(rounds: pd.DataFrame | None) -> list[tuple[str, Figure]]:
     colors = mpl.colormaps["tab10"].colors
     for ax, output in zip(axes, outputs, strict=True):
         rows = total[total["output"] == output]
+        ax.set_title(_short_name(output))
+        if rows["value"].isna().all():
+            _no_data(ax, "constant over the sample:\nno indices")
+            continue
         names = list(dict.fromkeys(rows["parameter"]))
         for k, (color, name) in enumerate(zip(colors, names, strict=False)):
             line = rows[rows["parameter"] == name].sort_values("n")
@@ -49,5 +55,6 @@ def rounds_figure(rounds: pd.DataFrame | None) -> list[tuple[str, Figure]]:
             ax.plot(done["n"] * shift, done["value"], "o", color=color, markersize=6)
         ax.set_xscale("log", base=2)
         ax.set(title=_short_name(output), xlabel="base samples n (–)", ylabel="ST (–)")
-    _figure_legend(fig, axes[0], max_cols=6)
+    drawn = next((a for a in axes if a.get_legend_handles_labels()[0]), axes[0])
+    _figure_legend(fig, drawn, max_cols=6)
     return [("sobol_rounds", fig)]

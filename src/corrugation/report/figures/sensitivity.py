@@ -10,12 +10,15 @@ from matplotlib.figure import Figure
 
 from corrugation.report.figures.style import (
     _figure_legend,
+    _no_data,
     _panels,
     _quantity_unit,
     _short_name,
 )
 
-__all__ = ["morris_figure", "sobol_figures"]
+__all__ = ["NO_INDICES", "morris_figure", "sobol_figures"]
+
+NO_INDICES = "constant over the sample:\nno indices"
 
 
 def sobol_figures(sobol: pd.DataFrame | None, convergence: pd.DataFrame | None) -> list:
@@ -36,6 +39,11 @@ def _sobol_bars(sobol: pd.DataFrame) -> Figure:
     fig, axes = _panels(len(outputs))
     for ax, output in zip(axes, outputs, strict=True):
         rows = sobol[sobol["output"] == output]
+        n = int(rows["n"].iloc[0])
+        ax.set_title(f"{_short_name(output)} (N = {n})")
+        if rows["value"].isna().all():
+            _no_data(ax, NO_INDICES)
+            continue
         names = list(dict.fromkeys(rows["parameter"]))
         x = np.arange(len(names))
         for offset, index, color in ((-0.19, "S1", "tab:blue"), (0.19, "ST", "tab:orange")):
@@ -52,9 +60,8 @@ def _sobol_bars(sobol: pd.DataFrame) -> Figure:
             )
         ax.axhline(0.0, color="black", linewidth=0.6)
         ax.set_xticks(x, [_short_name(n) for n in names], rotation=25, ha="right")
-        n = int(rows["n"].iloc[0])
-        ax.set(title=f"{_short_name(output)} (N = {n})", ylabel="Sobol' index (–)")
-    _figure_legend(fig, axes[0])
+        ax.set(ylabel="Sobol' index (–)")
+    _figure_legend(fig, next((a for a in axes if a.get_legend_handles_labels()[0]), axes[0]))
     return fig
 
 
@@ -63,6 +70,10 @@ def _sobol_s2(second: pd.DataFrame) -> Figure:
     fig, axes = _panels(len(outputs), panel_height_in=2.9)
     for ax, output in zip(axes, outputs, strict=True):
         rows = second[second["output"] == output]
+        ax.set_title(_short_name(output))
+        if rows["value"].isna().all():
+            _no_data(ax, NO_INDICES)
+            continue
         names = list(dict.fromkeys([*rows["parameter"], *rows["parameter_2"]]))
         matrix = np.full((len(names), len(names)), np.nan)
         for _, row in rows.iterrows():
@@ -96,6 +107,10 @@ def _sobol_convergence(convergence: pd.DataFrame) -> Figure:
     fig, axes = _panels(len(outputs))
     for ax, output in zip(axes, outputs, strict=True):
         rows = convergence[convergence["output"] == output]
+        ax.set_title(_short_name(output))
+        if rows["value"].isna().all():
+            _no_data(ax, NO_INDICES)
+            continue
         for color, name in zip(
             mpl.colormaps["tab10"].colors, dict.fromkeys(rows["parameter"]), strict=False
         ):
@@ -122,9 +137,11 @@ def _sobol_convergence(convergence: pd.DataFrame) -> Figure:
         low, high = ax.get_ylim()
         ax.set_ylim(max(low, -0.3), min(high, 1.3))  # early bootstrap bands are very wide
         ax.set(title=_short_name(output), xlabel="base samples N (–)", ylabel="Sobol' index (–)")
-    axes[0].plot([], [], "-", color="grey", label="ST")
-    axes[0].plot([], [], "--", color="grey", label="S1")
-    _figure_legend(fig, axes[0], max_cols=6)
+    drawn = next((a for a in axes if a.get_legend_handles_labels()[0]), None)
+    if drawn is not None:
+        drawn.plot([], [], "-", color="grey", label="ST")
+        drawn.plot([], [], "--", color="grey", label="S1")
+        _figure_legend(fig, drawn, max_cols=6)
     return fig
 
 
@@ -136,6 +153,10 @@ def morris_figure(morris: pd.DataFrame | None) -> list:
     fig, axes = _panels(len(outputs), panel_height_in=2.8)
     for ax, output in zip(axes, outputs, strict=True):
         rows = morris[morris["output"] == output]
+        ax.set_title(_short_name(output))
+        if not np.isfinite(rows["mu_star"].to_numpy(float)).any():
+            _no_data(ax, "no elementary effects")
+            continue
         ax.errorbar(
             rows["mu_star"],
             rows["sigma"],

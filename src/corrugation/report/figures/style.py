@@ -111,6 +111,13 @@ def _figure_legend(fig: Figure, ax: Axes, max_cols: int = 4) -> None:
         legend.remove()
 
 
+def _no_data(ax: Axes, text: str) -> None:
+    """A panel with nothing to draw (a constant output has no indices): say so in it."""
+    ax.text(0.5, 0.5, text, transform=ax.transAxes, ha="center", va="center", fontsize=8)
+    ax.set_xticks([])
+    ax.set_yticks([])
+
+
 def _ok(rows: pd.DataFrame) -> pd.DataFrame:
     return rows[rows["status"] == "ok"]
 

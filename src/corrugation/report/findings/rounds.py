@@ -51,6 +51,12 @@ def rounds_findings(spec: StudySpec, results: pd.DataFrame, tables: dict) -> lis
     reason = str(last["reason"].iloc[0])
     if reason in STOPPED:
         out.append(Finding("sensitivity", f"The rounds stopped because {STOPPED[reason]}."))
+    if rounds["round"].nunique() == 1:
+        text = (
+            f"The Sobol' design needed one round only (n = {int(last['n'].iloc[0])}), so the "
+            "report draws no figure of the rounds."
+        )
+        out.append(Finding("sensitivity", text))
     return out
 
 
