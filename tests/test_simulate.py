@@ -28,6 +28,11 @@ def test_metrics_have_exactly_the_model_names_and_history_is_a_frame():
         result.metrics["contact_force_max_kN"] / (14 * 9.81 / 2)
     )
     assert simulate(Scenario(0.5, 0.2, 14, 100)).history is None
+    # each wheel's position, x_i = x_v + o_i with o = [L_c+L_t, L_c−L_t, −L_c+L_t, −L_c−L_t]
+    # (docs/model.md; 6.25 m and 1.25 m by default), front to rear
+    x_v = result.history["vehicle_position_m"]
+    for i, offset in enumerate((7.5, 5.0, -5.0, -7.5), start=1):
+        assert result.history[f"wheel_{i}_position_m"].to_numpy() == pytest.approx(x_v + offset)
 
 
 def test_walking_speed_on_smooth_rail_is_quasi_static():

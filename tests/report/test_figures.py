@@ -208,3 +208,56 @@ def test_a_single_round_draws_no_rounds_figure():
     ]
     assert any("one round only (n = 64), so the report draws no figure of the rounds" in t
                for t in texts)  # fmt: skip
+
+
+# --- the histories: wheel 1's position, and no "smooth rail" that is not there (cases 9, 12, 4)
+
+
+def _history(position_m: np.ndarray, with_wheels: bool) -> pd.DataFrame:
+    frame = {"vehicle_position_m": position_m, "rail_mid_disp_mm": np.ones_like(position_m),
+             "rail_disp_wheel_1_mm": np.ones_like(position_m),
+             "contact_force_1_kN": np.ones_like(position_m)}  # fmt: skip
+    if with_wheels:
+        frame["wheel_1_position_m"] = position_m + 7.5
+    return pd.DataFrame(frame)
+
+
+def test_wheel_1_is_drawn_at_its_own_position():
+    from corrugation.report.figures.histories import history_figures
+
+    specs = [{"name": "c", "depth_mm": 0.5, "wavelength_m": 0.2, "speed_kmh": 100.0}]
+    position = np.linspace(10.0, 30.0, 50)
+    figures = dict(history_figures(specs, {"c": _history(position, True)}))
+    (line,) = figures["history_rail_under_wheel"].axes[0].get_lines()
+    assert line.get_xdata()[0] == pytest.approx(17.5)
+    assert "wheel 1 position" in figures["history_contact_force"].axes[0].get_xlabel()
+    (mid,) = figures["history_rail_mid"].axes[0].get_lines()
+    assert mid.get_xdata()[0] == pytest.approx(10.0)  # the mid-rail: the car body's position
+
+
+def test_history_captions_and_titles_say_what_the_histories_hold():
+    from types import SimpleNamespace
+
+    from corrugation.report.figures import describe_figure
+    from corrugation.report.figures.histories import history_figures
+
+    def spec(depths, kind="harmonic"):
+        histories = [SimpleNamespace(name=f"h{k}", inputs={"depth_mm": d, "wavelength_m": 0.2})
+                     for k, d in enumerate(depths)]  # fmt: skip
+        profile = SimpleNamespace(kind=kind)
+        return SimpleNamespace(
+            histories=histories, fixed=SimpleNamespace(params=SimpleNamespace(profile=profile))
+        )
+
+    _, both = describe_figure("history_rail_under_wheel", spec([0.0, 0.5]))
+    assert "smooth rail beside corrugated rail" in both
+    _, corrugated = describe_figure("history_rail_under_wheel", spec([0.5]))
+    assert "smooth" not in corrugated and "corrugated rail, one panel" in corrugated
+    _, measured = describe_figure("history_rail_mid", spec([0.0], "measured"))
+    assert "smooth" not in measured and "measured profile" in measured
+    figures = dict(history_figures([{"name": "m", "depth_mm": 0.0, "wavelength_m": 0.05}],
+                                   {"m": _history(np.linspace(10, 30, 50), True)},
+                                   "measured profile"))  # fmt: skip
+    ax = figures["history_rail_mid"].axes[0]
+    assert ax.get_title() == "measured profile"
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == ["measured profile"]

@@ -356,12 +356,14 @@ def _detail_entry(items: list[Finding]) -> list[TableEntry]:
     return [TableEntry("sensitivity_detail", "Sensitivity: each estimator", frame, note)]
 
 
-def _figure_entries(figure_dir: str | os.PathLike | None) -> list[FigureEntry]:
+def _figure_entries(
+    figure_dir: str | os.PathLike | None, spec: StudySpec | None = None
+) -> list[FigureEntry]:
     if figure_dir is None:
         return []
     entries = []
     for path in sorted(Path(figure_dir).glob("*.png"), key=lambda p: figure_sort_key(p.stem)):
-        title, caption = describe_figure(path.stem)
+        title, caption = describe_figure(path.stem, spec)
         entries.append(FigureEntry(path.stem, title, caption, path))
     return entries
 
@@ -405,7 +407,7 @@ def collect_content(
         ),
         failed_runs=TableEntry("failed_runs", "Failed runs", format_table(failed)),
         n_failed=len(failed),
-        figures=_figure_entries(figure_dir),
+        figures=_figure_entries(figure_dir, spec),
         tables=[
             *paper_check(tables),
             *_detail_entry(found),

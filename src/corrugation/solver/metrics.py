@@ -178,13 +178,17 @@ def profile_band_rms(system: TrackSystem) -> dict[str, float]:
 
 def history_frame(history: History, system: TrackSystem | None = None) -> pd.DataFrame:
     """The time histories as a table: time, position, mid-rail and per-wheel columns,
-    and with `system` the rail profile under wheel 1 (`roughness_wheel_1_mm`, for the
+    and with `system` each wheel's position (`wheel_<i>_position_m`, `x_i = x_v + o_i`,
+    docs/model.md) and the rail profile under wheel 1 (`roughness_wheel_1_mm`, for the
     roughness spectrum of a history run)."""
     columns = {
         "time_s": history.time_s,
         "vehicle_position_m": history.vehicle_position_m,
-        "rail_mid_disp_mm": 1e3 * history.rail_mid_m,
     }
+    if system is not None:
+        for i, offset in enumerate(system.wheel_offsets_m):
+            columns[f"wheel_{i + 1}_position_m"] = history.vehicle_position_m + offset
+    columns["rail_mid_disp_mm"] = 1e3 * history.rail_mid_m
     for i in range(4):
         columns[f"contact_force_{i + 1}_kN"] = 1e-3 * history.contact_force_n[:, i]
     for i in range(4):

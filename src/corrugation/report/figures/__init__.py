@@ -26,7 +26,11 @@ from corrugation.report.figures.grid import (
     critical_speed_figure,
     grid_figures,
 )
-from corrugation.report.figures.histories import history_figures
+from corrugation.report.figures.histories import (
+    BACKGROUND_WORDS,
+    history_contents,
+    history_figures,
+)
 from corrugation.report.figures.oat import oat_figures
 from corrugation.report.figures.robust import FIGURE_KINDS as ROBUST_FIGURE_KINDS
 from corrugation.report.figures.robust import robust_figures
@@ -69,7 +73,7 @@ __all__ = [
 FIGURE_KINDS = {
     "history_rail_under_wheel": (
         "Rail deflection under the front wheel",
-        "Rail deflection under wheel 1 (positive downward) against the car body's position, "
+        "Rail deflection under wheel 1 (positive downward) against wheel 1's position, "
         "smooth rail beside corrugated rail, one panel per corrugation wavelength "
         "(the paper's Fig. 2). The first 3 m of travel are settling and left out of metrics.",
     ),
@@ -80,7 +84,7 @@ FIGURE_KINDS = {
     ),
     "history_contact_force": (
         "Contact force under the front wheel",
-        "Wheel-rail contact force of wheel 1 against the car body's position; below zero "
+        "Wheel-rail contact force of wheel 1 against wheel 1's position; below zero "
         "(linear contact) or at zero (Hertz contact) the wheel has lost contact.",
     ),
     "oat_": (
@@ -169,12 +173,38 @@ def _figure_kind(name: str) -> str:
     return max(matches, key=len)
 
 
-def describe_figure(name: str) -> tuple[str, str]:
-    """The title and caption of the figure called `name` (e.g. `oat_speed_kmh`)."""
+# The words of a history caption that depend on the study's histories.
+HISTORY_CONTENTS = {
+    "history_rail_under_wheel": "smooth rail beside corrugated rail",
+    "history_rail_mid": "smooth beside corrugated rail",
+}
+
+
+def background_words(spec) -> str:
+    """What the study's rail carries besides any corrugation (`BACKGROUND_WORDS` of
+    `profile.kind`), "" for a harmonic profile."""
+    fixed = getattr(spec, "fixed", None)
+    profile = getattr(getattr(fixed, "params", None), "profile", None)
+    return BACKGROUND_WORDS.get(getattr(profile, "kind", "harmonic"), "")
+
+
+def _history_specs(spec) -> list[dict]:
+    return [{"name": h.name, **h.inputs} for h in getattr(spec, "histories", ()) or ()]
+
+
+def describe_figure(name: str, spec: StudySpec | None = None) -> tuple[str, str]:
+    """The title and caption of the figure called `name` (e.g. `oat_speed_kmh`); with
+    the study's `spec`, a history caption says what its histories hold (no "smooth
+    rail" in a study without one)."""
     kind = _figure_kind(name)
     title, caption = FIGURE_KINDS[kind]
     if kind in ("oat_", "grid_"):
         title = f"{title}: {_short_name(name[len(kind) :])}"
+    specs = _history_specs(spec) if spec is not None else []
+    if kind in HISTORY_CONTENTS and specs:
+        caption = caption.replace(
+            HISTORY_CONTENTS[kind], history_contents(specs, background_words(spec))
+        )
     return title, caption
 
 
@@ -200,7 +230,7 @@ def study_figures(
     other = grid_other_factors(factors) if factors else []
     with mpl.rc_context(STYLE):
         return [
-            *history_figures([{"name": h.name, **h.inputs} for h in spec.histories], histories),
+            *history_figures(_history_specs(spec), histories, background_words(spec)),
             *roughness_figures(tables),
             *oat_figures(results, outputs, dict(spec.given_base)),
             *critical_speed_figure(critical, fit, other),

@@ -9,16 +9,23 @@ from corrugation.report.figures.style import (
     _panels,
 )
 
-__all__ = ["history_figures"]
+__all__ = ["BACKGROUND_WORDS", "history_contents", "history_figures"]
+
+# What a rail without corrugation carries, by `profile.kind` (a harmonic one: nothing)
+BACKGROUND_WORDS = {"measured": "measured profile", "spectrum": "roughness background"}
 
 
-def _history_panels(specs: list[dict]) -> list[tuple[str, list[dict]]]:
-    """Group history specs: one panel per corrugated wavelength, smooth runs in each."""
-    smooth = [s for s in specs if float(s.get("depth_mm", 0.0)) == 0.0]
-    corrugated = [s for s in specs if float(s.get("depth_mm", 0.0)) > 0.0]
+def _smooth(spec: dict) -> bool:
+    return float(spec.get("depth_mm", 0.0)) == 0.0
+
+
+def _history_panels(specs: list[dict], background: str = "") -> list[tuple[str, list[dict]]]:
+    """Group history specs: one panel per corrugated wavelength, uncorrugated runs in each."""
+    smooth = [s for s in specs if _smooth(s)]
+    corrugated = [s for s in specs if not _smooth(s)]
     wavelengths = sorted({float(s["wavelength_m"]) for s in corrugated})
     if not wavelengths:
-        return [("smooth rail", smooth)]
+        return [(background or "smooth rail", smooth)]
     return [
         (
             f"λ = {_format_value(lam)} m",
@@ -28,9 +35,12 @@ def _history_panels(specs: list[dict]) -> list[tuple[str, list[dict]]]:
     ]
 
 
-def _history_label(spec: dict, varying: set[str]) -> str:
+def _history_label(spec: dict, varying: set[str], background: str = "") -> str:
     depth = float(spec.get("depth_mm", 0.0))
-    label = "smooth" if depth == 0.0 else f"d = {_format_value(depth)} mm"
+    if depth == 0.0:
+        label = background or "smooth"
+    else:
+        label = f"d = {_format_value(depth)} mm" + (f" + {background}" if background else "")
     if "speed_kmh" in varying:
         label += f", {_format_value(spec['speed_kmh'])} km/h"
     if "axle_load_t" in varying:
@@ -38,9 +48,24 @@ def _history_label(spec: dict, varying: set[str]) -> str:
     return label
 
 
-def history_figures(specs: list[dict], histories: dict[str, pd.DataFrame]) -> list:
-    """Figs. 2-3 of the paper: rail deflection under wheel 1, mid-rail deflection and
-    contact force against the car body's position, smooth beside corrugated rail."""
+def history_contents(specs: list[dict], background: str = "") -> str:
+    """What the history figures set beside each other, for their captions: `smooth rail
+    beside corrugated rail`, `corrugated rail`, `measured profile`, …"""
+    plain = background or "smooth rail"
+    corrugated = "corrugated rail" + (f" on the {background}" if background else "")
+    kinds = [k for k, there in ((plain, any(map(_smooth, specs))),
+                                (corrugated, not all(map(_smooth, specs)))) if there]  # fmt: skip
+    return " beside ".join(kinds)
+
+
+def history_figures(
+    specs: list[dict], histories: dict[str, pd.DataFrame], background: str = ""
+) -> list:
+    """Figs. 2-3 of the paper: rail deflection under wheel 1 and its contact force
+    against wheel 1's position (`wheel_1_position_m`; the car body's where a history
+    lacks it), the mid-rail deflection against the car body's, smooth beside corrugated
+    rail. `background` names what a rail without corrugation carries (`BACKGROUND_WORDS`),
+    so that it is not called smooth."""
     specs = [s for s in specs if s["name"] in histories]
     if not specs:
         return []
@@ -52,18 +77,23 @@ def history_figures(specs: list[dict], histories: dict[str, pd.DataFrame]) -> li
     }
     figures = []
     for name, (column, ylabel) in columns.items():
-        panels = _history_panels(specs)
+        panels = _history_panels(specs, background)
         fig, axes = _panels(len(panels), panel_height_in=2.8)
+        wheel = column != "rail_mid_disp_mm"
         for ax, (title, members) in zip(axes, panels, strict=True):
+            xlabel = "car-body position x_v (m)"
             for spec in members:
                 frame = histories[spec["name"]]
+                x = "vehicle_position_m"
+                if wheel and "wheel_1_position_m" in frame:
+                    x, xlabel = "wheel_1_position_m", "wheel 1 position x_1 = x_v + o_1 (m)"
                 ax.plot(
-                    frame["vehicle_position_m"],
+                    frame[x],
                     frame[column],
-                    label=_history_label(spec, varying),
+                    label=_history_label(spec, varying, background),
                     linewidth=0.9,
                 )
-            ax.set(title=title, xlabel="car-body position x_v (m)", ylabel=ylabel)
+            ax.set(title=title, xlabel=xlabel, ylabel=ylabel)
             if column != "contact_force_1_kN":
                 ax.invert_yaxis()  # deflection is positive downward: draw it downward
             ax.legend(loc="upper right", fontsize=7)
