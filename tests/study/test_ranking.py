@@ -142,7 +142,7 @@ def test_findings_word_a_partial_ranking():
               "designs": {"sobol": {"n": 128}}}  # fmt: skip
     head, y = ranking_findings(
         as_spec(config), pd.DataFrame(),
-        {"sobol": table(LEADER, 128), "surrogate": table(LEADER, 256, q2=0.95)},
+        {"sobol": table(LEADER, 128), "surrogate": table(LEADER, 256, q2=0.8996)},
     )  # fmt: skip
     assert list(head.table["ranked by"]) == ["Sobol' ST (in part)"]
     assert list(head.table["ranking (= tied)"]) == ["d > (supports pad stiffness, v unresolved)"]
@@ -151,3 +151,4 @@ def test_findings_word_a_partial_ranking():
         in y.text
     )
     assert "train speed v (0.15 ± 0.08) unresolved" in y.text and y.warning
+    assert "the PCE surrogate is untrusted (Q² = 0.8996 < 0.9)" in y.text  # not "0.90 < 0.9"

@@ -113,15 +113,15 @@ def _verdict_finding(verdict: Verdict) -> Finding:
             f"{label} ranks the parameters of the {name} in part ({shown.runs} runs{q2}): "
             f"{block_words(shown.blocks, st)}. Why not all: {_why_not(shown)}."
         )
-        return Finding("sensitivity", text, verdict.output, warning=True)
-    text = (
-        f"{label} ranks the parameters of the {name} ({shown.runs} runs{q2}): "
-        f"{_numbers(shown) or 'none reaches 0.05'}."
-    )
+    else:
+        text = (
+            f"{label} ranks the parameters of the {name} ({shown.runs} runs{q2}): "
+            f"{_numbers(shown) or 'none reaches 0.05'}."
+        )
     others = [j for j in verdict.judged if j is not shown and not j.ranks]
     if others:
         text += f" Not by the other: {_why_not(others[0])}."
-    return Finding("sensitivity", text, verdict.output)
+    return Finding("sensitivity", text, verdict.output, warning=verdict.verdict == "partial")
 
 
 def _table(found: list[Verdict]) -> pd.DataFrame:
@@ -186,7 +186,7 @@ def ranking_findings(spec: StudySpec, results: pd.DataFrame, tables: dict) -> li
         return []
     ranked = sum(v.chosen is not None for v in found)
     partial = sum(v.verdict == "partial" for v in found)
-    part = f" ({partial} in part)" if partial else ""
+    part = f", {partial} in part" if partial else ""
     head = Finding(
         "sensitivity",
         f"{ranked} of {len(found)} outputs have a ranking that resolves{part}; the table names "
