@@ -171,3 +171,11 @@ def test_a_rail_without_corrugation_has_no_wavelength():
     assert np.isnan(row["wavelength_m"]) and np.isnan(row["resonance_frequency_hz"])
     (fit,) = resonance_fit_table(pd.DataFrame([row]), []).to_dict("records")
     assert fit["n_points"] == 0 and fit["explained_by"] == "too_few_maxima"
+
+
+def test_a_depth_of_zero_among_grid_depths_is_one_line_without_wavelength():
+    rows = pd.concat([speed_effect_rows([0.05, 0.1]).assign(depth_mm=d) for d in (0.0, 0.3)])
+    table = critical_speed_table(rows, ["response"], ["depth_mm"])
+    smooth = table[table["depth_mm"] == 0.0]
+    assert len(smooth) == 1 and smooth["wavelength_m"].isna().all()
+    assert sorted(table.loc[table["depth_mm"] == 0.3, "wavelength_m"]) == [0.05, 0.1]

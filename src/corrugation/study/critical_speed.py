@@ -91,8 +91,9 @@ def critical_speed_table(
     keys = [WAVELENGTH, *other_factors]
     rows = rows.assign(**{WAVELENGTH: rows[WAVELENGTH].astype(float)})
     if DEPTH in rows:  # no corrugation: no wavelength, one speed line for all of them
-        rows.loc[rows[DEPTH].astype(float) == 0.0, WAVELENGTH] = np.nan
-        rows = rows.drop_duplicates(subset=[*keys, SPEED])
+        smooth = rows[DEPTH].astype(float) == 0.0
+        plain = rows[smooth].assign(**{WAVELENGTH: np.nan})
+        rows = pd.concat([rows[~smooth], plain.drop_duplicates(subset=[*keys, SPEED])])
     records = []
     for output in outputs:
         ok = rows[~failed_runs_mask(rows, [output])]
