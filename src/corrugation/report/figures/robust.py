@@ -9,7 +9,7 @@ import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
-from corrugation.report.figures.style import _figure_legend, _panels, _short_name
+from corrugation.report.figures.style import _figure_legend, _no_data, _panels, _short_name
 
 __all__ = ["FIGURE_KINDS", "robust_figures"]
 
@@ -45,6 +45,10 @@ def _robust_bars(tables: dict[str, pd.DataFrame], outputs: list[str]) -> Figure:
     fig, axes = _panels(len(outputs))
     for ax, output in zip(axes, outputs, strict=True):
         estimates = _estimates(tables, output)
+        if all(rows["value"].isna().all() for _, rows in estimates):
+            ax.set_title(_short_name(output))
+            _no_data(ax, "constant over the sample:\nno indices")
+            continue
         names = list(dict.fromkeys(estimates[0][1]["parameter"]))
         x = np.arange(len(names))
         width = 0.8 / len(estimates)
@@ -58,7 +62,7 @@ def _robust_bars(tables: dict[str, pd.DataFrame], outputs: list[str]) -> Figure:
         surrogate = dict(estimates).get("PCE ST")
         q2 = "" if surrogate is None else f" (PCE Q² = {surrogate['q2'].iloc[0]:.2f})"
         ax.set(title=f"{_short_name(output)}{q2}", ylabel="index / largest (–)")
-    _figure_legend(fig, axes[0])
+    _figure_legend(fig, next((a for a in axes if a.get_legend_handles_labels()[0]), axes[0]))
     return fig
 
 
