@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pandas as pd
 import pytest
 from spec_helpers import as_spec
@@ -117,3 +118,146 @@ def test_axis_labels_carry_units():
     assert quantity_label("speed_kmh") == "train speed v (km/h)"
     assert quantity_label("contact_force_max_kN").endswith("(kN)")
     assert quantity_label("unknown_metric") == "unknown_metric (–)"
+
+
+# --- the critical-speed figure's legend and what its maxima follow (issue 25, cases 9, 11) ---
+
+
+def _critical_lines(n_depths: int) -> tuple[pd.DataFrame, pd.DataFrame]:
+    from corrugation.study.critical_speed import critical_speed_table, resonance_fit_table
+
+    speeds = list(range(40, 301, 20))
+    rows = pd.MultiIndex.from_product(
+        [[0.2, 0.4, 0.6, 0.8], speeds, [0.1 * (k + 1) for k in range(n_depths)]],
+        names=["wavelength_m", "speed_kmh", "depth_mm"],
+    ).to_frame(index=False)
+    f = rows.speed_kmh / 3.6 / rows.wavelength_m
+    rows = rows.assign(design="grid", status="ok", y=rows.depth_mm / (1 + ((f - 40) / 15) ** 2))
+    critical = critical_speed_table(rows, ["y"], ["depth_mm"])
+    return critical, resonance_fit_table(critical, ["depth_mm"])
+
+
+def test_the_critical_speed_legend_stays_inside_the_canvas(tmp_path):
+    from corrugation.report.figures.grid import critical_speed_figure
+    from corrugation.report.figures.style import write_figure
+
+    critical, fit = _critical_lines(6)  # six long labels: two columns would not fit
+    ((_, fig),) = critical_speed_figure(critical, fit, ["depth_mm"])
+    write_figure(fig, tmp_path, "critical_speed")
+    (legend,) = fig.legends
+    box, canvas = legend.get_window_extent(), fig.bbox
+    assert canvas.x0 <= box.x0 and box.x1 <= canvas.x1
+    assert canvas.y0 <= box.y0 and box.y1 <= canvas.y1
+
+
+def test_the_critical_speed_figure_names_no_resonance_where_there_is_none():
+    from corrugation.report.figures.grid import critical_speed_figure
+
+    critical, fit = _critical_lines(1)
+    fit = fit.assign(explained_by="sleeper_passing", speed_mean_kmh=100.0, sleeper_passing_hz=46.3)
+    ((_, fig),) = critical_speed_figure(critical, fit, ["depth_mm"])
+    (legend,) = fig.legends
+    (label,) = [t.get_text() for t in legend.get_texts()]
+    assert "f_res" not in label and "v/a = 46.3 Hz" in label
+    none = critical.assign(wavelength_m=float("nan"))  # no corrugation: no wavelength to plot
+    assert critical_speed_figure(none, fit, ["depth_mm"]) == []
+
+
+# --- a constant output, and a single Sobol' round (issue 25, review and case 9) ---------------
+
+
+def test_a_constant_output_is_drawn_not_failed(synthetic_study, tmp_path):
+    """`elements_per_bay` under `paper` is 1 in every run: NaN indices, which made the
+    convergence figure fail ("Data cannot be log-scaled") and so the whole report."""
+    constant = "elements_per_bay"
+    config = dict(synthetic_study["config"], histories=[])
+    config["outputs"] = [*config["outputs"], constant]
+    results = read_parquet_checked(synthetic_study["results"], "results").assign(**{constant: 1.0})
+    paths = {"results": tmp_path / "results.parquet"}
+    write_parquet_atomic(results, paths["results"], "results")
+    tables = {}
+    for kind in ("sobol", "sobol_convergence", "morris"):
+        table = read_parquet_checked(synthetic_study["tables"][kind], kind)
+        first = table[table["output"] == table["output"].iloc[0]].assign(output=constant)
+        numbers = [c for c in ("value", "conf_95", "mu", "mu_star", "sigma",
+                               "mu_star_conf_95") if c in first]  # fmt: skip
+        tables[kind] = tmp_path / f"{kind}.parquet"
+        write_parquet_atomic(pd.concat([table, first.assign(**dict.fromkeys(numbers, np.nan))]),
+                             tables[kind], kind)  # fmt: skip
+    written = make_figures(as_spec(config), paths["results"], tables, {}, tmp_path / "figures")
+    names = {p.stem for p in written}
+    assert {"sobol_indices", "sobol_s2", "sobol_convergence", "morris"} <= names
+
+
+def _rounds(ns: list[int]) -> pd.DataFrame:
+    rows = [{"round": k, "n": n, "output": "y", "parameter": p, "index": "ST", "value": v,
+             "conf_95": 0.02, "resolved": True, "reason": "resolved", "needed_n": 0}
+            for k, n in enumerate(ns) for p, v in (("x1", 0.6), ("x2", 0.3))]  # fmt: skip
+    return pd.DataFrame(rows)
+
+
+def test_a_single_round_draws_no_rounds_figure():
+    from corrugation.report.figures.rounds import rounds_figure
+    from corrugation.report.findings.rounds import rounds_findings
+
+    assert rounds_figure(_rounds([64])) == []
+    assert [name for name, _ in rounds_figure(_rounds([64, 128]))] == ["sobol_rounds"]
+    config = {"parameters": {"x1": {}, "x2": {}}, "designs": {"sobol": {"n": 64}}}
+    texts = [
+        f.text for f in rounds_findings(as_spec(config), None, {"sobol_rounds": _rounds([64])})
+    ]
+    assert any("one round only (n = 64), so the report draws no figure of the rounds" in t
+               for t in texts)  # fmt: skip
+
+
+# --- the histories: wheel 1's position, and no "smooth rail" that is not there (cases 9, 12, 4)
+
+
+def _history(position_m: np.ndarray, with_wheels: bool) -> pd.DataFrame:
+    frame = {"vehicle_position_m": position_m, "rail_mid_disp_mm": np.ones_like(position_m),
+             "rail_disp_wheel_1_mm": np.ones_like(position_m),
+             "contact_force_1_kN": np.ones_like(position_m)}  # fmt: skip
+    if with_wheels:
+        frame["wheel_1_position_m"] = position_m + 7.5
+    return pd.DataFrame(frame)
+
+
+def test_wheel_1_is_drawn_at_its_own_position():
+    from corrugation.report.figures.histories import history_figures
+
+    specs = [{"name": "c", "depth_mm": 0.5, "wavelength_m": 0.2, "speed_kmh": 100.0}]
+    position = np.linspace(10.0, 30.0, 50)
+    figures = dict(history_figures(specs, {"c": _history(position, True)}))
+    (line,) = figures["history_rail_under_wheel"].axes[0].get_lines()
+    assert line.get_xdata()[0] == pytest.approx(17.5)
+    assert "wheel 1 position" in figures["history_contact_force"].axes[0].get_xlabel()
+    (mid,) = figures["history_rail_mid"].axes[0].get_lines()
+    assert mid.get_xdata()[0] == pytest.approx(10.0)  # the mid-rail: the car body's position
+
+
+def test_history_captions_and_titles_say_what_the_histories_hold():
+    from types import SimpleNamespace
+
+    from corrugation.report.figures import describe_figure
+    from corrugation.report.figures.histories import history_figures
+
+    def spec(depths, kind="harmonic"):
+        histories = [SimpleNamespace(name=f"h{k}", inputs={"depth_mm": d, "wavelength_m": 0.2})
+                     for k, d in enumerate(depths)]  # fmt: skip
+        profile = SimpleNamespace(kind=kind)
+        return SimpleNamespace(
+            histories=histories, fixed=SimpleNamespace(params=SimpleNamespace(profile=profile))
+        )
+
+    _, both = describe_figure("history_rail_under_wheel", spec([0.0, 0.5]))
+    assert "smooth rail beside corrugated rail" in both
+    _, corrugated = describe_figure("history_rail_under_wheel", spec([0.5]))
+    assert "smooth" not in corrugated and "corrugated rail, one panel" in corrugated
+    _, measured = describe_figure("history_rail_mid", spec([0.0], "measured"))
+    assert "smooth" not in measured and "measured profile" in measured
+    figures = dict(history_figures([{"name": "m", "depth_mm": 0.0, "wavelength_m": 0.05}],
+                                   {"m": _history(np.linspace(10, 30, 50), True)},
+                                   "measured profile"))  # fmt: skip
+    ax = figures["history_rail_mid"].axes[0]
+    assert ax.get_title() == "measured profile"
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == ["measured profile"]

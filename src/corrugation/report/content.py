@@ -22,7 +22,7 @@ import yaml
 from corrugation import MODEL_VERSION
 from corrugation.report.calibration import calibration_tables
 from corrugation.report.figures import describe_figure, figure_sort_key
-from corrugation.report.findings import Finding, findings, grouped, reading_rules
+from corrugation.report.findings import Finding, detail, findings, grouped, listed, reading_rules
 from corrugation.report.findings.calibration import calibration_sentences
 from corrugation.report.findings.paper import VERDICT_RULE, paper_sentences
 from corrugation.report.findings.variance_share import track_share_sentences
@@ -274,10 +274,15 @@ def _track_share(shares: pd.DataFrame | None) -> TableEntry | None:
     varies both model parameters and scenario inputs."""
     if shares is None or shares.empty:
         return None
+    factors = [name.strip() for group in shares["group"] for name in group.split(",")]
+    profile = sum(name.startswith("profile.") for name in factors)
+    label, title = ("track", "track and vehicle")
+    if profile:  # the profile's factors are the excitation, not the track
+        label, title = ("profile", "profile") if profile == len(factors) else ("factors",) * 2
     frame = shares.drop(columns="group").rename(
         columns={
-            "group_s1": "track ΣS1",
-            "group_st": "track ΣST",
+            "group_s1": f"{label} ΣS1",
+            "group_st": f"{label} ΣST",
             "rest_s1": "scenario ΣS1",
             "rest_st": "scenario ΣST",
         }
@@ -289,7 +294,7 @@ def _track_share(shares: pd.DataFrame | None) -> TableEntry | None:
     )
     return TableEntry(
         "variance_share",
-        "Variance share: track and vehicle against the scenario",
+        f"Variance share: {title} against the scenario",
         format_table(frame, 3),
         note + " ".join(track_share_sentences(shares)),
     )
@@ -339,12 +344,26 @@ def _comparison_cells(table: pd.DataFrame) -> pd.DataFrame:
     return out
 
 
-def _figure_entries(figure_dir: str | os.PathLike | None) -> list[FigureEntry]:
+def _detail_entry(items: list[Finding]) -> list[TableEntry]:
+    """The sentences behind the findings' one bullet per output (each estimator's
+    numbers, its sample's adequacy, interactions), as the sensitivity section's first
+    table."""
+    found = detail(items)
+    if not found:
+        return []
+    frame = pd.DataFrame({"finding": [("Warning: " if f.warning else "") + f.text for f in found]})
+    note = "What each estimator says of each output; the findings above give the verdict."
+    return [TableEntry("sensitivity_detail", "Sensitivity: each estimator", frame, note)]
+
+
+def _figure_entries(
+    figure_dir: str | os.PathLike | None, spec: StudySpec | None = None
+) -> list[FigureEntry]:
     if figure_dir is None:
         return []
     entries = []
     for path in sorted(Path(figure_dir).glob("*.png"), key=lambda p: figure_sort_key(p.stem)):
-        title, caption = describe_figure(path.stem)
+        title, caption = describe_figure(path.stem, spec)
         entries.append(FigureEntry(path.stem, title, caption, path))
     return entries
 
@@ -374,6 +393,7 @@ def collect_content(
     `extra_findings` follow the generated ones (`corrugation.report.findings`)."""
     failed = failed_runs_table(results, spec)
     now = dt.datetime.now(dt.UTC).strftime("%Y-%m-%d %H:%M UTC")
+    found = findings(spec, results, tables, extra_findings)
     return ReportContent(
         study=spec.study,
         model=spec.model,
@@ -387,16 +407,17 @@ def collect_content(
         ),
         failed_runs=TableEntry("failed_runs", "Failed runs", format_table(failed)),
         n_failed=len(failed),
-        figures=_figure_entries(figure_dir),
+        figures=_figure_entries(figure_dir, spec),
         tables=[
             *paper_check(tables),
+            *_detail_entry(found),
             *_analysis_tables(tables),
             *_calibration_entries(spec.calibration, tables),
         ],
         seeds=TableEntry("seeds", "Seeds", format_table(study_seeds(spec.designs))),
         versions=TableEntry("versions", "Versions", format_table(package_versions())),
         config_yaml=config_yaml(spec.raw),
-        findings=findings(spec, results, tables, extra_findings),
+        findings=listed(found),
     )
 
 
