@@ -281,3 +281,37 @@ def test_a_reader_that_stops_early_gets_no_traceback():
     stderr = proc.stderr.read()
     assert proc.wait(timeout=120) == 0
     assert "Traceback" not in stderr and "BrokenPipeError" not in stderr
+
+
+# ---------------------------------------------- issue 25: settings that do nothing, refused
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (
+            ["--param", "profile.file=stretch_200m.csv"],
+            "params.profile.file = 'stretch_200m.csv' does nothing unless profile.kind is "
+            "measured (it is harmonic): set profile.kind: measured",
+        ),
+        (["--param", "profile.scale=2"], "params.profile.scale = 2.0 does nothing unless"),
+        (
+            ["--param", "supports.pad_stiffness_n_per_m=2e8"],
+            "does nothing unless supports.model is two_layer (it is single)",
+        ),
+        (
+            ["--supports-model", "two_layer", "--param", "supports.stiffness_n_per_m=2e7"],
+            "does nothing unless supports.model is single (it is two_layer)",
+        ),
+        (["--param", "rail.shear_coefficient=0.4"], "does nothing unless rail.theory"),
+        (
+            ["--contact", "hertz", "--param", "contact.linear_stiffness_n_per_m=1e9"],
+            "does nothing under the hertz contact law",
+        ),
+    ],
+)
+def test_a_param_the_run_does_not_use_is_one_line(args, message, capsys, no_solve):
+    assert main([*NOMINAL, *args]) == 2  # before the run (no_solve)
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("corrugation: error: ") and message in err
+    assert err.count("\n") == 0

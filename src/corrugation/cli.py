@@ -23,7 +23,7 @@ from corrugation.scenario import (
 from corrugation.solver.discretisation import DEFAULT_BUDGET
 from corrugation.solver.metrics import METRIC_NAMES
 from corrugation.solver.receptance import FREQUENCY_RANGE_HZ, MAX_FREQUENCIES
-from corrugation.study.factors import is_factor, row_parameters, split_row
+from corrugation.study.factors import is_factor, merged_overrides, split_row
 
 __all__ = ["main"]
 
@@ -203,7 +203,7 @@ def model_parameters(args: argparse.Namespace) -> ModelParameters:
             raise ValueError(
                 f"{flag} {chosen} contradicts --param {name}={named[name]}; give one of them"
             )
-    return row_parameters(overrides, split_row(named)[1])
+    return ModelParameters.from_dict(merged_overrides(overrides, split_row(named)[1]))
 
 
 def _receptance_table(args: argparse.Namespace, params: ModelParameters):

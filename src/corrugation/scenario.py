@@ -162,6 +162,29 @@ OPTION_FIELDS = {
     ("profile", "spectrum", "user"): ("bands",),
     ("profile", "kind", "measured"): ("file", "scale", "file_sha256"),
 }
+# The contact law is a run's setting, not a parameter (`simulate`'s `contact`): the
+# contact fields each law uses. The linear law uses `hertz_coefficient_m_per_n23` only
+# while `linear_stiffness_n_per_m` is unset (it linearises Hertz at the static load).
+CONTACT_LAW_FIELDS = {
+    "linear_stiffness_n_per_m": ("linear",),
+    "hertz_coefficient_m_per_n23": ("hertz", "linear"),
+}
+
+
+def _acts_only_when() -> dict[tuple[str, str], tuple[tuple[str, str], ...]]:
+    """(group, field) -> the (choice field, value) pairs that must all hold for the
+    field to act, read from OPTION_FIELDS (`supports.model: single` for the single
+    layer's stiffness, `profile.kind: spectrum` and `profile.spectrum: user` for bands)."""
+    out: dict[tuple[str, str], tuple] = {}
+    for (group, name, value), option_fields in OPTION_FIELDS.items():
+        for item in option_fields:
+            out[group, item] = (*out.get((group, item), ()), (name, value))
+    return out
+
+
+ACTS_ONLY_WHEN = _acts_only_when()
+
+
 # The choices docs/model.md's model makes: their names are left out of its identity too.
 DEFAULT_CHOICES = {
     ("rail", "theory"): "euler_bernoulli",
@@ -188,14 +211,20 @@ class ModelParameters:
     profile: ProfileParameters = field(default_factory=ProfileParameters)
 
     @classmethod
-    def from_dict(cls, overrides: dict | None) -> ModelParameters:
+    def from_dict(cls, overrides: dict | None, *, unused: str = "refuse") -> ModelParameters:
         """Defaults with `overrides` applied, e.g. `{"supports": {"stiffness_n_per_m": 2e7}}`
         or `{"rail": {"theory": "timoshenko"}}`.
 
         Unknown groups or fields, non-numeric values, values outside
         `PLAUSIBLE_RANGES` and unknown values of string fields (`rail.theory`,
-        `supports.model`) raise `ValueError`.
+        `supports.model`) raise `ValueError`; so does, with `unused="refuse"`, a field
+        given that the parameters' own choices do not use (`unused_reason`: a profile
+        file without `profile.kind: measured`, a pad stiffness on single-layer supports).
+        A study passes `unused="allow"`: it checks what its runs use as a whole
+        (`study.config`), and some of its runs may legitimately ignore a field.
         """
+        if unused not in ("refuse", "allow"):
+            raise ValueError(f"unused = {unused!r} is unknown; allowed: refuse, allow")
         params = cls()
         for group, values in (overrides or {}).items():
             if group not in {f.name for f in fields(cls)}:
@@ -210,7 +239,75 @@ class ModelParameters:
                     )
             params = replace(params, **{group: replace(current, **(values or {}))})
         params.validate()
+        if unused == "refuse":
+            for group, values in (overrides or {}).items():
+                for name in values or {}:
+                    reason = params.unused_reason(group, name)
+                    if reason is not None:
+                        raise ValueError(reason)
         return params
+
+    def unused_reason(self, group: str, name: str, contact: str | None = None) -> str | None:
+        """Why field `group.name` does nothing in a run of these parameters (under the
+        contact law `contact`, if given): one line naming it, its value and what to set
+        instead; None where the field acts."""
+        value = getattr(getattr(self, group), name)
+        shown = f"params.{group}.{name} = {_short(value)}"
+        for choice, needed in ACTS_ONLY_WHEN.get((group, name), ()):
+            actual = getattr(getattr(self, group), choice)
+            if actual != needed:
+                return (
+                    f"{shown} does nothing unless {group}.{choice} is {needed} (it is "
+                    f"{actual}): set {group}.{choice}: {needed}, or leave {group}.{name} out"
+                )
+        if group == "contact" and contact is not None:
+            laws = CONTACT_LAW_FIELDS.get(name, CONTACT_LAWS)
+            given = self.contact.linear_stiffness_n_per_m is not None
+            if contact not in laws or (
+                name == "hertz_coefficient_m_per_n23" and contact == "linear" and given
+            ):
+                why = (
+                    "contact.linear_stiffness_n_per_m is given"
+                    if contact in laws
+                    else f"it acts only under the {' or '.join(laws)} contact law"
+                )
+                return (
+                    f"{shown} does nothing under the {contact} contact law ({why}): "
+                    f"choose the contact law that uses it, or leave contact.{name} out"
+                )
+        return None
+
+    def unused_settings(self, contact: str | None = None) -> list[str]:
+        """`unused_reason` of every field that differs from its default and does nothing
+        in a run of these parameters (docs/model.md, "Settings that act only with
+        another")."""
+        defaults = ModelParameters()
+        reasons = []
+        for group in fields(self):
+            for item in fields(getattr(self, group.name)):
+                value = getattr(getattr(self, group.name), item.name)
+                if value == getattr(getattr(defaults, group.name), item.name):
+                    continue
+                reason = self.unused_reason(group.name, item.name, contact)
+                if reason is not None:
+                    reasons.append(reason)
+        return reasons
+
+    def without_unused(self, contact: str | None = None) -> ModelParameters:
+        """The same parameters with every field that does nothing in their run set back
+        to its default: the same run (`identity` leaves such fields out), for a study
+        whose runs ignore a field some other of its runs use."""
+        defaults = ModelParameters()
+        groups = {}
+        for group in fields(self):
+            current = getattr(self, group.name)
+            reset = {
+                item.name: getattr(getattr(defaults, group.name), item.name)
+                for item in fields(current)
+                if self.unused_reason(group.name, item.name, contact) is not None
+            }
+            groups[group.name] = replace(current, **reset)
+        return replace(self, **groups)
 
     def validate(self) -> None:
         """Raise `ValueError` for a field that is not a number in its plausible range."""

@@ -111,6 +111,9 @@ def simulate(
     scenario.validate(params.vehicle)
     scenario = scenario.as_floats()
     validate_options(discretisation, contact)
+    unused = params.unused_settings(contact)
+    if unused:
+        raise ValueError(unused[0])
     if solver not in SOLVERS:
         raise ValueError(f"solver = {solver!r} is unknown; allowed: {', '.join(SOLVERS)}")
     check_run_size(scenario, discretisation, params, budget, history=history)

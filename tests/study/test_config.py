@@ -454,7 +454,7 @@ parameters:
 base: {depth_mm: 5e-1, wavelength_m: 0.2, axle_load_t: 14.875, speed_kmh: 1e2}
 outputs: [dynamic_factor]
 designs:
-  oat: {levels: {depth_mm: [0.0, 1e0], supports.ballast_stiffness_n_per_m: [5.0e6, 2e7]}}
+  oat: {levels: {depth_mm: [0.0, 1e0], rail.second_moment_m4: [2.0e-5, 3e-5]}}
   grid: {factors: {wavelength_m: [2e-1, 1.0], speed_kmh: [50.0, 1e2]}}
 histories:
   - {name: h, depth_mm: 0.0, wavelength_m: 2e-1, axle_load_t: 14.875, speed_kmh: 1e2}
@@ -479,7 +479,7 @@ def test_yaml_1_2_floats_are_numbers_wherever_the_schema_wants_one():
         "speed_kmh": 100.0,
     }
     levels = config["designs"]["oat"]["levels"]
-    assert levels == {"depth_mm": [0.0, 1.0], "supports.ballast_stiffness_n_per_m": [5e6, 2e7]}
+    assert levels == {"depth_mm": [0.0, 1.0], "rail.second_moment_m4": [2e-5, 3e-5]}
     assert config["designs"]["grid"]["factors"] == {
         "wavelength_m": [0.2, 1.0],
         "speed_kmh": [50.0, 100.0],
@@ -520,16 +520,14 @@ def test_three_spellings_of_a_number_give_the_same_design_and_run_ids():
 
     def design(spelling):
         config = vehicle()
-        config["designs"] = {
-            "oat": {"levels": {"supports.ballast_stiffness_n_per_m": [spelling, 2.0e7]}}
-        }
-        config["fixed"] = {"params": {"supports": {"stiffness_n_per_m": spelling}}}
+        config["designs"] = {"oat": {"levels": {"vehicle.wheelset_mass_kg": [spelling, 1400.0]}}}
+        config["fixed"] = {"params": {"vehicle": {"bogie_pitch_inertia_kg_m2": spelling}}}
         config["histories"] = []
         return build_design(as_spec(validated(config)))
 
-    first = design("5.0e6")
-    assert first["supports.ballast_stiffness_n_per_m"].iloc[0] == 5e6
-    for spelling in ("5.0e+6", 5000000.0):
+    first = design("5.0e2")
+    assert first["vehicle.wheelset_mass_kg"].iloc[0] == 500.0
+    for spelling in ("5.0e+2", 500.0):
         other = design(spelling)
         assert other.equals(first)
         assert list(other["run_id"]) == list(first["run_id"])
@@ -597,10 +595,14 @@ def test_an_explicit_step_and_the_memory_budget_read_yaml_1_2_floats_but_integer
 
 
 # Issue 14 (7.4): the corner checks are linear in the number of varied model parameters.
+# On a Timoshenko rail over two-layer supports, where most fields act (a study refuses a
+# factor its runs do not use).
+SCREENED_MODEL = {"rail": {"theory": "timoshenko"}, "supports": {"model": "two_layer"}}
 SCREENED = [
     name
     for name in PLAUSIBLE_RANGES
     if factor_value(name, ModelParameters()) is not None  # contact.linear_stiffness: None
+    and ModelParameters.from_dict(SCREENED_MODEL).unused_reason(*name.split(".")) is None
 ]
 
 
@@ -608,7 +610,7 @@ def screening(n_params: int) -> dict:
     """A Morris screening of the four inputs and `n_params` model parameters, each ±10 %."""
     config = copy.deepcopy(vehicle())
     config["designs"] = {"morris": {"trajectories": 4}}
-    config["fixed"] = {"discretisation": "paper"}
+    config["fixed"] = {"discretisation": "paper", "params": copy.deepcopy(SCREENED_MODEL)}
     for name in SCREENED[:n_params]:
         value = factor_value(name, ModelParameters())
         config["parameters"][name] = {"min": 0.9 * value, "max": 1.1 * value}
@@ -746,3 +748,118 @@ def test_more_variants_than_the_limit_are_refused_in_one_line_at_once():
     assert str(caught.value) == "config variants: 5000 entries; at most 100 allowed (the schema)"
     config["variants"] = dict(list(config["variants"].items())[:100])
     validated(config)  # the limit itself passes
+
+
+# ------------------------------------- issue 25: settings no run uses; profile.file a factor
+
+
+def _smooth_grid(**factors) -> dict:
+    config = vehicle()
+    config["designs"] = {"grid": {"factors": {"speed_kmh": [50.0, 100.0], **factors}}}
+    config["parameters"] = {}
+    config["histories"] = []
+    config["fixed"] = {"discretisation": "paper"}
+    return config
+
+
+def _with_fixed(config: dict, params: dict) -> dict:
+    config["fixed"]["params"] = params
+    return config
+
+
+@pytest.mark.parametrize(
+    ("config", "message"),
+    [
+        (
+            _with_fixed(_smooth_grid(), {"profile": {"file": "p.csv"}}),
+            "config fixed.params.profile.file = 'p.csv' does nothing: it acts only with "
+            "profile.kind: measured, and every run of this study has profile.kind harmonic",
+        ),
+        (
+            _with_fixed(_smooth_grid(), {"supports": {"pad_stiffness_n_per_m": 2e8}}),
+            "config fixed.params.supports.pad_stiffness_n_per_m = 200000000.0 does nothing",
+        ),
+        (
+            _smooth_grid(**{"profile.scale": [0.5, 2.0]}),
+            "config designs.grid.factors.profile.scale = [0.5, 2.0] does nothing: it acts only "
+            "with profile.kind: measured",
+        ),
+        (
+            _smooth_grid(**{"supports.ballast_stiffness_n_per_m": [5e6, 2e7]}),
+            "supports.model: two_layer, and every run of this study has supports.model single",
+        ),
+        (
+            _with_fixed(
+                _smooth_grid(**{"supports.stiffness_n_per_m": [5e6, 2e7]}),
+                {"supports": {"model": "two_layer"}},
+            ),
+            "acts only with supports.model: single",
+        ),
+        (
+            _smooth_grid(**{"rail.area_m2": [0.006, 0.008]}),
+            "acts only with rail.theory: timoshenko",
+        ),
+        (
+            _with_fixed(_smooth_grid(), {"contact": {"linear_stiffness_n_per_m": 1e9}})
+            | {
+                "fixed": {
+                    "contact": "hertz",
+                    "discretisation": "paper",
+                    "params": {"contact": {"linear_stiffness_n_per_m": 1e9}},
+                }
+            },
+            "does nothing under fixed.contact hertz",
+        ),  # fmt: skip
+    ],
+)
+def test_a_setting_no_run_of_the_study_uses_is_refused(config, message):
+    with pytest.raises(ConfigError, match=re.escape(message)) as error:
+        validated(config)
+    assert "\n" not in str(error.value)
+
+
+def test_a_setting_some_runs_of_the_study_use_is_kept():
+    """A grid over the support model with the pad's stiffness fixed: the single-layer runs
+    leave it at its default (the same runs as without it)."""
+    config = _smooth_grid(**{"supports.model": ["single", "two_layer"]})
+    config["fixed"]["params"] = {"supports": {"pad_stiffness_n_per_m": 2e8}}
+    spec = as_spec(validated(config))
+    from corrugation.study.design import build_design
+
+    design = build_design(spec)
+    plain = _smooth_grid(**{"supports.model": ["single", "two_layer"]})
+    plain_design = build_design(as_spec(validated(plain)))
+    single = design["supports.model"] == "single"
+    assert list(design.loc[single, "run_id"]) == list(plain_design.loc[single, "run_id"])
+    assert set(design.loc[~single, "run_id"]).isdisjoint(plain_design["run_id"])
+
+
+def _profile_file(tmp_path, name: str = "p.csv") -> str:
+    path = tmp_path / name
+    path.write_text("position_m,dip_mm\n0,0\n24,0.01\n48,0\n")
+    return str(path)
+
+
+@pytest.mark.parametrize("fixed_kind", [None, "measured"])
+def test_profile_file_as_a_grid_factor_infers_the_measured_kind(tmp_path, fixed_kind):
+    files = [_profile_file(tmp_path, "a.csv"), _profile_file(tmp_path, "b.csv")]
+    config = _smooth_grid(**{"profile.file": files})
+    if fixed_kind:
+        config["fixed"]["params"] = {"profile": {"kind": fixed_kind}}
+    raw = validated(config)
+    assert raw["designs"]["grid"]["factors"]["profile.kind"] == ["measured"]
+    from corrugation.study.design import build_design
+
+    design = build_design(as_spec(raw))
+    assert set(design["profile.kind"]) == {"measured"}
+    assert set(design["profile.file"]) == set(files)
+    assert validated(copy.deepcopy(raw)) == raw  # inferred once: the same in every job
+
+
+def test_profile_file_as_an_oat_level_says_where_it_can_vary(tmp_path):
+    config = vehicle()
+    config["fixed"] = {"params": {"profile": {"kind": "measured"}}}
+    config["designs"] = {"oat": {"levels": {"profile.file": [_profile_file(tmp_path)]}}}
+    config["parameters"], config["histories"] = {}, []
+    with pytest.raises(ConfigError, match="varies only in designs.grid.factors"):
+        validated(config)

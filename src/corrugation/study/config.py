@@ -15,7 +15,7 @@ import re
 
 from corrugation.names import MODEL_INPUTS
 from corrugation.roughness import BAND_EDGE_FACTOR, force_band_centre_hz, force_band_outputs
-from corrugation.scenario import ModelParameters
+from corrugation.scenario import ACTS_ONLY_WHEN, CONTACT_LAW_FIELDS, ModelParameters
 from corrugation.solver.discretisation import (
     F_SYSTEM_HZ,
     PAPER_DT_S,
@@ -82,8 +82,11 @@ def check_config(config: dict) -> None:
     if config.get("variants"):
         _check_variants(config)
         return
+    _check_measured_file_factor(config)
     params = model_parameters(config)
     _check_names(config)
+    if config["model"] == "vehicle_track":
+        _check_unused(config, params)
     _check_ranges(config)
     _check_designs(config)
     _check_histories(config)
@@ -343,6 +346,89 @@ def _check_factor(config: dict, where: str, name: str, fixed_params: dict) -> No
             f"config base.{name}: missing; this parameter has no fixed default "
             "(it is computed per run), so a study that varies it must give its base"
         )
+
+
+def _choice_values(config: dict, params: ModelParameters, group: str, choice: str) -> set:
+    """Every value the choice field `group.choice` takes in some run of the study: its
+    grid values, its oat levels, and its base (or fixed) value where a run takes it."""
+    name = f"{group}.{choice}"
+    designs = config["designs"]
+    grid = designs.get("grid", {}).get("factors", {})
+    values = set(grid.get(name, []))
+    values |= set(designs.get("oat", {}).get("levels", {}).get(name, []))
+    others = set(designs) - {"grid"} or "calibration" in config or config["histories"]
+    if name not in grid or others:
+        values.add(config["base"].get(name, getattr(getattr(params, group), choice)))
+    return values
+
+
+def _set_fields(config: dict) -> list[tuple[str, str, str, object]]:
+    """(where, group, field, value) of every model parameter the config sets: in
+    fixed.params and as a factor (its first value)."""
+    out = []
+    for group, values in (config["fixed"]["params"] or {}).items():
+        for field, value in (values or {}).items():
+            out.append((f"fixed.params.{group}.{field}", group, field, value))
+    for where, names in named_inputs(config).items():
+        for name, spec in names.items():
+            if is_factor(name):
+                group, _, field = name.partition(".")
+                out.append((f"{where}.{name}", group, field, spec))
+    return out
+
+
+def _check_measured_file_factor(config: dict) -> None:
+    """`profile.file` as a factor beside `fixed.params.profile.kind: measured` outside a
+    grid (a grid's is inferred, `settings.infer_profile_kind`): the fixed parameters
+    would have no file; say what to write instead."""
+    profile = (config["fixed"]["params"] or {}).get("profile") or {}
+    if profile.get("kind") != "measured" or "file" in profile:
+        return
+    for where, names in named_inputs(config).items():
+        if "profile.file" in names:
+            raise ConfigError(
+                f"config {where}.profile.file: a measured profile's file varies only in "
+                "designs.grid.factors (profile.kind: [measured] is then inferred); move "
+                "profile.file there, or give fixed.params.profile.file"
+            )
+
+
+def _check_unused(config: dict, params: ModelParameters) -> None:
+    """A model parameter the config sets that no run of the study uses is refused (a
+    study that varied it would report the index of a factor that changes nothing).
+    One that some runs use is kept (a grid over `supports.model` with the pad's
+    stiffness fixed): the other runs leave it at its default (`without_unused`)."""
+    contact = config["fixed"]["contact"]
+    set_fields = _set_fields(config)
+    given = {(group, field) for _, group, field, _ in set_fields}
+    for where, group, field, value in set_fields:
+        for choice, needed in ACTS_ONLY_WHEN.get((group, field), ()):
+            values = _choice_values(config, params, group, choice)
+            if needed not in values:
+                shown = ", ".join(sorted(map(str, values)))
+                raise ConfigError(
+                    f"config {where} = {short(value, 40)} does nothing: it acts only with "
+                    f"{group}.{choice}: {needed}, and every run of this study has "
+                    f"{group}.{choice} {shown}; set {group}.{choice}: {needed} (in "
+                    f"fixed.params, or as a factor with {needed} among its values), or "
+                    f"leave {group}.{field} out"
+                )
+        laws = CONTACT_LAW_FIELDS.get(field, ()) if group == "contact" else ()
+        linear_given = ("contact", "linear_stiffness_n_per_m") in given
+        if laws and (
+            contact not in laws
+            or (field == "hertz_coefficient_m_per_n23" and contact == "linear" and linear_given)
+        ):
+            why = (
+                "contact.linear_stiffness_n_per_m is given"
+                if contact in laws
+                else f"it acts only under the {' or '.join(laws)} contact law"
+            )
+            raise ConfigError(
+                f"config {where} = {short(value, 40)} does nothing under fixed.contact "
+                f"{contact} ({why}); choose the contact law that uses it, or leave "
+                f"contact.{field} out"
+            )
 
 
 def _check_ranges(config: dict) -> None:

@@ -26,6 +26,7 @@ __all__ = [
     "factor_label",
     "factor_value",
     "is_factor",
+    "merged_overrides",
     "row_parameters",
     "split_row",
 ]
@@ -125,8 +126,10 @@ def merged_overrides(fixed_params: dict | None, overrides: dict) -> dict:
 
 
 def row_parameters(fixed_params: dict | None, overrides: dict) -> ModelParameters:
-    """The model parameters of one run: the study's, with the row's factor values."""
-    return ModelParameters.from_dict(merged_overrides(fixed_params, overrides))
+    """The model parameters of one run: the study's, with the row's factor values. A
+    field this run does not use is let through (`ModelParameters.from_dict`'s `unused`):
+    the config's checks refuse one that no run of the study uses."""
+    return ModelParameters.from_dict(merged_overrides(fixed_params, overrides), unused="allow")
 
 
 def factor_label(name: str) -> tuple[str, str]:

@@ -27,7 +27,9 @@ def write_history(
         Scenario(**inputs),
         discretisation=as_discretisation(fixed["discretisation"]),
         contact=fixed["contact"],
-        params=ModelParameters.from_dict(fixed.get("params")),
+        params=ModelParameters.from_dict(fixed.get("params"), unused="allow").without_unused(
+            fixed["contact"]
+        ),
         history=True,
         budget=run_budget(budget),
     )

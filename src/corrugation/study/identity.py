@@ -64,6 +64,15 @@ def canonical_json(value, unknown=None) -> str:
 RUN_ID_CHARS = 16
 
 
+class RunSettings(dict):
+    """`settings_of`'s dict, what a run id hashes, and beside it (not hashed)
+    `fixed_params`, `fixed.params` as given: a row that turns an option on (a grid over
+    `supports.model`) takes the fields `fixed.params` gives it, which `params` (the
+    identity) leaves out while the option is off."""
+
+    fixed_params: dict | None = None
+
+
 def settings_of(model: str, fixed: Mapping) -> dict:
     """What every run of a study of `model` with the validated `fixed:` section shares
     and its result depends on (the raw section: it is hashed, as `StudySpec.raw` is).
@@ -74,13 +83,15 @@ def settings_of(model: str, fixed: Mapping) -> dict:
     if model == "ishigami":
         return {"model": "ishigami"}
     params = model_parameters({"fixed": fixed}).identity()
-    return {
-        "model": model,
-        "model_version": MODEL_VERSION,
-        "discretisation": fixed["discretisation"],
-        "contact": fixed["contact"],
-        "params": params,
-    }
+    settings = RunSettings(
+        model=model,
+        model_version=MODEL_VERSION,
+        discretisation=fixed["discretisation"],
+        contact=fixed["contact"],
+        params=params,
+    )
+    settings.fixed_params = fixed.get("params") or {}
+    return settings
 
 
 def run_settings(spec: StudySpec) -> dict:
@@ -102,7 +113,8 @@ def run_id(inputs: dict, settings: dict) -> str:
 def _settings_text(settings: dict, overrides: dict) -> str:
     """The settings' canonical JSON, with a row's parameter overrides applied."""
     if overrides:
-        params = ModelParameters.from_dict(merged_overrides(settings["params"], overrides))
+        given = getattr(settings, "fixed_params", settings["params"])
+        params = ModelParameters.from_dict(merged_overrides(given, overrides), unused="allow")
         settings = settings | {"params": params.identity()}
     return canonical_json(settings)
 

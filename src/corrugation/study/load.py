@@ -7,6 +7,7 @@ from __future__ import annotations
 
 from corrugation.study.config import check_config
 from corrugation.study.schema import SCHEMA_PATH, validate_schema
+from corrugation.study.settings import infer_profile_kind
 from corrugation.study.spec import StudySpec, study_spec
 
 __all__ = ["load_study"]
@@ -18,5 +19,6 @@ def load_study(raw_config: dict, schema=SCHEMA_PATH) -> StudySpec:
     (`check_config`), and built into a `StudySpec`; `ConfigError` (one line naming the
     key, its value and what is allowed) at the first problem."""
     config = validate_schema(raw_config, schema)
+    infer_profile_kind(config)
     check_config(config)
     return study_spec(config)

@@ -104,7 +104,8 @@ def evaluate_run(
         Scenario(**inputs),
         discretisation=as_discretisation(fixed["discretisation"]),
         contact=fixed["contact"],
-        params=params,
+        # a field some other run of the study uses does nothing here (`without_unused`)
+        params=params.without_unused(fixed["contact"]),
         budget=run_budget(budget),
     )
     bands = result.force_bands

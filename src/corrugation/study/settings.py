@@ -8,13 +8,21 @@ from corrugation.scenario import ModelParameters
 from corrugation.study.errors import ConfigError
 from corrugation.study.factors import factor_value, is_factor
 
-__all__ = ["design_base", "model_parameters", "named_inputs", "study_inputs"]
+__all__ = [
+    "design_base",
+    "infer_profile_kind",
+    "model_parameters",
+    "named_inputs",
+    "study_inputs",
+]
+
+FILE_FACTOR, KIND_FACTOR = "profile.file", "profile.kind"
 
 
 def model_parameters(raw: dict) -> ModelParameters:
     """The study's `fixed.params` as `ModelParameters`, or `ConfigError`."""
     try:
-        return ModelParameters.from_dict(raw["fixed"]["params"])
+        return ModelParameters.from_dict(raw["fixed"]["params"], unused="allow")
     except ValueError as error:
         raise ConfigError(f"config fixed.{error}") from error
 
@@ -47,3 +55,21 @@ def design_base(raw: dict) -> dict:
         if name not in base:
             base[name] = factor_value(name, params)
     return base
+
+
+def infer_profile_kind(raw: dict) -> None:
+    """A grid over `profile.file` runs measured profiles: where the config says no other
+    kind, `profile.kind: [measured]` joins the grid's factors (in place; a
+    `fixed.params.profile.kind: measured` moves there, since the fixed parameters alone
+    have no file). Idempotent: the config is read this way in every job."""
+    grid = raw["designs"].get("grid", {}).get("factors", {})
+    if FILE_FACTOR not in grid or KIND_FACTOR in grid or KIND_FACTOR in raw["base"]:
+        return
+    params = raw["fixed"].get("params") or {}
+    profile = params.get("profile") or {}
+    if profile.get("kind", "measured") != "measured" or "file" in profile:
+        return  # the checks say what is wrong
+    profile.pop("kind", None)
+    if "profile" in params and not profile:
+        params.pop("profile")
+    grid[KIND_FACTOR] = ["measured"]
