@@ -315,3 +315,11 @@ def test_a_param_the_run_does_not_use_is_one_line(args, message, capsys, no_solv
     err = capsys.readouterr().err.strip()
     assert err.startswith("corrugation: error: ") and message in err
     assert err.count("\n") == 0
+
+
+def test_a_rail_length_off_the_bays_names_the_field_and_the_lengths_that_work(capsys, no_solve):
+    assert main([*NOMINAL, "--param", "rail.length_m=200", "--max-steps", "1e7"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0
+    assert "params.rail.length_m = 200 is 333.333 sleeper bays" in err
+    assert "the nearest are 199.8 and 200.4 m" in err

@@ -119,3 +119,33 @@ def test_docs_model_lists_every_field_that_acts_only_with_another():
     named = {*ACTS_ONLY_WHEN, *(("contact", name) for name in CONTACT_LAW_FIELDS)}
     for group, name in named:
         assert f"`{group}.{name}`" in section, (group, name)
+
+
+# ------------------------------------------- the rail length: a whole number of bays
+
+
+@pytest.mark.parametrize(
+    ("length_m", "nearest"), [(200.0, "199.8 and 200.4 m"), (48.3, "48 and 48.6 m")]
+)
+def test_a_rail_length_that_is_no_whole_number_of_bays_is_refused(length_m, nearest):
+    with pytest.raises(ValueError, match=f"params.rail.length_m = {length_m:g} is") as error:
+        ModelParameters.from_dict({"rail": {"length_m": length_m}})
+    assert nearest in str(error.value) and "rail.sleeper_spacing_m = 0.6" in str(error.value)
+    from corrugation.model.rail import RailParameters
+
+    params = ModelParameters(rail=RailParameters(length_m=length_m))
+    with pytest.raises(ValueError, match="whole number of bays"):
+        simulate(Scenario(), params=params)
+
+
+def test_an_odd_number_of_bays_puts_the_mid_rail_output_on_the_sleeper_before_the_middle():
+    """51 bays, one element each (paper): L/2 is no node; the output is at 25 bays, 15 m."""
+    from corrugation.model.system import build_system
+
+    params = ModelParameters.from_dict({"rail": {"length_m": 30.6}})
+    system = build_system(params, Scenario(), 1, "linear")
+    assert system.mid_dof == 2 * 25
+    result = simulate(Scenario(depth_mm=0.5), "paper", params=params)
+    assert 0.0 < result.metrics["rail_disp_mid_max_mm"] < 10.0
+    default = build_system(ModelParameters(), Scenario(), 7, "linear")
+    assert default.mid_dof == 2 * default.mesh.node_at(24.0)  # the default's L/2, as before

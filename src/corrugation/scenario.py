@@ -217,10 +217,11 @@ class ModelParameters:
 
         Unknown groups or fields, non-numeric values, values outside
         `PLAUSIBLE_RANGES` and unknown values of string fields (`rail.theory`,
-        `supports.model`) raise `ValueError`; so does, with `unused="refuse"`, a field
+        `supports.model`) raise `ValueError`; so do, with `unused="refuse"`, a field
         given that the parameters' own choices do not use (`unused_reason`: a profile
-        file without `profile.kind: measured`, a pad stiffness on single-layer supports).
-        A study passes `unused="allow"`: it checks what its runs use as a whole
+        file without `profile.kind: measured`, a pad stiffness on single-layer
+        supports) and a rail length that is no whole number of sleeper bays. A study
+        passes `unused="allow"`: it checks what its runs use as a whole
         (`study.config`), and some of its runs may legitimately ignore a field.
         """
         if unused not in ("refuse", "allow"):
@@ -240,6 +241,9 @@ class ModelParameters:
             params = replace(params, **{group: replace(current, **(values or {}))})
         params.validate()
         if unused == "refuse":
+            problem = params.rail.whole_bays_problem()
+            if problem is not None:
+                raise ValueError(problem)
             for group, values in (overrides or {}).items():
                 for name in values or {}:
                     reason = params.unused_reason(group, name)

@@ -114,6 +114,9 @@ def simulate(
     unused = params.unused_settings(contact)
     if unused:
         raise ValueError(unused[0])
+    bays = params.rail.whole_bays_problem()
+    if bays is not None:
+        raise ValueError(bays)
     if solver not in SOLVERS:
         raise ValueError(f"solver = {solver!r} is unknown; allowed: {', '.join(SOLVERS)}")
     check_run_size(scenario, discretisation, params, budget, history=history)

@@ -110,14 +110,17 @@ def test_identity_leaves_out_inactive_option_fields():
     }  # fmt: skip
     assert set(default["supports"]) == {"stiffness_n_per_m", "damping_n_s_per_m"}
     # Inactive fields do not change the identity; active ones do.
-    assert ModelParameters.from_dict({"rail": {"area_m2": 1.0}}).identity() == default
+    # (given, as a study's grid over the option may: `from_dict` refuses it otherwise)
+    assert ModelParameters.from_dict({"rail": {"area_m2": 1.0}}, unused="allow").identity() == (
+        default
+    )
     assert ModelParameters.from_dict({"rail": {"theory": "euler_bernoulli"}}).identity() == default
     timo = ModelParameters.from_dict({"rail": {"theory": "timoshenko"}}).identity()
     assert timo["rail"]["theory"] == "timoshenko" and timo["rail"]["area_m2"] == 6.977e-3
     two = ModelParameters.from_dict({"supports": {"model": "two_layer"}}).identity()
     assert "stiffness_n_per_m" not in two["supports"] and two["supports"]["sleeper_mass_kg"] == 150
     softer = ModelParameters.from_dict(
-        {"supports": {"model": "two_layer", "stiffness_n_per_m": 2.0e7}}
+        {"supports": {"model": "two_layer", "stiffness_n_per_m": 2.0e7}}, unused="allow"
     )
     assert softer.identity() == two
 

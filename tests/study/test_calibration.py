@@ -404,10 +404,15 @@ def test_the_readme_factor_example_gives_numbers():
 def test_a_calibration_box_of_20_parameters_checks_a_linear_number_of_corners(monkeypatch):
     """Issue 14 (7.4): the box's corners were all checked (2^20 for 20 parameters, hours);
     now each parameter adds the same few."""
-    from test_config import SCREENED, count_point_checks
+    from test_config import SCREENED, SCREENED_MODEL, count_point_checks
 
     def box_of(n: int) -> dict:
         config = calibration()
+        # the screened fields act on a Timoshenko rail over two-layer supports, where the
+        # single layer's K_S and C_S do nothing
+        config["fixed"]["params"] = copy.deepcopy(SCREENED_MODEL)
+        config["calibration"]["parameters"] = {}
+        config["calibration"].pop("plausible", None)
         slow = config["calibration"]["targets"][0]
         config["calibration"]["targets"] = [
             slow | {"name": f"v{i}", "speed_kmh": 40.0 + 8.0 * i} for i in range(20)

@@ -603,6 +603,7 @@ SCREENED = [
     for name in PLAUSIBLE_RANGES
     if factor_value(name, ModelParameters()) is not None  # contact.linear_stiffness: None
     and ModelParameters.from_dict(SCREENED_MODEL).unused_reason(*name.split(".")) is None
+    and name not in ("rail.length_m", "rail.sleeper_spacing_m")  # whole bays: not sampled
 ]
 
 
@@ -681,8 +682,13 @@ def with_ranges(config: dict, ranges: dict) -> dict:
     return config
 
 
+def short_rail(config: dict) -> dict:
+    """`config` on a 34.2 m rail (57 bays): 13.2 m of travel."""
+    config["fixed"]["params"]["rail"]["length_m"] = 34.2
+    return config
+
+
 SHORT_TRAVEL = {
-    "rail.length_m": {"min": 34.0, "max": 48.0},
     "vehicle.half_bogie_distance_m": {"min": 6.25, "max": 10.0},
     "vehicle.half_wheelbase_m": {"min": 1.25, "max": 3.0},
 }
@@ -695,12 +701,12 @@ HEAVY_RUNNING_GEAR = {
 @pytest.mark.parametrize(
     ("config", "message"),
     [
-        # 34 m of rail leaves 13 m of travel; 10 m bogie centres alone 5.5, a 3 m wheelbase
-        # alone 9.5, both 2 m: only the joint corner is refused
+        # 34.2 m of rail leaves 13.2 m of travel; 10 m bogie centres alone 5.7, a 3 m
+        # wheelbase alone 9.7, both 2.2 m: only the joint corner is refused
         (
-            with_ranges(screening(0), SHORT_TRAVEL),
+            short_rail(with_ranges(screening(0), SHORT_TRAVEL)),
             "parameters.vehicle.half_bogie_distance_m = 10.0, parameters.vehicle."
-            "half_wheelbase_m = 3.0: rail length_m = 34.0 leaves 2.00 m of travel",
+            "half_wheelbase_m = 3.0: rail length_m = 34.2 leaves 2.20 m of travel",
         ),
         # heavy bogies or heavy wheelsets alone leave a car body at 10 t; both do not
         (
@@ -730,7 +736,7 @@ def test_each_parameter_alone_at_its_worst_passes():
     one_heavy = {k: v for k, v in HEAVY_RUNNING_GEAR.items() if "bogie" in k}
     validated(with_ranges(screening(0), one_heavy))
     no_wheelbase = {k: v for k, v in SHORT_TRAVEL.items() if "wheelbase" not in k}
-    validated(with_ranges(screening(0), no_wheelbase))
+    validated(short_rail(with_ranges(screening(0), no_wheelbase)))
 
 
 def test_more_variants_than_the_limit_are_refused_in_one_line_at_once():
@@ -862,4 +868,22 @@ def test_profile_file_as_an_oat_level_says_where_it_can_vary(tmp_path):
     config["designs"] = {"oat": {"levels": {"profile.file": [_profile_file(tmp_path)]}}}
     config["parameters"], config["histories"] = {}, []
     with pytest.raises(ConfigError, match="varies only in designs.grid.factors"):
+        validated(config)
+
+
+@pytest.mark.parametrize(
+    ("where", "value", "message"),
+    [
+        ("grid", [30.6, 200.0], "config: rail.length_m = 200 is 333.333 sleeper bays"),
+        ("parameters", {"min": 30.0, "max": 48.0}, "a sampled rail.length_m is a whole number"),
+    ],
+)
+def test_a_rail_length_of_no_whole_number_of_bays_is_refused_in_a_study(where, value, message):
+    config = _smooth_grid()
+    if where == "grid":
+        config["designs"]["grid"]["factors"]["rail.length_m"] = value
+    else:
+        config["parameters"] = {"rail.length_m": value}
+        config["designs"]["morris"] = {"trajectories": 2}
+    with pytest.raises(ConfigError, match=re.escape(message)):
         validated(config)

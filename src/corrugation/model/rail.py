@@ -12,6 +12,7 @@ DOF `2j + 1` its rotation (`θ = dw/dx` for Euler-Bernoulli; the cross-section's
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -85,6 +86,20 @@ class RailParameters:
     def n_bays(self) -> int:
         """Number of sleeper bays; the rail length must be a whole number of them."""
         return int(round(self.length_m / self.sleeper_spacing_m))
+
+    def whole_bays_problem(self) -> str | None:
+        """Why `length_m` is not a whole number of sleeper bays (one line naming it, its
+        value and the nearest lengths that are), or None."""
+        bays = self.length_m / self.sleeper_spacing_m
+        if abs(bays - round(bays)) <= 1e-9 * max(bays, 1.0):
+            return None
+        below = math.floor(bays) * self.sleeper_spacing_m
+        above = math.ceil(bays) * self.sleeper_spacing_m
+        return (
+            f"params.rail.length_m = {self.length_m:g} is {bays:.6g} sleeper bays of "
+            f"rail.sleeper_spacing_m = {self.sleeper_spacing_m:g} m; it must be a whole "
+            f"number of bays: the nearest are {below:.6g} and {above:.6g} m"
+        )
 
 
 @dataclass(frozen=True)

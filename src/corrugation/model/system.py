@@ -103,7 +103,11 @@ class TrackSystem:
 
     @property
     def mid_dof(self) -> int:
-        return RAIL_DOF_PER_NODE * self.mesh.node_at(0.5 * self.mesh.rail.length_m)
+        """The deflection DOF of the mid-rail output: the sleeper node at `a·⌊n/2⌋` of a
+        rail of `n` bays, `L/2` where `n` is even (the default's 80), the sleeper just
+        before it where `n` is odd (`L/2` is then a node only for an even number of
+        elements a bay)."""
+        return RAIL_DOF_PER_NODE * self.mesh.elements_per_bay * (self.mesh.rail.n_bays // 2)
 
     def wheel_positions(self, t_s) -> np.ndarray:
         """Wheel positions `x_i(t)` (shape (..., 4)), front to rear."""

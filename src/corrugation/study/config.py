@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 import re
+from dataclasses import replace
 
 from corrugation.names import MODEL_INPUTS
 from corrugation.roughness import BAND_EDGE_FACTOR, force_band_centre_hz, force_band_outputs
@@ -96,6 +97,7 @@ def check_config(config: dict) -> None:
         points = _box_points(config)
         _check_limits(config, points)
         _check_budget(config, params, points)
+        _check_whole_bays(config, params)
 
 
 def _check_variants(config: dict) -> None:
@@ -429,6 +431,38 @@ def _check_unused(config: dict, params: ModelParameters) -> None:
                 f"{contact} ({why}); choose the contact law that uses it, or leave "
                 f"contact.{field} out"
             )
+
+
+RAIL_LENGTH, SLEEPER_SPACING = "rail.length_m", "rail.sleeper_spacing_m"
+
+
+def _check_whole_bays(config: dict, params: ModelParameters) -> None:
+    """Every rail of the study a whole number of sleeper bays (the mesh's nodes are its
+    sleepers): a sampled length or spacing is refused (it would be one only by chance),
+    and every given length with every given spacing must make one."""
+    for where, names in named_inputs(config).items():
+        for name in (RAIL_LENGTH, SLEEPER_SPACING):
+            if name in names and where.endswith("parameters"):
+                raise ConfigError(
+                    f"config {where}.{name}: a sampled {name} is a whole number of sleeper "
+                    "bays only by chance (the mesh needs one); vary it in "
+                    "designs.grid.factors or designs.oat.levels with whole numbers of bays"
+                )
+
+    def given(name: str) -> list:
+        group, _, field = name.partition(".")
+        values = [config["base"].get(name, getattr(getattr(params, group), field))]
+        for where, names in named_inputs(config).items():
+            if name in names and where != "base":
+                values += list(names[name])
+        return values
+
+    for length in given(RAIL_LENGTH):
+        for spacing in given(SLEEPER_SPACING):
+            rail = replace(params.rail, length_m=float(length), sleeper_spacing_m=float(spacing))
+            problem = rail.whole_bays_problem()
+            if problem is not None:
+                raise ConfigError(f"config: {problem.removeprefix('params.')}")
 
 
 def _check_ranges(config: dict) -> None:
