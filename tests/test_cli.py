@@ -323,3 +323,35 @@ def test_a_rail_length_off_the_bays_names_the_field_and_the_lengths_that_work(ca
     assert err.count("\n") == 0
     assert "params.rail.length_m = 200 is 333.333 sleeper bays" in err
     assert "the nearest are 199.8 and 200.4 m" in err
+
+
+def _profile_csv(path, length_m: float, step_m: float = 0.01, scale: float = 1.0) -> str:
+    import numpy as np
+
+    x = np.arange(0.0, length_m + step_m / 2, step_m)
+    dip = 0.02 * np.sin(2 * np.pi * x / 0.05)
+    pd.DataFrame({"position_m": scale * x, "dip_mm": dip}).to_csv(path, index=False)
+    return str(path)
+
+
+def test_a_profile_longer_than_the_rail_says_how_much_a_run_uses(tmp_path, capsys, no_solve):
+    file = _profile_csv(tmp_path / "stretch_200m.csv", 200.0, step_m=0.05)
+    args = ["--param", "profile.kind=measured", "--param", f"profile.file={file}"]
+    assert main([*NOMINAL, "--contact", "hertz", *args]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0
+    assert "covers 0-200 m, and a run uses only its first 48 m (rail.length_m = 48)" in err
+    assert "set rail.length_m to at least 200 m" in err and "cut the file into pieces" in err
+
+
+def test_a_measured_profile_runs_without_depth_or_wavelength(tmp_path, capsys):
+    file = _profile_csv(tmp_path / "p.csv", 30.0)
+    args = ["simulate", "--speed-kmh", "100", "--contact", "hertz", "--json"]
+    params = ["--param", "profile.kind=measured", "--param", f"profile.file={file}"]
+    assert main([*args, *params, "--param", "rail.length_m=30"]) == 0
+    metrics = json.loads(capsys.readouterr().out)
+    assert metrics["dynamic_factor"] > 1.0
+    assert main(["simulate", "--speed-kmh", "100"]) == 2  # harmonic: the depth is needed
+    assert "--depth-mm is required with the harmonic profile" in capsys.readouterr().err
+    assert main(["simulate", "--speed-kmh", "100", "--depth-mm", "0.5"]) == 2
+    assert "--depth-mm 0.5 needs --wavelength-m" in capsys.readouterr().err

@@ -47,11 +47,15 @@ def _parser() -> argparse.ArgumentParser:
     sim.add_argument(
         "--depth-mm",
         type=float,
-        required=True,
-        help="corrugation depth, peak to trough, mm (>= 0; 0 is a smooth rail)",
+        default=None,
+        help="corrugation depth, peak to trough, mm (>= 0; 0 is a smooth rail); optional "
+        "with a roughness background (profile.kind spectrum or measured): 0 by default",
     )
     sim.add_argument(
-        "--wavelength-m", type=float, required=True, help="corrugation wavelength, m (> 0)"
+        "--wavelength-m",
+        type=float,
+        default=None,
+        help="corrugation wavelength, m (> 0); needed only with a depth > 0",
     )
     sim.add_argument(
         "--axle-load-t",
@@ -206,6 +210,20 @@ def model_parameters(args: argparse.Namespace) -> ModelParameters:
     return ModelParameters.from_dict(merged_overrides(overrides, split_row(named)[1]))
 
 
+def _corrugation_problem(args: argparse.Namespace, params: ModelParameters) -> str | None:
+    """Which of --depth-mm and --wavelength-m is missing, or None: the depth on a
+    harmonic profile (the corrugation is then the only excitation; 0 is a smooth rail),
+    a wavelength whenever the depth is > 0; a background may carry the excitation alone."""
+    if args.depth_mm is None and not params.profile.has_background:
+        return (
+            "--depth-mm is required with the harmonic profile (0 for a smooth rail); it is "
+            "optional with a background (--param profile.kind=spectrum or measured)"
+        )
+    if args.depth_mm and args.wavelength_m is None:
+        return f"--depth-mm {args.depth_mm:g} needs --wavelength-m (the corrugation's wavelength)"
+    return None
+
+
 def _receptance_table(args: argparse.Namespace, params: ModelParameters):
     import numpy as np
     import pandas as pd
@@ -264,11 +282,16 @@ def _main(argv: list[str] | None) -> int:
     except ValueError as error:
         print(f"corrugation: error: {error}", file=sys.stderr)
         return 2
+    problem = _corrugation_problem(args, params)
+    if problem is not None:
+        print(f"corrugation: error: {problem}", file=sys.stderr)
+        return 2
     from corrugation.simulation import SimulationError, simulate  # numba loads only here
 
     scenario = Scenario(
-        depth_mm=args.depth_mm,
-        wavelength_m=args.wavelength_m,
+        depth_mm=0.0 if args.depth_mm is None else args.depth_mm,
+        # with no corrugation the wavelength acts nowhere: the Scenario's default stands
+        wavelength_m=Scenario.wavelength_m if args.wavelength_m is None else args.wavelength_m,
         axle_load_t=args.axle_load_t,
         speed_kmh=args.speed_kmh,
     )

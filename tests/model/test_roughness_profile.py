@@ -246,3 +246,36 @@ def test_detrend_is_numpys_polyfit_line(n):
         expected = r - np.polyval(np.polyfit(j, r, 1), j)
         assert np.abs(_detrended(r) - expected).max() <= 1e-14 * np.abs(r).max()
         assert abs(np.polyfit(j, _detrended(r), 1)[0]) < 1e-12 * np.abs(r).max()
+
+
+# ------------------------------------------- issue 25: files a run cannot use as given
+
+
+def test_a_profile_longer_than_the_rail_is_refused_saying_how_much_is_used(tmp_path):
+    x = np.linspace(0.0, 200.0, 4001)
+    file = _write(tmp_path / "long.csv", x, np.zeros(x.size))
+    _refused(
+        {"kind": "measured", "file": file},
+        r"covers 0-200 m, and a run uses only its first 48 m \(rail.length_m = 48\); to use "
+        r"the rest, set rail.length_m to at least 200 m",
+    )
+    # one sample past the rail's end is what brackets it: accepted
+    x = np.arange(0.0, 48.2, 0.15)
+    ModelParameters.from_dict(
+        {"profile": {"kind": "measured", "file": _write(tmp_path / "a.csv", x, 0 * x)}}
+    )
+
+
+def test_positions_in_millimetres_are_refused_naming_the_column(tmp_path):
+    x = np.linspace(0.0, 48_000.0, 4801)  # mm, not m
+    file = _write(tmp_path / "mm.csv", x, np.zeros(x.size))
+    _refused({"kind": "measured", "file": file}, "position_m looks like millimetres")
+
+
+def test_a_named_pipe_as_the_profile_file_is_refused_without_opening_it(tmp_path):
+    import os
+
+    fifo = tmp_path / "pipe.csv"
+    os.mkfifo(fifo)  # opening it for reading would block until a writer comes
+    _refused({"kind": "measured", "file": str(fifo)}, "is not a regular file")
+    _refused({"kind": "measured", "file": str(tmp_path)}, "is not a regular file")

@@ -21,6 +21,7 @@ import functools
 import hashlib
 import math
 import os
+import stat
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -64,6 +65,8 @@ MAX_LEVEL_DB = 60.0
 # (π/32)²/2 ≈ 0.5 % of the shortest component's amplitude, far less for the longer ones).
 SAMPLES_PER_SHORTEST_WAVELENGTH = 32
 MIN_SCALE, MAX_SCALE = 1e-6, 100.0
+# A profile reaching this many rail lengths is read in the wrong unit (mm for m).
+MM_LIKE_FACTOR = 100.0
 MAX_SEED = 2**32 - 1
 
 
@@ -271,10 +274,20 @@ def _read_table(key: tuple[str, int, int]) -> tuple[np.ndarray, np.ndarray, str]
 
 def read_measured(path: str, length_m: float) -> tuple[np.ndarray, np.ndarray, str]:
     """A measured profile's (position m, dip m, sha256), checked: `ValueError` naming
-    `params.profile.file` for a missing file, NaNs, positions that do not increase, or
-    a profile that does not cover the rail."""
+    `params.profile.file` for a missing or non-regular file, NaNs, positions that do
+    not increase, a profile that does not cover the rail, or one that goes on past it
+    by more than one sample (a run would use only its first `length_m`)."""
     if not isinstance(path, str) or not path:
         raise ValueError("params.profile.file must name a CSV or Parquet file (kind: measured)")
+    try:
+        mode = os.stat(path).st_mode
+    except OSError as error:
+        raise ValueError(f"params.profile.file = {path!r}: {error.strerror}") from None
+    if not stat.S_ISREG(mode):  # a named pipe would block the reader (and `snakemake -n`)
+        raise ValueError(
+            f"params.profile.file = {path!r} is not a regular file (a directory, a named "
+            "pipe or a device); give a CSV or Parquet file"
+        )
     try:
         key = _file_key(path)
     except OSError as error:
@@ -293,6 +306,19 @@ def read_measured(path: str, length_m: float) -> tuple[np.ndarray, np.ndarray, s
     if x[0] > 1e-6 or x[-1] < length_m - 1e-6:
         raise ValueError(
             f"{where} covers {x[0]:g}-{x[-1]:g} m; it must cover the rail, 0-{length_m:g} m"
+        )
+    if np.count_nonzero(x > length_m + 1e-6) > 1:  # more than the sample just past L
+        unit = (
+            " (position_m looks like millimetres: it must be in metres)"
+            if x[-1] > MM_LIKE_FACTOR * length_m
+            else ""
+        )
+        raise ValueError(
+            f"{where} covers {x[0]:g}-{x[-1]:g} m, and a run uses only its first "
+            f"{length_m:g} m (rail.length_m = {length_m:g}){unit}; to use the rest, set "
+            f"rail.length_m to at least {x[-1]:g} m (a whole number of sleeper bays; a "
+            "longer rail takes more steps: raise max_steps), or cut the file into pieces of "
+            f"{length_m:g} m, each starting at position_m 0"
         )
     return x, dip, digest
 
