@@ -115,7 +115,7 @@ BAD_INPUTS = [
     (vehicle, "parameters.speed_kmh.max", DELETE, "'max' is a required property"),
     # wrong types
     (vehicle, "shard_size", "ten", "config shard_size = 'ten': 'ten' is not of type 'integer'"),
-    (vehicle, "parameters.depth_mm.min", "0", "parameters.depth_mm.min = '0' was read as a"),
+    (vehicle, "parameters.depth_mm.min", [0.0], "parameters.depth_mm.min = [0.0]: [0.0] is not"),
     (vehicle, "designs.sobol.second_order", "yes", "designs.sobol.second_order = 'yes'"),
     (vehicle, "outputs", "dynamic_factor", "config outputs = 'dynamic_factor': "),
     # out of range for the schema, names not known
@@ -283,12 +283,6 @@ BAD_INPUTS = [
     (vehicle, "parameters.depth_mm.min", "1e", "config parameters.depth_mm.min = '1e': '1e' is"),
     (vehicle, "parameters.depth_mm.max", "inf", "config parameters.depth_mm.max = 'inf': 'inf'"),
     (vehicle, "parameters.depth_mm.max", "nan", "config parameters.depth_mm.max = 'nan': 'nan'"),
-    (
-        vehicle,
-        "parameters.depth_mm.max",
-        "5",
-        "depth_mm.max = '5' was read as a string, not a number; unquote",
-    ),
     (vehicle, "parameters.depth_mm.max", "1_0.0", "config parameters.depth_mm.max = '1_0.0'"),
     (vehicle, "parameters.depth_mm.max", ".inf", "config parameters.depth_mm.max = inf must be"),
     (vehicle, "base.speed_kmh", "1e999", "config base.speed_kmh = inf must be a finite number"),
@@ -887,3 +881,80 @@ def test_a_rail_length_of_no_whole_number_of_bays_is_refused_in_a_study(where, v
         config["designs"]["morris"] = {"trajectories": 2}
     with pytest.raises(ConfigError, match=re.escape(message)):
         validated(config)
+
+
+# ------------------------------------- issue 25: integer settings, quoted numbers
+
+
+def _integer_paths(schema: dict, node: dict, path: tuple = ()) -> list[tuple]:
+    """Every key the schema types `integer` alone (its `$ref`s followed), as a path."""
+    if "$ref" in node:
+        target = schema
+        for part in node["$ref"].removeprefix("#/").split("/"):
+            target = target[part]
+        node = {**target, **{k: v for k, v in node.items() if k != "$ref"}}
+    kind = node.get("type", [])
+    kinds = set(kind if isinstance(kind, list) else [kind])
+    if "integer" in kinds and "number" not in kinds:
+        return [path]
+    found = []
+    for key, sub in node.get("properties", {}).items():
+        found += _integer_paths(schema, sub, (*path, key))
+    for alternative in node.get("anyOf", []) + node.get("oneOf", []):
+        found += _integer_paths(schema, alternative, path)
+    return found
+
+
+def _nested(path: tuple, value) -> dict:
+    out = value
+    for key in reversed(path):
+        out = {key: out}
+    return out
+
+
+def test_every_integer_setting_written_as_a_float_is_refused_in_one_line():
+    import yaml
+
+    schema = yaml.safe_load(Path(SCHEMA).read_text())
+    paths = _integer_paths(schema, schema)
+    named = {".".join(p) for p in paths}
+    assert {"designs.sobol.n", "designs.sobol.until.max_n", "designs.sobol.seed",
+            "designs.surrogate.seed", "designs.morris.trajectories", "designs.surrogate.n",
+            "designs.surrogate.degree", "shard_size", "budget.max_steps",
+            "calibration.samples", "fixed.discretisation.elements_per_bay"} <= named  # fmt: skip
+    for path in paths:
+        with pytest.raises(ConfigError) as error:
+            with_yaml12_numbers(_nested(path, 8.0), SCHEMA)
+        assert str(error.value) == (
+            f"config {'.'.join(path)} = 8.0 is a float; an integer is wanted here: write its "
+            "digits (8), without a decimal point or exponent"
+        )
+        assert with_yaml12_numbers(_nested(path, "8"), SCHEMA) == _nested(path, 8)
+
+
+@pytest.mark.parametrize(
+    ("key", "value"),
+    [("designs.sobol.n", 8.0), ("designs.sobol.seed", 1.0), ("designs.morris.trajectories", 4.0),
+     ("shard_size", 40.0)],
+)  # fmt: skip
+def test_integral_floats_in_a_whole_study_are_one_line_not_a_traceback(key, value):
+    config = vehicle()
+    node = config
+    *parents, last = key.split(".")
+    for part in parents:
+        node = node[part]
+    node[last] = value
+    with pytest.raises(ConfigError, match=re.escape(f"config {key} = {value!r} is a float")):
+        validated(config)
+
+
+def test_a_quoted_number_reads_as_the_number_in_any_key():
+    """YAML 1.1 (Snakemake's reader) gives `5e-1` as a string, so a string is read as the
+    number YAML 1.2 reads (quoted or not, int or float) wherever the schema wants one."""
+    config = vehicle()
+    config["parameters"]["depth_mm"]["max"] = "5"
+    config["base"]["depth_mm"] = "5e-1"
+    config["designs"]["sobol"]["n"] = "8"
+    raw = validated(config)
+    assert raw["parameters"]["depth_mm"]["max"] == 5 and raw["base"]["depth_mm"] == 0.5
+    assert raw["designs"]["sobol"]["n"] == 8

@@ -4,6 +4,8 @@ its value and what is allowed."""
 
 from __future__ import annotations
 
+import math
+import re
 from pathlib import Path
 
 import yaml
@@ -20,7 +22,9 @@ def with_yaml12_numbers(config: dict, schema) -> dict:
     """`config` (changed in place) with every string where `schema` (a dict, or the path
     of workflow/schemas/config.schema.yaml) wants a number and
     YAML 1.2 reads a float (`5.0e6`, `1e-3`) made that float, as YAML 1.2 would have
-    read it; anything else is left for the schema to refuse. Inside the free-form
+    read it (a decimal integer too, quoted or not); a key the schema types `integer`
+    takes digits only and refuses a float such as `8.0` in one line (`_integer`);
+    anything else is left for the schema to refuse. Inside the free-form
     `fixed.params` groups every such string is converted (their string fields hold
     names). Refuses an alias bomb first (`check_config_size`)."""
     check_config_size(config)
@@ -47,11 +51,16 @@ def _types(schema: dict) -> list:
     return kind if isinstance(kind, list) else [kind]
 
 
-def _numbers(value, schema: dict, root: dict):
+def _numbers(value, schema: dict, root: dict, path: tuple = ()):
     schemas = _resolved(schema, root)
+    kinds = {kind for s in schemas for kind in _types(s)}
+    if "integer" in kinds and "number" not in kinds:
+        return _integer(value, path)
     if isinstance(value, str):
-        if any("number" in _types(s) for s in schemas):
+        if "number" in kinds:
             number = yaml12_float(value)
+            if number is None and YAML12_DECIMAL_INT.fullmatch(value):
+                return int(value)  # quoted or not, a number is read as YAML 1.2 reads it
             return value if number is None else number
         return value
     if isinstance(value, dict):
@@ -59,13 +68,35 @@ def _numbers(value, schema: dict, root: dict):
             for s in schemas:
                 sub = _property_schema(s, key)
                 if sub is not None:
-                    value[key] = _numbers(item, sub, root)
+                    value[key] = _numbers(item, sub, root, (*path, key))
                     break
     elif isinstance(value, list):
         for s in schemas:
             if isinstance(s.get("items"), dict):
-                value[:] = [_numbers(item, s["items"], root) for item in value]
+                value[:] = [
+                    _numbers(item, s["items"], root, (*path, i)) for i, item in enumerate(value)
+                ]
                 break
+    return value
+
+
+# A decimal integer as YAML 1.2 writes it (`5`, `-3`, `+7`): its digits, nothing else.
+YAML12_DECIMAL_INT = re.compile(r"[-+]?[0-9]+")
+
+
+def _integer(value, path: tuple):
+    """A setting the schema types `integer`: its digits, quoted or not, as an int; a
+    float (`8.0`, which JSON Schema would count as an integer and the code would not) is
+    refused in one line naming the key. Anything else is left for the schema."""
+    if isinstance(value, str) and YAML12_DECIMAL_INT.fullmatch(value):
+        return int(value)
+    if isinstance(value, float):
+        where = f" {'.'.join(map(str, path))}" if path else ""
+        digits = f" ({int(value)})" if math.isfinite(value) and value.is_integer() else ""
+        raise ConfigError(
+            f"config{where} = {value!r} is a float; an integer is wanted here: write its "
+            f"digits{digits}, without a decimal point or exponent"
+        )
     return value
 
 
