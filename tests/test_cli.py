@@ -355,3 +355,16 @@ def test_a_measured_profile_runs_without_depth_or_wavelength(tmp_path, capsys):
     assert "--depth-mm is required with the harmonic profile" in capsys.readouterr().err
     assert main(["simulate", "--speed-kmh", "100", "--depth-mm", "0.5"]) == 2
     assert "--depth-mm 0.5 needs --wavelength-m" in capsys.readouterr().err
+
+
+def test_receptance_to_a_file_that_refuses_the_write_is_one_line(capsys, monkeypatch):
+    """/proc/version passes the checks as root (os.access says writable) and fails the
+    write itself (EIO): an error line, not an OSError traceback."""
+
+    def refused(*args, **kwargs):
+        raise OSError(5, "Input/output error")
+
+    monkeypatch.setattr(pd.DataFrame, "to_csv", refused)
+    assert main(["receptance", "--out", "/tmp/r.csv", "--points", "5"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == "corrugation: error: --out /tmp/r.csv: Input/output error"

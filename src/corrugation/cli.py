@@ -210,6 +210,11 @@ def model_parameters(args: argparse.Namespace) -> ModelParameters:
     return ModelParameters.from_dict(merged_overrides(overrides, split_row(named)[1]))
 
 
+def _reason(error: OSError) -> str:
+    text = str(error).splitlines()[0] if str(error) else type(error).__name__
+    return error.strerror or text
+
+
 def _corrugation_problem(args: argparse.Namespace, params: ModelParameters) -> str | None:
     """Which of --depth-mm and --wavelength-m is missing, or None: the depth on a
     harmonic profile (the corrugation is then the only excitation; 0 is a smooth rail),
@@ -282,6 +287,9 @@ def _main(argv: list[str] | None) -> int:
     except ValueError as error:
         print(f"corrugation: error: {error}", file=sys.stderr)
         return 2
+    except OSError as error:  # a target the checks let through that refuses the write
+        print(f"corrugation: error: --out {args.out}: {_reason(error)}", file=sys.stderr)
+        return 2
     problem = _corrugation_problem(args, params)
     if problem is not None:
         print(f"corrugation: error: {problem}", file=sys.stderr)
@@ -311,7 +319,13 @@ def _main(argv: list[str] | None) -> int:
         print(f"corrugation: simulation failed: {error}", file=sys.stderr)
         return 1
     if args.history:
-        result.history.to_parquet(args.history, index=False)
+        try:
+            result.history.to_parquet(args.history, index=False)
+        except OSError as error:
+            print(
+                f"corrugation: error: --history {args.history}: {_reason(error)}", file=sys.stderr
+            )
+            return 2
     if args.json:
         print(json.dumps(result.metrics))
     else:

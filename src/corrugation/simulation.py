@@ -117,6 +117,13 @@ def simulate(
     bays = params.rail.whole_bays_problem()
     if bays is not None:
         raise ValueError(bays)
+    if discretisation == "paper" and params.profile.has_background:
+        raise ValueError(
+            f"discretisation = 'paper' with params.profile.kind = {params.profile.kind!r}: "
+            "the paper's 5 ms step does not resolve a roughness background (bands down to "
+            "11.1 mm); use discretisation 'converged' (it refines the step for the "
+            "background) or an explicit step"
+        )
     if solver not in SOLVERS:
         raise ValueError(f"solver = {solver!r} is unknown; allowed: {', '.join(SOLVERS)}")
     check_run_size(scenario, discretisation, params, budget, history=history)

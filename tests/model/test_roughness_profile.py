@@ -279,3 +279,15 @@ def test_a_named_pipe_as_the_profile_file_is_refused_without_opening_it(tmp_path
     os.mkfifo(fifo)  # opening it for reading would block until a writer comes
     _refused({"kind": "measured", "file": str(fifo)}, "is not a regular file")
     _refused({"kind": "measured", "file": str(tmp_path)}, "is not a regular file")
+
+
+def test_a_user_spectrum_of_only_bands_below_the_contact_filter_is_refused():
+    _refused(
+        {"kind": "spectrum", "spectrum": "user", "bands": [[10, 5.0], [8, 4.0]]},
+        "holds only bands shorter than the contact filter's 12.5 mm band",
+    )
+
+
+def test_a_background_under_the_papers_step_is_refused():
+    with pytest.raises(ValueError, match="the paper's 5 ms step does not resolve"):
+        simulate(Scenario(), "paper", params={"profile": {"kind": "spectrum"}})

@@ -958,3 +958,16 @@ def test_a_quoted_number_reads_as_the_number_in_any_key():
     raw = validated(config)
     assert raw["parameters"]["depth_mm"]["max"] == 5 and raw["base"]["depth_mm"] == 0.5
     assert raw["designs"]["sobol"]["n"] == 8
+
+
+def test_a_background_under_the_papers_step_is_refused_in_a_study():
+    config = _smooth_grid(**{"profile.kind": ["harmonic", "spectrum"]})
+    with pytest.raises(ConfigError, match="fixed.discretisation = 'paper' with profile.kind "):
+        validated(config)
+
+
+def test_robust_indices_without_a_design_they_use_are_refused():
+    config = _smooth_grid()
+    config["robust_indices"] = True
+    with pytest.raises(ConfigError, match="add designs.sobol or designs.surrogate"):
+        validated(config)

@@ -151,6 +151,13 @@ class ProfileParameters:
                     f"params.profile.spectrum = {self.spectrum!r} is unknown; allowed: "
                     f"{', '.join(SPECTRA)}"
                 )
+            if not spectrum_bands(self):
+                raise ValueError(
+                    f"params.profile.bands = {self.bands!r:.60} holds only bands shorter than "
+                    f"the contact filter's {CONTACT_FILTER_BAND_MM:g} mm band, where the "
+                    "background stops: it would be empty; give bands of "
+                    f"{CONTACT_FILTER_BAND_MM:g} mm and longer"
+                )
             for index, level in spectrum_bands(self):
                 if abs(level) > MAX_LEVEL_DB:
                     raise ValueError(

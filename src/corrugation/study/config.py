@@ -88,6 +88,7 @@ def check_config(config: dict) -> None:
     _check_names(config)
     if config["model"] == "vehicle_track":
         _check_unused(config, params)
+        _check_background_step(config, params)
     _check_ranges(config)
     _check_designs(config)
     _check_histories(config)
@@ -395,6 +396,20 @@ def _check_measured_file_factor(config: dict) -> None:
             )
 
 
+def _check_background_step(config: dict, params: ModelParameters) -> None:
+    """A roughness background under `discretisation: paper`: its 5 ms step resolves
+    nothing of the background (bands down to 11.1 mm), so the runs would be the paper's
+    step over a profile it cannot see; refused (the converged rule refines the step)."""
+    kinds = _choice_values(config, params, "profile", "kind") - {"harmonic"}
+    if kinds and config["fixed"]["discretisation"] == "paper":
+        raise ConfigError(
+            f"config fixed.discretisation = 'paper' with profile.kind {', '.join(sorted(kinds))}: "
+            "the paper's 5 ms step does not resolve a roughness background (bands down to "
+            "11.1 mm); use discretisation: converged (it refines the step for the "
+            "background) or an explicit step"
+        )
+
+
 def _check_unused(config: dict, params: ModelParameters) -> None:
     """A model parameter the config sets that no run of the study uses is refused (a
     study that varied it would report the index of a factor that changes nothing).
@@ -524,6 +539,13 @@ def _check_designs(config: dict) -> None:
                 "speed_kmh: the critical-speed stage finds each wavelength's worst speed on "
                 "the grid; add e.g. speed_kmh: [50.0, 100.0, 150.0, 200.0]"
             )
+    if config.get("robust_indices") and not {"sobol", "surrogate"} & set(designs):
+        given = ", ".join(designs) or "none"
+        raise ConfigError(
+            "config robust_indices = true: the delta and PAWN indices are computed on the "
+            f"sobol or surrogate design's runs, and this study's designs are {given}; add "
+            "designs.sobol or designs.surrogate, or remove robust_indices"
+        )
     if "grid" in designs:
         for name, values in designs["grid"]["factors"].items():
             if len(set(values)) != len(values):
