@@ -287,6 +287,8 @@ def _main(argv: list[str] | None) -> int:
     except ValueError as error:
         print(f"corrugation: error: {error}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # the reader of stdout stopped: `main` ends quietly
+        raise
     except OSError as error:  # a target the checks let through that refuses the write
         print(f"corrugation: error: --out {args.out}: {_reason(error)}", file=sys.stderr)
         return 2
