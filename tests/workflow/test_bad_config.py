@@ -156,15 +156,13 @@ def test_numbers_as_yaml_1_2_writes_them_run_a_dry_run(workdir):
     """`5.0e6`, `1e-1`, `2e+2` are strings to YAML 1.1 (Snakemake): read as numbers, the
     plan is the one of the same study written with dots."""
     config = vehicle_config(fixed={"discretisation": "paper", "params": {}})
-    config["fixed"]["params"] = {"supports": {"ballast_stiffness_n_per_m": 5.0e6}}
+    config["fixed"]["params"] = {"supports": {"stiffness_n_per_m": 5.0e6}}
     config["parameters"]["depth_mm"] = {"min": 0.1, "max": 1.0}
     plain = yaml.safe_dump(config)
-    written = plain.replace(
-        "ballast_stiffness_n_per_m: 5000000.0", "ballast_stiffness_n_per_m: 5.0e6"
-    )
+    written = plain.replace("stiffness_n_per_m: 5000000.0", "stiffness_n_per_m: 5.0e6")
     written = written.replace("min: 0.1", "min: 1e-1").replace("max: 200.0", "max: 2e+2")
     assert yaml.safe_load(written)["fixed"]["params"]["supports"] == {
-        "ballast_stiffness_n_per_m": "5.0e6"  # what Snakemake's YAML hands the workflow
+        "stiffness_n_per_m": "5.0e6"  # what Snakemake's YAML hands the workflow
     }
     plans = []
     for text in (written, plain):
