@@ -149,3 +149,11 @@ def test_an_odd_number_of_bays_puts_the_mid_rail_output_on_the_sleeper_before_th
     assert 0.0 < result.metrics["rail_disp_mid_max_mm"] < 10.0
     default = build_system(ModelParameters(), Scenario(), 7, "linear")
     assert default.mid_dof == 2 * default.mesh.node_at(24.0)  # the default's L/2, as before
+
+
+def test_receptance_refuses_unused_fields_too():
+    from corrugation import receptance
+
+    params = ModelParameters(supports=SupportParameters(pad_stiffness_n_per_m=2e8))
+    with pytest.raises(ValueError, match="does nothing unless supports.model is two_layer"):
+        receptance([100.0], "sleeper", params)

@@ -132,6 +132,9 @@ def receptance(frequencies_hz, at: str = "midspan", params: ModelParameters | No
     """
     params = params or ModelParameters()
     params.validate()
+    unused = params.unused_settings()  # a pad stiffness on single-layer supports, ...
+    if unused:
+        raise ValueError(unused[0])
     try:
         freqs = np.atleast_1d(np.asarray(frequencies_hz, dtype=float))
     except (TypeError, ValueError):
