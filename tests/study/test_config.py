@@ -868,7 +868,14 @@ def test_profile_file_as_an_oat_level_says_where_it_can_vary(tmp_path):
 @pytest.mark.parametrize(
     ("where", "value", "message"),
     [
-        ("grid", [30.6, 200.0], "config: rail.length_m = 200 is 333.333 sleeper bays"),
+        (
+            "grid",
+            [30.6, 200.0],
+            "config designs.grid.factors.rail.length_m: rail.length_m = 200 is 333.333 sleeper "
+            "bays of rail.sleeper_spacing_m = 0.6 m; it must be a whole number of bays: the "
+            "nearest are 199.8 and 200.4 m",
+        ),
+        ("fixed", 48.3, "config fixed.params.rail.length_m: rail.length_m = 48.3 is 80.5"),
         ("parameters", {"min": 30.0, "max": 48.0}, "a sampled rail.length_m is a whole number"),
     ],
 )
@@ -876,6 +883,8 @@ def test_a_rail_length_of_no_whole_number_of_bays_is_refused_in_a_study(where, v
     config = _smooth_grid()
     if where == "grid":
         config["designs"]["grid"]["factors"]["rail.length_m"] = value
+    elif where == "fixed":
+        config["fixed"]["params"] = {"rail": {"length_m": value}}
     else:
         config["parameters"] = {"rail.length_m": value}
         config["designs"]["morris"] = {"trajectories": 2}

@@ -464,20 +464,27 @@ def _check_whole_bays(config: dict, params: ModelParameters) -> None:
                     "designs.grid.factors or designs.oat.levels with whole numbers of bays"
                 )
 
-    def given(name: str) -> list:
+    def given(name: str) -> list[tuple[str, float]]:
+        """(config key, value) of every value the study gives `name`."""
         group, _, field = name.partition(".")
-        values = [config["base"].get(name, getattr(getattr(params, group), field))]
+        if name in config["base"]:
+            values = [(f"base.{name}", config["base"][name])]
+        else:
+            fixed = field in (config["fixed"]["params"].get(group) or {})
+            where = f"fixed.params.{name}" if fixed else ""  # "": the default
+            values = [(where, getattr(getattr(params, group), field))]
         for where, names in named_inputs(config).items():
             if name in names and where != "base":
-                values += list(names[name])
+                values += [(f"{where}.{name}", value) for value in names[name]]
         return values
 
-    for length in given(RAIL_LENGTH):
-        for spacing in given(SLEEPER_SPACING):
+    for length_at, length in given(RAIL_LENGTH):
+        for spacing_at, spacing in given(SLEEPER_SPACING):
             rail = replace(params.rail, length_m=float(length), sleeper_spacing_m=float(spacing))
             problem = rail.whole_bays_problem()
             if problem is not None:
-                raise ConfigError(f"config: {problem.removeprefix('params.')}")
+                where = " and ".join(w for w in (length_at, spacing_at) if w) or "fixed.params"
+                raise ConfigError(f"config {where}: {problem.removeprefix('params.')}")
 
 
 def _check_ranges(config: dict) -> None:
