@@ -844,6 +844,7 @@ def _profile_file(tmp_path, name: str = "p.csv") -> str:
 def test_profile_file_as_a_grid_factor_infers_the_measured_kind(tmp_path, fixed_kind):
     files = [_profile_file(tmp_path, "a.csv"), _profile_file(tmp_path, "b.csv")]
     config = _smooth_grid(**{"profile.file": files})
+    config["fixed"]["discretisation"] = "converged"  # a background needs it
     if fixed_kind:
         config["fixed"]["params"] = {"profile": {"kind": fixed_kind}}
     raw = validated(config)
