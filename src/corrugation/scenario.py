@@ -299,8 +299,9 @@ class ModelParameters:
 
     def without_unused(self, contact: str | None = None) -> ModelParameters:
         """The same parameters with every field that does nothing in their run set back
-        to its default: the same run (`identity` leaves such fields out), for a study
-        whose runs ignore a field some other of its runs use."""
+        to its default: the same run (`identity` leaves such fields out; under the Hertz
+        law `contact.linear_stiffness_n_per_m` only starts the contact's Newton
+        iteration), for a study whose runs ignore a field some other of its runs use."""
         defaults = ModelParameters()
         groups = {}
         for group in fields(self):
