@@ -981,3 +981,12 @@ def test_robust_indices_without_a_design_they_use_are_refused():
     config["robust_indices"] = True
     with pytest.raises(ConfigError, match="add designs.sobol or designs.surrogate"):
         validated(config)
+
+
+def test_a_setting_one_variant_uses_is_kept_in_the_others():
+    config = _smooth_grid()
+    config["fixed"]["params"] = {"supports": {"pad_stiffness_n_per_m": 2e8}}
+    layered = {"fixed": {"params": {"supports": {"model": "two_layer"}}}}
+    validated(copy.deepcopy(config) | {"variants": {"single": {}, "layered": layered}})
+    with pytest.raises(ConfigError, match=r"does nothing: .* \(in variants.single\)"):
+        validated(config | {"variants": {"single": {}, "soft": {"base": {"speed_kmh": 80.0}}}})

@@ -68,11 +68,12 @@ RESERVED_STUDY_NAMES = ("cache",)
 MAX_CONFIG_INT = 2**53
 
 
-def check_config(config: dict) -> None:
+def check_config(config: dict, used_in_variants: frozenset = frozenset()) -> None:
     """Raise `ConfigError` for the first problem a schema cannot catch.
 
     `config` must already have passed the schema (with its defaults filled). A study
-    with `variants` is checked as each of its variants.
+    with `variants` is checked as each of its variants (`used_in_variants`: the model
+    parameters, (group, field), that some variant's runs use).
     """
     check_config_size(config)
     _check_finite_numbers(config, "config")
@@ -87,7 +88,7 @@ def check_config(config: dict) -> None:
     params = model_parameters(config)
     _check_names(config)
     if config["model"] == "vehicle_track":
-        _check_unused(config, params)
+        _check_unused(config, params, used_in_variants)
         _check_background_step(config, params)
     _check_ranges(config)
     _check_designs(config)
@@ -110,7 +111,12 @@ def _check_variants(config: dict) -> None:
             f"({', '.join(config['variants'])}): the samples would mix the variants' runs; "
             "calibrate each setting in a study of its own (its fixed settings, no variants)"
         )
-    for name, one in variant_configs(config).items():
+    variants = variant_configs(config)
+    used = set()
+    if config["model"] == "vehicle_track":
+        for one in variants.values():
+            used |= _used_fields(one)  # a field one variant uses may do nothing in another
+    for name, one in variants.items():
         single = [d for d in SINGLE_SETTING_DESIGNS if d in one["designs"]]
         if single:
             raise ConfigError(
@@ -118,7 +124,9 @@ def _check_variants(config: dict) -> None:
                 "with variants (its indices assume one setting); run it as its own study"
             )
         try:
-            check_config({k: v for k, v in one.items() if k != "paper_check"})  # the study's
+            check_config(  # the study's, with the fields its other variants use
+                {k: v for k, v in one.items() if k != "paper_check"}, frozenset(used)
+            )
         except ConfigError as error:
             raise ConfigError(f"{error} (in variants.{name})") from None
 
@@ -410,26 +418,48 @@ def _check_background_step(config: dict, params: ModelParameters) -> None:
         )
 
 
-def _check_unused(config: dict, params: ModelParameters) -> None:
+def _check_unused(config: dict, params: ModelParameters, used_elsewhere=frozenset()) -> None:
     """A model parameter the config sets that no run of the study uses is refused (a
     study that varied it would report the index of a factor that changes nothing).
     One that some runs use is kept (a grid over `supports.model` with the pad's
-    stiffness fixed): the other runs leave it at its default (`without_unused`)."""
+    stiffness fixed, or another variant that uses it: `used_elsewhere`, (group, field)
+    pairs): the other runs leave it at its default (`without_unused`)."""
+    for key, message in _unused_fields(config, params):
+        if key not in used_elsewhere:
+            raise ConfigError(message)
+
+
+def _used_fields(config: dict) -> set[tuple[str, str]]:
+    """(group, field) of the model parameters the study (a variant) sets and uses."""
+    try:
+        params = model_parameters(config)
+    except ConfigError:
+        return set()  # reported when the variant is checked
+    unused = {key for key, _ in _unused_fields(config, params)}
+    return {(group, field) for _, group, field, _ in _set_fields(config)} - unused
+
+
+def _unused_fields(config: dict, params: ModelParameters) -> list[tuple[tuple[str, str], str]]:
+    """((group, field), the one-line reason) of every model parameter the config sets
+    and no run of the study uses."""
     contact = config["fixed"]["contact"]
     set_fields = _set_fields(config)
     given = {(group, field) for _, group, field, _ in set_fields}
+    found = []
     for where, group, field, value in set_fields:
         for choice, needed in ACTS_ONLY_WHEN.get((group, field), ()):
             values = _choice_values(config, params, group, choice)
             if needed not in values:
                 shown = ", ".join(sorted(map(str, values)))
-                raise ConfigError(
+                message = (
                     f"config {where} = {short(value, 40)} does nothing: it acts only with "
                     f"{group}.{choice}: {needed}, and every run of this study has "
                     f"{group}.{choice} {shown}; set {group}.{choice}: {needed} (in "
                     f"fixed.params, or as a factor with {needed} among its values), or "
                     f"leave {group}.{field} out"
                 )
+                found.append(((group, field), message))
+                break
         laws = CONTACT_LAW_FIELDS.get(field, ()) if group == "contact" else ()
         linear_given = ("contact", "linear_stiffness_n_per_m") in given
         if laws and (
@@ -441,11 +471,13 @@ def _check_unused(config: dict, params: ModelParameters) -> None:
                 if contact in laws
                 else f"it acts only under the {' or '.join(laws)} contact law"
             )
-            raise ConfigError(
+            message = (
                 f"config {where} = {short(value, 40)} does nothing under fixed.contact "
                 f"{contact} ({why}); choose the contact law that uses it, or leave "
                 f"contact.{field} out"
             )
+            found.append(((group, field), message))
+    return found
 
 
 RAIL_LENGTH, SLEEPER_SPACING = "rail.length_m", "rail.sleeper_spacing_m"
