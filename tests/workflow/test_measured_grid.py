@@ -1,6 +1,6 @@
 """A grid over measured profiles' files plans through Snakemake beside a fixed
-`profile.kind: measured` (`profile.kind: [measured]` joins the grid), and a named pipe as the file is refused in a
-dry run instead of hanging it."""
+`profile.kind: measured` (`profile.kind: [measured]` joins the grid), and a named pipe
+as the file is refused in a dry run instead of hanging it."""
 
 from __future__ import annotations
 
