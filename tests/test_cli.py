@@ -281,3 +281,90 @@ def test_a_reader_that_stops_early_gets_no_traceback():
     stderr = proc.stderr.read()
     assert proc.wait(timeout=120) == 0
     assert "Traceback" not in stderr and "BrokenPipeError" not in stderr
+
+
+# ---------------------------------------------- issue 25: settings that do nothing, refused
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (
+            ["--param", "profile.file=stretch_200m.csv"],
+            "params.profile.file = 'stretch_200m.csv' does nothing unless profile.kind is "
+            "measured (it is harmonic): set profile.kind: measured",
+        ),
+        (["--param", "profile.scale=2"], "params.profile.scale = 2.0 does nothing unless"),
+        (
+            ["--param", "supports.pad_stiffness_n_per_m=2e8"],
+            "does nothing unless supports.model is two_layer (it is single)",
+        ),
+        (
+            ["--supports-model", "two_layer", "--param", "supports.stiffness_n_per_m=2e7"],
+            "does nothing unless supports.model is single (it is two_layer)",
+        ),
+        (["--param", "rail.shear_coefficient=0.4"], "does nothing unless rail.theory"),
+        (
+            ["--contact", "hertz", "--param", "contact.linear_stiffness_n_per_m=1e9"],
+            "does nothing under the hertz contact law",
+        ),
+    ],
+)
+def test_a_param_the_run_does_not_use_is_one_line(args, message, capsys, no_solve):
+    assert main([*NOMINAL, *args]) == 2  # before the run (no_solve)
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("corrugation: error: ") and message in err
+    assert err.count("\n") == 0
+
+
+def test_a_rail_length_off_the_bays_names_the_field_and_the_lengths_that_work(capsys, no_solve):
+    assert main([*NOMINAL, "--param", "rail.length_m=200", "--max-steps", "1e7"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0
+    assert "params.rail.length_m = 200 is 333.333 sleeper bays" in err
+    assert "the nearest are 199.8 and 200.4 m" in err
+
+
+def _profile_csv(path, length_m: float, step_m: float = 0.01, scale: float = 1.0) -> str:
+    import numpy as np
+
+    x = np.arange(0.0, length_m + step_m / 2, step_m)
+    dip = 0.02 * np.sin(2 * np.pi * x / 0.05)
+    pd.DataFrame({"position_m": scale * x, "dip_mm": dip}).to_csv(path, index=False)
+    return str(path)
+
+
+def test_a_profile_longer_than_the_rail_says_how_much_a_run_uses(tmp_path, capsys, no_solve):
+    file = _profile_csv(tmp_path / "stretch_200m.csv", 200.0, step_m=0.05)
+    args = ["--param", "profile.kind=measured", "--param", f"profile.file={file}"]
+    assert main([*NOMINAL, "--contact", "hertz", *args]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0
+    assert "covers 0-200 m, and a run uses only its first 48 m (rail.length_m = 48)" in err
+    assert "set rail.length_m to at least 200 m" in err and "cut the file into pieces" in err
+
+
+def test_a_measured_profile_runs_without_depth_or_wavelength(tmp_path, capsys):
+    file = _profile_csv(tmp_path / "p.csv", 30.0)
+    args = ["simulate", "--speed-kmh", "100", "--contact", "hertz", "--json"]
+    params = ["--param", "profile.kind=measured", "--param", f"profile.file={file}"]
+    assert main([*args, *params, "--param", "rail.length_m=30"]) == 0
+    metrics = json.loads(capsys.readouterr().out)
+    assert metrics["dynamic_factor"] > 1.0
+    assert main(["simulate", "--speed-kmh", "100"]) == 2  # harmonic: the depth is needed
+    assert "--depth-mm is required with the harmonic profile" in capsys.readouterr().err
+    assert main(["simulate", "--speed-kmh", "100", "--depth-mm", "0.5"]) == 2
+    assert "--depth-mm 0.5 needs --wavelength-m" in capsys.readouterr().err
+
+
+def test_receptance_to_a_file_that_refuses_the_write_is_one_line(capsys, monkeypatch):
+    """/proc/version passes the checks as root (os.access says writable) and fails the
+    write itself (EIO): an error line, not an OSError traceback."""
+
+    def refused(*args, **kwargs):
+        raise OSError(5, "Input/output error")
+
+    monkeypatch.setattr(pd.DataFrame, "to_csv", refused)
+    assert main(["receptance", "--out", "/tmp/r.csv", "--points", "5"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == "corrugation: error: --out /tmp/r.csv: Input/output error"

@@ -23,7 +23,7 @@ from corrugation.scenario import (
 from corrugation.solver.discretisation import DEFAULT_BUDGET
 from corrugation.solver.metrics import METRIC_NAMES
 from corrugation.solver.receptance import FREQUENCY_RANGE_HZ, MAX_FREQUENCIES
-from corrugation.study.factors import is_factor, row_parameters, split_row
+from corrugation.study.factors import is_factor, merged_overrides, split_row
 
 __all__ = ["main"]
 
@@ -47,11 +47,15 @@ def _parser() -> argparse.ArgumentParser:
     sim.add_argument(
         "--depth-mm",
         type=float,
-        required=True,
-        help="corrugation depth, peak to trough, mm (>= 0; 0 is a smooth rail)",
+        default=None,
+        help="corrugation depth, peak to trough, mm (>= 0; 0 is a smooth rail); optional "
+        "with a roughness background (profile.kind spectrum or measured): 0 by default",
     )
     sim.add_argument(
-        "--wavelength-m", type=float, required=True, help="corrugation wavelength, m (> 0)"
+        "--wavelength-m",
+        type=float,
+        default=None,
+        help="corrugation wavelength, m (> 0); needed only with a depth > 0",
     )
     sim.add_argument(
         "--axle-load-t",
@@ -203,7 +207,26 @@ def model_parameters(args: argparse.Namespace) -> ModelParameters:
             raise ValueError(
                 f"{flag} {chosen} contradicts --param {name}={named[name]}; give one of them"
             )
-    return row_parameters(overrides, split_row(named)[1])
+    return ModelParameters.from_dict(merged_overrides(overrides, split_row(named)[1]))
+
+
+def _reason(error: OSError) -> str:
+    text = str(error).splitlines()[0] if str(error) else type(error).__name__
+    return error.strerror or text
+
+
+def _corrugation_problem(args: argparse.Namespace, params: ModelParameters) -> str | None:
+    """Which of --depth-mm and --wavelength-m is missing, or None: the depth on a
+    harmonic profile (the corrugation is then the only excitation; 0 is a smooth rail),
+    a wavelength whenever the depth is > 0; a background may carry the excitation alone."""
+    if args.depth_mm is None and not params.profile.has_background:
+        return (
+            "--depth-mm is required with the harmonic profile (0 for a smooth rail); it is "
+            "optional with a background (--param profile.kind=spectrum or measured)"
+        )
+    if args.depth_mm and args.wavelength_m is None:
+        return f"--depth-mm {args.depth_mm:g} needs --wavelength-m (the corrugation's wavelength)"
+    return None
 
 
 def _receptance_table(args: argparse.Namespace, params: ModelParameters):
@@ -264,11 +287,21 @@ def _main(argv: list[str] | None) -> int:
     except ValueError as error:
         print(f"corrugation: error: {error}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # the reader of stdout stopped: `main` ends quietly
+        raise
+    except OSError as error:  # a target the checks let through that refuses the write
+        print(f"corrugation: error: --out {args.out}: {_reason(error)}", file=sys.stderr)
+        return 2
+    problem = _corrugation_problem(args, params)
+    if problem is not None:
+        print(f"corrugation: error: {problem}", file=sys.stderr)
+        return 2
     from corrugation.simulation import SimulationError, simulate  # numba loads only here
 
     scenario = Scenario(
-        depth_mm=args.depth_mm,
-        wavelength_m=args.wavelength_m,
+        depth_mm=0.0 if args.depth_mm is None else args.depth_mm,
+        # with no corrugation the wavelength acts nowhere: the Scenario's default stands
+        wavelength_m=Scenario.wavelength_m if args.wavelength_m is None else args.wavelength_m,
         axle_load_t=args.axle_load_t,
         speed_kmh=args.speed_kmh,
     )
@@ -288,7 +321,13 @@ def _main(argv: list[str] | None) -> int:
         print(f"corrugation: simulation failed: {error}", file=sys.stderr)
         return 1
     if args.history:
-        result.history.to_parquet(args.history, index=False)
+        try:
+            result.history.to_parquet(args.history, index=False)
+        except OSError as error:
+            print(
+                f"corrugation: error: --history {args.history}: {_reason(error)}", file=sys.stderr
+            )
+            return 2
     if args.json:
         print(json.dumps(result.metrics))
     else:

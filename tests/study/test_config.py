@@ -115,7 +115,7 @@ BAD_INPUTS = [
     (vehicle, "parameters.speed_kmh.max", DELETE, "'max' is a required property"),
     # wrong types
     (vehicle, "shard_size", "ten", "config shard_size = 'ten': 'ten' is not of type 'integer'"),
-    (vehicle, "parameters.depth_mm.min", "0", "parameters.depth_mm.min = '0' was read as a"),
+    (vehicle, "parameters.depth_mm.min", [0.0], "parameters.depth_mm.min = [0.0]: [0.0] is not"),
     (vehicle, "designs.sobol.second_order", "yes", "designs.sobol.second_order = 'yes'"),
     (vehicle, "outputs", "dynamic_factor", "config outputs = 'dynamic_factor': "),
     # out of range for the schema, names not known
@@ -283,12 +283,6 @@ BAD_INPUTS = [
     (vehicle, "parameters.depth_mm.min", "1e", "config parameters.depth_mm.min = '1e': '1e' is"),
     (vehicle, "parameters.depth_mm.max", "inf", "config parameters.depth_mm.max = 'inf': 'inf'"),
     (vehicle, "parameters.depth_mm.max", "nan", "config parameters.depth_mm.max = 'nan': 'nan'"),
-    (
-        vehicle,
-        "parameters.depth_mm.max",
-        "5",
-        "depth_mm.max = '5' was read as a string, not a number; unquote",
-    ),
     (vehicle, "parameters.depth_mm.max", "1_0.0", "config parameters.depth_mm.max = '1_0.0'"),
     (vehicle, "parameters.depth_mm.max", ".inf", "config parameters.depth_mm.max = inf must be"),
     (vehicle, "base.speed_kmh", "1e999", "config base.speed_kmh = inf must be a finite number"),
@@ -454,7 +448,7 @@ parameters:
 base: {depth_mm: 5e-1, wavelength_m: 0.2, axle_load_t: 14.875, speed_kmh: 1e2}
 outputs: [dynamic_factor]
 designs:
-  oat: {levels: {depth_mm: [0.0, 1e0], supports.ballast_stiffness_n_per_m: [5.0e6, 2e7]}}
+  oat: {levels: {depth_mm: [0.0, 1e0], rail.second_moment_m4: [2.0e-5, 3e-5]}}
   grid: {factors: {wavelength_m: [2e-1, 1.0], speed_kmh: [50.0, 1e2]}}
 histories:
   - {name: h, depth_mm: 0.0, wavelength_m: 2e-1, axle_load_t: 14.875, speed_kmh: 1e2}
@@ -479,7 +473,7 @@ def test_yaml_1_2_floats_are_numbers_wherever_the_schema_wants_one():
         "speed_kmh": 100.0,
     }
     levels = config["designs"]["oat"]["levels"]
-    assert levels == {"depth_mm": [0.0, 1.0], "supports.ballast_stiffness_n_per_m": [5e6, 2e7]}
+    assert levels == {"depth_mm": [0.0, 1.0], "rail.second_moment_m4": [2e-5, 3e-5]}
     assert config["designs"]["grid"]["factors"] == {
         "wavelength_m": [0.2, 1.0],
         "speed_kmh": [50.0, 100.0],
@@ -520,16 +514,14 @@ def test_three_spellings_of_a_number_give_the_same_design_and_run_ids():
 
     def design(spelling):
         config = vehicle()
-        config["designs"] = {
-            "oat": {"levels": {"supports.ballast_stiffness_n_per_m": [spelling, 2.0e7]}}
-        }
-        config["fixed"] = {"params": {"supports": {"stiffness_n_per_m": spelling}}}
+        config["designs"] = {"oat": {"levels": {"vehicle.wheelset_mass_kg": [spelling, 1400.0]}}}
+        config["fixed"] = {"params": {"vehicle": {"bogie_pitch_inertia_kg_m2": spelling}}}
         config["histories"] = []
         return build_design(as_spec(validated(config)))
 
-    first = design("5.0e6")
-    assert first["supports.ballast_stiffness_n_per_m"].iloc[0] == 5e6
-    for spelling in ("5.0e+6", 5000000.0):
+    first = design("5.0e2")
+    assert first["vehicle.wheelset_mass_kg"].iloc[0] == 500.0
+    for spelling in ("5.0e+2", 500.0):
         other = design(spelling)
         assert other.equals(first)
         assert list(other["run_id"]) == list(first["run_id"])
@@ -597,10 +589,15 @@ def test_an_explicit_step_and_the_memory_budget_read_yaml_1_2_floats_but_integer
 
 
 # Issue 14 (7.4): the corner checks are linear in the number of varied model parameters.
+# On a Timoshenko rail over two-layer supports, where most fields act (a study refuses a
+# factor its runs do not use).
+SCREENED_MODEL = {"rail": {"theory": "timoshenko"}, "supports": {"model": "two_layer"}}
 SCREENED = [
     name
     for name in PLAUSIBLE_RANGES
     if factor_value(name, ModelParameters()) is not None  # contact.linear_stiffness: None
+    and ModelParameters.from_dict(SCREENED_MODEL).unused_reason(*name.split(".")) is None
+    and name not in ("rail.length_m", "rail.sleeper_spacing_m")  # whole bays: not sampled
 ]
 
 
@@ -608,7 +605,7 @@ def screening(n_params: int) -> dict:
     """A Morris screening of the four inputs and `n_params` model parameters, each ±10 %."""
     config = copy.deepcopy(vehicle())
     config["designs"] = {"morris": {"trajectories": 4}}
-    config["fixed"] = {"discretisation": "paper"}
+    config["fixed"] = {"discretisation": "paper", "params": copy.deepcopy(SCREENED_MODEL)}
     for name in SCREENED[:n_params]:
         value = factor_value(name, ModelParameters())
         config["parameters"][name] = {"min": 0.9 * value, "max": 1.1 * value}
@@ -679,8 +676,13 @@ def with_ranges(config: dict, ranges: dict) -> dict:
     return config
 
 
+def short_rail(config: dict) -> dict:
+    """`config` on a 34.2 m rail (57 bays): 13.2 m of travel."""
+    config["fixed"]["params"]["rail"]["length_m"] = 34.2
+    return config
+
+
 SHORT_TRAVEL = {
-    "rail.length_m": {"min": 34.0, "max": 48.0},
     "vehicle.half_bogie_distance_m": {"min": 6.25, "max": 10.0},
     "vehicle.half_wheelbase_m": {"min": 1.25, "max": 3.0},
 }
@@ -693,12 +695,12 @@ HEAVY_RUNNING_GEAR = {
 @pytest.mark.parametrize(
     ("config", "message"),
     [
-        # 34 m of rail leaves 13 m of travel; 10 m bogie centres alone 5.5, a 3 m wheelbase
-        # alone 9.5, both 2 m: only the joint corner is refused
+        # 34.2 m of rail leaves 13.2 m of travel; 10 m bogie centres alone 5.7, a 3 m
+        # wheelbase alone 9.7, both 2.2 m: only the joint corner is refused
         (
-            with_ranges(screening(0), SHORT_TRAVEL),
+            short_rail(with_ranges(screening(0), SHORT_TRAVEL)),
             "parameters.vehicle.half_bogie_distance_m = 10.0, parameters.vehicle."
-            "half_wheelbase_m = 3.0: rail length_m = 34.0 leaves 2.00 m of travel",
+            "half_wheelbase_m = 3.0: rail length_m = 34.2 leaves 2.20 m of travel",
         ),
         # heavy bogies or heavy wheelsets alone leave a car body at 10 t; both do not
         (
@@ -728,7 +730,7 @@ def test_each_parameter_alone_at_its_worst_passes():
     one_heavy = {k: v for k, v in HEAVY_RUNNING_GEAR.items() if "bogie" in k}
     validated(with_ranges(screening(0), one_heavy))
     no_wheelbase = {k: v for k, v in SHORT_TRAVEL.items() if "wheelbase" not in k}
-    validated(with_ranges(screening(0), no_wheelbase))
+    validated(short_rail(with_ranges(screening(0), no_wheelbase)))
 
 
 def test_more_variants_than_the_limit_are_refused_in_one_line_at_once():
@@ -746,3 +748,245 @@ def test_more_variants_than_the_limit_are_refused_in_one_line_at_once():
     assert str(caught.value) == "config variants: 5000 entries; at most 100 allowed (the schema)"
     config["variants"] = dict(list(config["variants"].items())[:100])
     validated(config)  # the limit itself passes
+
+
+# ------------------------------------- issue 25: settings no run uses; profile.file a factor
+
+
+def _smooth_grid(**factors) -> dict:
+    config = vehicle()
+    config["designs"] = {"grid": {"factors": {"speed_kmh": [50.0, 100.0], **factors}}}
+    config["parameters"] = {}
+    config["histories"] = []
+    config["fixed"] = {"discretisation": "paper"}
+    return config
+
+
+def _with_fixed(config: dict, params: dict) -> dict:
+    config["fixed"]["params"] = params
+    return config
+
+
+@pytest.mark.parametrize(
+    ("config", "message"),
+    [
+        (
+            _with_fixed(_smooth_grid(), {"profile": {"file": "p.csv"}}),
+            "config fixed.params.profile.file = 'p.csv' does nothing: it acts only with "
+            "profile.kind: measured, and every run of this study has profile.kind harmonic",
+        ),
+        (
+            _with_fixed(_smooth_grid(), {"supports": {"pad_stiffness_n_per_m": 2e8}}),
+            "config fixed.params.supports.pad_stiffness_n_per_m = 200000000.0 does nothing",
+        ),
+        (
+            _smooth_grid(**{"profile.scale": [0.5, 2.0]}),
+            "config designs.grid.factors.profile.scale = [0.5, 2.0] does nothing: it acts only "
+            "with profile.kind: measured",
+        ),
+        (
+            _smooth_grid(**{"supports.ballast_stiffness_n_per_m": [5e6, 2e7]}),
+            "supports.model: two_layer, and every run of this study has supports.model single",
+        ),
+        (
+            _with_fixed(
+                _smooth_grid(**{"supports.stiffness_n_per_m": [5e6, 2e7]}),
+                {"supports": {"model": "two_layer"}},
+            ),
+            "acts only with supports.model: single",
+        ),
+        (
+            _smooth_grid(**{"rail.area_m2": [0.006, 0.008]}),
+            "acts only with rail.theory: timoshenko",
+        ),
+        (
+            _with_fixed(_smooth_grid(), {"contact": {"linear_stiffness_n_per_m": 1e9}})
+            | {
+                "fixed": {
+                    "contact": "hertz",
+                    "discretisation": "paper",
+                    "params": {"contact": {"linear_stiffness_n_per_m": 1e9}},
+                }
+            },
+            "does nothing under fixed.contact hertz",
+        ),  # fmt: skip
+    ],
+)
+def test_a_setting_no_run_of_the_study_uses_is_refused(config, message):
+    with pytest.raises(ConfigError, match=re.escape(message)) as error:
+        validated(config)
+    assert "\n" not in str(error.value)
+
+
+def test_a_setting_some_runs_of_the_study_use_is_kept():
+    """A grid over the support model with the pad's stiffness fixed: the single-layer runs
+    leave it at its default (the same runs as without it)."""
+    config = _smooth_grid(**{"supports.model": ["single", "two_layer"]})
+    config["fixed"]["params"] = {"supports": {"pad_stiffness_n_per_m": 2e8}}
+    spec = as_spec(validated(config))
+    from corrugation.study.design import build_design
+
+    design = build_design(spec)
+    plain = _smooth_grid(**{"supports.model": ["single", "two_layer"]})
+    plain_design = build_design(as_spec(validated(plain)))
+    single = design["supports.model"] == "single"
+    assert list(design.loc[single, "run_id"]) == list(plain_design.loc[single, "run_id"])
+    assert set(design.loc[~single, "run_id"]).isdisjoint(plain_design["run_id"])
+
+
+def _profile_file(tmp_path, name: str = "p.csv") -> str:
+    path = tmp_path / name
+    path.write_text("position_m,dip_mm\n0,0\n24,0.01\n48,0\n")
+    return str(path)
+
+
+@pytest.mark.parametrize("fixed_kind", [None, "measured"])
+def test_profile_file_as_a_grid_factor_infers_the_measured_kind(tmp_path, fixed_kind):
+    files = [_profile_file(tmp_path, "a.csv"), _profile_file(tmp_path, "b.csv")]
+    config = _smooth_grid(**{"profile.file": files})
+    config["fixed"]["discretisation"] = "converged"  # a background needs it
+    if fixed_kind:
+        config["fixed"]["params"] = {"profile": {"kind": fixed_kind}}
+    raw = validated(config)
+    assert raw["designs"]["grid"]["factors"]["profile.kind"] == ["measured"]
+    from corrugation.study.design import build_design
+
+    design = build_design(as_spec(raw))
+    assert set(design["profile.kind"]) == {"measured"}
+    assert set(design["profile.file"]) == set(files)
+    assert validated(copy.deepcopy(raw)) == raw  # inferred once: the same in every job
+
+
+def test_profile_file_as_an_oat_level_says_where_it_can_vary(tmp_path):
+    config = vehicle()
+    config["fixed"] = {"params": {"profile": {"kind": "measured"}}}
+    config["designs"] = {"oat": {"levels": {"profile.file": [_profile_file(tmp_path)]}}}
+    config["parameters"], config["histories"] = {}, []
+    with pytest.raises(ConfigError, match="varies only in designs.grid.factors"):
+        validated(config)
+
+
+@pytest.mark.parametrize(
+    ("where", "value", "message"),
+    [
+        (
+            "grid",
+            [30.6, 200.0],
+            "config designs.grid.factors.rail.length_m: rail.length_m = 200 is 333.333 sleeper "
+            "bays of rail.sleeper_spacing_m = 0.6 m; it must be a whole number of bays: the "
+            "nearest are 199.8 and 200.4 m",
+        ),
+        ("fixed", 48.3, "config fixed.params.rail.length_m: rail.length_m = 48.3 is 80.5"),
+        ("parameters", {"min": 30.0, "max": 48.0}, "a sampled rail.length_m is a whole number"),
+    ],
+)
+def test_a_rail_length_of_no_whole_number_of_bays_is_refused_in_a_study(where, value, message):
+    config = _smooth_grid()
+    if where == "grid":
+        config["designs"]["grid"]["factors"]["rail.length_m"] = value
+    elif where == "fixed":
+        config["fixed"]["params"] = {"rail": {"length_m": value}}
+    else:
+        config["parameters"] = {"rail.length_m": value}
+        config["designs"]["morris"] = {"trajectories": 2}
+    with pytest.raises(ConfigError, match=re.escape(message)):
+        validated(config)
+
+
+# ------------------------------------- issue 25: integer settings, quoted numbers
+
+
+def _integer_paths(schema: dict, node: dict, path: tuple = ()) -> list[tuple]:
+    """Every key the schema types `integer` alone (its `$ref`s followed), as a path."""
+    if "$ref" in node:
+        target = schema
+        for part in node["$ref"].removeprefix("#/").split("/"):
+            target = target[part]
+        node = {**target, **{k: v for k, v in node.items() if k != "$ref"}}
+    kind = node.get("type", [])
+    kinds = set(kind if isinstance(kind, list) else [kind])
+    if "integer" in kinds and "number" not in kinds:
+        return [path]
+    found = []
+    for key, sub in node.get("properties", {}).items():
+        found += _integer_paths(schema, sub, (*path, key))
+    for alternative in node.get("anyOf", []) + node.get("oneOf", []):
+        found += _integer_paths(schema, alternative, path)
+    return found
+
+
+def _nested(path: tuple, value) -> dict:
+    out = value
+    for key in reversed(path):
+        out = {key: out}
+    return out
+
+
+def test_every_integer_setting_written_as_a_float_is_refused_in_one_line():
+    import yaml
+
+    schema = yaml.safe_load(Path(SCHEMA).read_text())
+    paths = _integer_paths(schema, schema)
+    named = {".".join(p) for p in paths}
+    assert {"designs.sobol.n", "designs.sobol.until.max_n", "designs.sobol.seed",
+            "designs.surrogate.seed", "designs.morris.trajectories", "designs.surrogate.n",
+            "designs.surrogate.degree", "shard_size", "budget.max_steps",
+            "calibration.samples", "fixed.discretisation.elements_per_bay"} <= named  # fmt: skip
+    for path in paths:
+        with pytest.raises(ConfigError) as error:
+            with_yaml12_numbers(_nested(path, 8.0), SCHEMA)
+        assert str(error.value) == (
+            f"config {'.'.join(path)} = 8.0 is a float; an integer is wanted here: write its "
+            "digits (8), without a decimal point or exponent"
+        )
+        assert with_yaml12_numbers(_nested(path, "8"), SCHEMA) == _nested(path, 8)
+
+
+@pytest.mark.parametrize(
+    ("key", "value"),
+    [("designs.sobol.n", 8.0), ("designs.sobol.seed", 1.0), ("designs.morris.trajectories", 4.0),
+     ("shard_size", 40.0)],
+)  # fmt: skip
+def test_integral_floats_in_a_whole_study_are_one_line_not_a_traceback(key, value):
+    config = vehicle()
+    node = config
+    *parents, last = key.split(".")
+    for part in parents:
+        node = node[part]
+    node[last] = value
+    with pytest.raises(ConfigError, match=re.escape(f"config {key} = {value!r} is a float")):
+        validated(config)
+
+
+def test_a_quoted_number_reads_as_the_number_in_any_key():
+    """YAML 1.1 (Snakemake's reader) gives `5e-1` as a string, so a string is read as the
+    number YAML 1.2 reads (quoted or not, int or float) wherever the schema wants one."""
+    config = vehicle()
+    config["parameters"]["depth_mm"]["max"] = "5"
+    config["base"]["depth_mm"] = "5e-1"
+    config["designs"]["sobol"]["n"] = "8"
+    raw = validated(config)
+    assert raw["parameters"]["depth_mm"]["max"] == 5 and raw["base"]["depth_mm"] == 0.5
+    assert raw["designs"]["sobol"]["n"] == 8
+
+
+def test_a_background_under_the_papers_step_is_refused_in_a_study():
+    config = _smooth_grid(**{"profile.kind": ["harmonic", "spectrum"]})
+    with pytest.raises(ConfigError, match="fixed.discretisation = 'paper' with profile.kind "):
+        validated(config)
+
+
+def test_robust_indices_without_a_design_they_use_are_refused():
+    config = _smooth_grid()
+    config["robust_indices"] = True
+    with pytest.raises(ConfigError, match="add designs.sobol or designs.surrogate"):
+        validated(config)
+
+
+def test_a_setting_one_variant_uses_is_kept_in_the_others():
+    config = _smooth_grid()
+    config["fixed"]["params"] = {"supports": {"pad_stiffness_n_per_m": 2e8}}
+    layered = {"fixed": {"params": {"supports": {"model": "two_layer"}}}}
+    validated(copy.deepcopy(config) | {"variants": {"single": {}, "layered": layered}})
+    with pytest.raises(ConfigError, match=r"does nothing: .* \(in variants.single\)"):
+        validated(config | {"variants": {"single": {}, "soft": {"base": {"speed_kmh": 80.0}}}})

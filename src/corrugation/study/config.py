@@ -12,10 +12,11 @@ from __future__ import annotations
 
 import math
 import re
+from dataclasses import replace
 
 from corrugation.names import MODEL_INPUTS
 from corrugation.roughness import BAND_EDGE_FACTOR, force_band_centre_hz, force_band_outputs
-from corrugation.scenario import ModelParameters
+from corrugation.scenario import ACTS_ONLY_WHEN, CONTACT_LAW_FIELDS, ModelParameters
 from corrugation.solver.discretisation import (
     F_SYSTEM_HZ,
     PAPER_DT_S,
@@ -67,11 +68,12 @@ RESERVED_STUDY_NAMES = ("cache",)
 MAX_CONFIG_INT = 2**53
 
 
-def check_config(config: dict) -> None:
+def check_config(config: dict, used_in_variants: frozenset = frozenset()) -> None:
     """Raise `ConfigError` for the first problem a schema cannot catch.
 
     `config` must already have passed the schema (with its defaults filled). A study
-    with `variants` is checked as each of its variants.
+    with `variants` is checked as each of its variants (`used_in_variants`: the model
+    parameters, (group, field), that some variant's runs use).
     """
     check_config_size(config)
     _check_finite_numbers(config, "config")
@@ -82,8 +84,12 @@ def check_config(config: dict) -> None:
     if config.get("variants"):
         _check_variants(config)
         return
+    _check_measured_file_factor(config)
     params = model_parameters(config)
     _check_names(config)
+    if config["model"] == "vehicle_track":
+        _check_unused(config, params, used_in_variants)
+        _check_background_step(config, params)
     _check_ranges(config)
     _check_designs(config)
     _check_histories(config)
@@ -93,6 +99,7 @@ def check_config(config: dict) -> None:
         points = _box_points(config)
         _check_limits(config, points)
         _check_budget(config, params, points)
+        _check_whole_bays(config, params)
 
 
 def _check_variants(config: dict) -> None:
@@ -104,7 +111,12 @@ def _check_variants(config: dict) -> None:
             f"({', '.join(config['variants'])}): the samples would mix the variants' runs; "
             "calibrate each setting in a study of its own (its fixed settings, no variants)"
         )
-    for name, one in variant_configs(config).items():
+    variants = variant_configs(config)
+    used = set()
+    if config["model"] == "vehicle_track":
+        for one in variants.values():
+            used |= _used_fields(one)  # a field one variant uses may do nothing in another
+    for name, one in variants.items():
         single = [d for d in SINGLE_SETTING_DESIGNS if d in one["designs"]]
         if single:
             raise ConfigError(
@@ -112,7 +124,9 @@ def _check_variants(config: dict) -> None:
                 "with variants (its indices assume one setting); run it as its own study"
             )
         try:
-            check_config({k: v for k, v in one.items() if k != "paper_check"})  # the study's
+            check_config(  # the study's, with the fields its other variants use
+                {k: v for k, v in one.items() if k != "paper_check"}, frozenset(used)
+            )
         except ConfigError as error:
             raise ConfigError(f"{error} (in variants.{name})") from None
 
@@ -345,6 +359,166 @@ def _check_factor(config: dict, where: str, name: str, fixed_params: dict) -> No
         )
 
 
+def _choice_values(config: dict, params: ModelParameters, group: str, choice: str) -> set:
+    """Every value the choice field `group.choice` takes in some run of the study: its
+    grid values, its oat levels, and its base (or fixed) value where a run takes it."""
+    name = f"{group}.{choice}"
+    designs = config["designs"]
+    grid = designs.get("grid", {}).get("factors", {})
+    values = set(grid.get(name, []))
+    values |= set(designs.get("oat", {}).get("levels", {}).get(name, []))
+    others = set(designs) - {"grid"} or "calibration" in config or config["histories"]
+    if name not in grid or others:
+        values.add(config["base"].get(name, getattr(getattr(params, group), choice)))
+    return values
+
+
+def _set_fields(config: dict) -> list[tuple[str, str, str, object]]:
+    """(where, group, field, value) of every model parameter the config sets: in
+    fixed.params and as a factor (its first value)."""
+    out = []
+    for group, values in (config["fixed"]["params"] or {}).items():
+        for field, value in (values or {}).items():
+            out.append((f"fixed.params.{group}.{field}", group, field, value))
+    for where, names in named_inputs(config).items():
+        for name, spec in names.items():
+            if is_factor(name):
+                group, _, field = name.partition(".")
+                out.append((f"{where}.{name}", group, field, spec))
+    return out
+
+
+def _check_measured_file_factor(config: dict) -> None:
+    """`profile.file` as a factor beside `fixed.params.profile.kind: measured` outside a
+    grid (a grid's is inferred, `settings.infer_profile_kind`): the fixed parameters
+    would have no file; say what to write instead."""
+    profile = (config["fixed"]["params"] or {}).get("profile") or {}
+    if profile.get("kind") != "measured" or "file" in profile:
+        return
+    for where, names in named_inputs(config).items():
+        if "profile.file" in names:
+            raise ConfigError(
+                f"config {where}.profile.file: a measured profile's file varies only in "
+                "designs.grid.factors (profile.kind: [measured] is then inferred); move "
+                "profile.file there, or give fixed.params.profile.file"
+            )
+
+
+def _check_background_step(config: dict, params: ModelParameters) -> None:
+    """A roughness background under `discretisation: paper`: its 5 ms step resolves
+    nothing of the background (bands down to 11.1 mm), so the runs would be the paper's
+    step over a profile it cannot see; refused (the converged rule refines the step)."""
+    kinds = _choice_values(config, params, "profile", "kind") - {"harmonic"}
+    if kinds and config["fixed"]["discretisation"] == "paper":
+        raise ConfigError(
+            f"config fixed.discretisation = 'paper' with profile.kind {', '.join(sorted(kinds))}: "
+            "the paper's 5 ms step does not resolve a roughness background (bands down to "
+            "11.1 mm); use discretisation: converged (it refines the step for the "
+            "background) or an explicit step"
+        )
+
+
+def _check_unused(config: dict, params: ModelParameters, used_elsewhere=frozenset()) -> None:
+    """A model parameter the config sets that no run of the study uses is refused (a
+    study that varied it would report the index of a factor that changes nothing).
+    One that some runs use is kept (a grid over `supports.model` with the pad's
+    stiffness fixed, or another variant that uses it: `used_elsewhere`, (group, field)
+    pairs): the other runs leave it at its default (`without_unused`)."""
+    for key, message in _unused_fields(config, params):
+        if key not in used_elsewhere:
+            raise ConfigError(message)
+
+
+def _used_fields(config: dict) -> set[tuple[str, str]]:
+    """(group, field) of the model parameters the study (a variant) sets and uses."""
+    try:
+        params = model_parameters(config)
+    except ConfigError:
+        return set()  # reported when the variant is checked
+    unused = {key for key, _ in _unused_fields(config, params)}
+    return {(group, field) for _, group, field, _ in _set_fields(config)} - unused
+
+
+def _unused_fields(config: dict, params: ModelParameters) -> list[tuple[tuple[str, str], str]]:
+    """((group, field), the one-line reason) of every model parameter the config sets
+    and no run of the study uses."""
+    contact = config["fixed"]["contact"]
+    set_fields = _set_fields(config)
+    given = {(group, field) for _, group, field, _ in set_fields}
+    found = []
+    for where, group, field, value in set_fields:
+        for choice, needed in ACTS_ONLY_WHEN.get((group, field), ()):
+            values = _choice_values(config, params, group, choice)
+            if needed not in values:
+                shown = ", ".join(sorted(map(str, values)))
+                message = (
+                    f"config {where} = {short(value, 40)} does nothing: it acts only with "
+                    f"{group}.{choice}: {needed}, and every run of this study has "
+                    f"{group}.{choice} {shown}; set {group}.{choice}: {needed} (in "
+                    f"fixed.params, or as a factor with {needed} among its values), or "
+                    f"leave {group}.{field} out"
+                )
+                found.append(((group, field), message))
+                break
+        laws = CONTACT_LAW_FIELDS.get(field, ()) if group == "contact" else ()
+        linear_given = ("contact", "linear_stiffness_n_per_m") in given
+        if laws and (
+            contact not in laws
+            or (field == "hertz_coefficient_m_per_n23" and contact == "linear" and linear_given)
+        ):
+            why = (
+                "contact.linear_stiffness_n_per_m is given"
+                if contact in laws
+                else f"it acts only under the {' or '.join(laws)} contact law"
+            )
+            message = (
+                f"config {where} = {short(value, 40)} does nothing under fixed.contact "
+                f"{contact} ({why}); choose the contact law that uses it, or leave "
+                f"contact.{field} out"
+            )
+            found.append(((group, field), message))
+    return found
+
+
+RAIL_LENGTH, SLEEPER_SPACING = "rail.length_m", "rail.sleeper_spacing_m"
+
+
+def _check_whole_bays(config: dict, params: ModelParameters) -> None:
+    """Every rail of the study a whole number of sleeper bays (the mesh's nodes are its
+    sleepers): a sampled length or spacing is refused (it would be one only by chance),
+    and every given length with every given spacing must make one."""
+    for where, names in named_inputs(config).items():
+        for name in (RAIL_LENGTH, SLEEPER_SPACING):
+            if name in names and where.endswith("parameters"):
+                raise ConfigError(
+                    f"config {where}.{name}: a sampled {name} is a whole number of sleeper "
+                    "bays only by chance (the mesh needs one); vary it in "
+                    "designs.grid.factors or designs.oat.levels with whole numbers of bays"
+                )
+
+    def given(name: str) -> list[tuple[str, float]]:
+        """(config key, value) of every value the study gives `name`."""
+        group, _, field = name.partition(".")
+        if name in config["base"]:
+            values = [(f"base.{name}", config["base"][name])]
+        else:
+            fixed = field in (config["fixed"]["params"].get(group) or {})
+            where = f"fixed.params.{name}" if fixed else ""  # "": the default
+            values = [(where, getattr(getattr(params, group), field))]
+        for where, names in named_inputs(config).items():
+            if name in names and where != "base":
+                values += [(f"{where}.{name}", value) for value in names[name]]
+        return values
+
+    for length_at, length in given(RAIL_LENGTH):
+        for spacing_at, spacing in given(SLEEPER_SPACING):
+            rail = replace(params.rail, length_m=float(length), sleeper_spacing_m=float(spacing))
+            problem = rail.whole_bays_problem()
+            if problem is not None:
+                where = " and ".join(w for w in (length_at, spacing_at) if w) or "fixed.params"
+                raise ConfigError(f"config {where}: {problem.removeprefix('params.')}")
+
+
 def _check_ranges(config: dict) -> None:
     for name, spec in config["parameters"].items():
         lo, hi = spec["min"], spec["max"]
@@ -404,6 +578,13 @@ def _check_designs(config: dict) -> None:
                 "speed_kmh: the critical-speed stage finds each wavelength's worst speed on "
                 "the grid; add e.g. speed_kmh: [50.0, 100.0, 150.0, 200.0]"
             )
+    if config.get("robust_indices") and not {"sobol", "surrogate"} & set(designs):
+        given = ", ".join(designs) or "none"
+        raise ConfigError(
+            "config robust_indices = true: the delta and PAWN indices are computed on the "
+            f"sobol or surrogate design's runs, and this study's designs are {given}; add "
+            "designs.sobol or designs.surrogate, or remove robust_indices"
+        )
     if "grid" in designs:
         for name, values in designs["grid"]["factors"].items():
             if len(set(values)) != len(values):
