@@ -171,11 +171,72 @@ def test_failed_sobol_runs_allowed_drop_their_blocks(ishigami_results):
         assert abs(row["value"] - truth[_key(row)]) <= max(row["conf_95"], 0.01)
 
 
-def test_non_finite_output_counts_as_failed(ishigami_results):
-    broken = ishigami_results.copy()
-    broken.loc[9, "y"] = np.inf
-    with pytest.raises(IncompleteDesignError, match="1 of"):
-        sobol_table(broken, ISHIGAMI, ["y"], second_order=True, seed=SEED)
+def _two_outputs(n_base: int, second_order: bool = True) -> pd.DataFrame:
+    unit = sobol_sample.sample(
+        unit_problem(ISHIGAMI), n_base, calc_second_order=second_order, scramble=True, seed=SEED
+    )
+    x = from_unit(unit, ISHIGAMI)
+    y = np.sin(x.x1) + A * np.sin(x.x2) ** 2 + B * x.x3**4 * np.sin(x.x1)
+    return results_like("sobol", x, {"y": y, "band": y + x.x3})
+
+
+def test_a_value_not_finite_in_one_output_leaves_the_others_as_they_were():
+    # A force band too narrow for the record is NaN in ok runs: no failure, and no
+    # other output's indices may change; the band's use its own finite blocks.
+    results = _two_outputs(64)
+    clean = sobol_table(results, ISHIGAMI, ["y", "band"], second_order=True, seed=SEED)
+    broken = results.copy()
+    broken.loc[[3, 4, 17, 200], "band"] = np.nan  # blocks 0, 0, 2 and 25 of 8 rows
+    broken.loc[300, "band"] = np.inf  # block 37
+    table = sobol_table(broken, ISHIGAMI, ["y", "band"], second_order=True, seed=SEED)
+    pd.testing.assert_frame_equal(table[table["output"] == "y"], clean[clean["output"] == "y"])
+    band = table[table["output"] == "band"]
+    assert (band["n"] == 60).all()
+    assert (band["n_not_finite"] == 5).all() and (table["n_failed"] == 0).all()
+    assert (table["state"] == "estimated").all()
+    blocks = np.arange(len(broken)) // 8
+    finite = broken[~np.isin(blocks, [0, 2, 25, 37])]["band"].to_numpy()
+    direct = salib_sobol.analyze(
+        unit_problem(ISHIGAMI), finite, calc_second_order=True, num_resamples=500, seed=SEED
+    )
+    assert_allclose(band[band["index"] == "S1"]["value"], direct["S1"], rtol=1e-12)
+    assert_allclose(band[band["index"] == "ST"]["value"], direct["ST"], rtol=1e-12)
+
+
+def test_failed_runs_and_values_not_finite_are_counted_apart():
+    broken = _two_outputs(32)
+    broken.loc[[9], "status"] = "failed"
+    broken.loc[[9], ["y", "band"]] = np.nan
+    broken.loc[[40, 41], "band"] = np.nan
+    with pytest.raises(IncompleteDesignError, match=r"^1 of 256 Sobol runs failed"):
+        sobol_table(broken, ISHIGAMI, ["y", "band"], second_order=True, seed=SEED)
+    table = sobol_table(
+        broken, ISHIGAMI, ["y", "band"], second_order=True, seed=SEED, allow_incomplete=True
+    )
+    assert (table["n_failed"] == 1).all()
+    by_output = table.groupby("output")[["n", "n_not_finite"]].first()
+    assert by_output.loc["y"].tolist() == [31, 0]
+    assert by_output.loc["band"].tolist() == [30, 2]
+
+
+def test_convergence_uses_each_outputs_finite_blocks():
+    results = _two_outputs(64, second_order=False)
+    results.loc[[0, 5], "band"] = np.nan  # blocks 0 and 1 of 5 rows
+    table = sobol_convergence_table(
+        results, ISHIGAMI, ["y", "band"], second_order=False, seed=SEED
+    )
+    n = table.groupby("output")["n"].unique()
+    assert n["y"].tolist() == [8, 16, 32, 64]
+    assert n["band"].tolist() == [6, 14, 30, 62]
+
+
+def test_an_output_never_finite_is_marked_not_estimated():
+    results = _two_outputs(16).assign(band=np.nan)
+    table = sobol_table(results, ISHIGAMI, ["y", "band"], second_order=True, seed=SEED)
+    band = table[table["output"] == "band"]
+    assert (band["state"] == "too_few_finite").all() and band["value"].isna().all()
+    assert (band["n"] == 0).all() and (band["n_not_finite"] == len(results)).all()
+    assert table[table["output"] == "y"]["value"].notna().all()
 
 
 def test_sobol_layout_checked(ishigami_results):
@@ -192,6 +253,7 @@ def test_constant_output_has_undefined_indices(ishigami_results):
     table = sobol_table(flat, ISHIGAMI, ["y"], second_order=True, seed=SEED)
     assert len(table) == 9
     assert table["value"].isna().all()
+    assert (table["state"] == "constant").all()
 
 
 def test_first_order_only_design():
@@ -254,3 +316,24 @@ def test_morris_drops_trajectories_with_failed_runs(morris_results):
     assert (table["trajectories"] == 10).all()
     mu_star = table.set_index("parameter")["mu_star"]
     assert_allclose(mu_star["a"], 6.0, rtol=1e-9)
+
+
+def test_morris_analyses_each_output_on_its_finite_trajectories(morris_results):
+    results = morris_results.assign(band=2.0 * morris_results["y"])
+    clean = morris_table(results, LINEAR, ["y", "band"], num_levels=4, seed=SEED)
+    results.loc[[1, 2, 13], "band"] = np.nan  # trajectories 0, 0 and 2 of 5 rows
+    table = morris_table(results, LINEAR, ["y", "band"], num_levels=4, seed=SEED)
+    pd.testing.assert_frame_equal(table[table["output"] == "y"], clean[clean["output"] == "y"])
+    band = table[table["output"] == "band"].set_index("parameter")
+    assert (band["trajectories"] == 10).all() and (band["n_not_finite"] == 3).all()
+    assert (band["n_failed"] == 0).all() and (band["state"] == "estimated").all()
+    assert_allclose(band.loc["a", "mu_star"], 12.0, rtol=1e-9)
+
+
+def test_morris_marks_a_constant_output(morris_results):
+    table = morris_table(
+        morris_results.assign(flat=1.0), LINEAR, ["y", "flat"], num_levels=4, seed=SEED
+    )
+    flat = table[table["output"] == "flat"]
+    assert (flat["state"] == "constant").all() and (flat["mu_star"] == 0.0).all()
+    assert (table[table["output"] == "y"]["state"] == "estimated").all()

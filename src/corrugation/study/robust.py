@@ -4,7 +4,8 @@ study already has: the Sobol' sample and the surrogate's space-filling sample.
 Variance-based indices let a few extreme runs dominate a heavy-tailed output (the max
 contact force once a wheel loses contact); these read the whole output distribution
 instead. Given-data estimators: any sample of independent-looking rows will do, so no
-run is added, and a failed run is simply left out. Morris trajectories are not used:
+run is added, and a failed run is simply left out, as is, for one output, a run in which
+that output is not finite. Morris trajectories are not used:
 their inputs sit on a `levels`-point grid, which the estimators' conditioning slices
 cannot split.
 
@@ -23,7 +24,14 @@ import pandas as pd
 from scipy import stats
 
 from corrugation.study.io import read_parquet_checked, write_parquet_atomic
-from corrugation.study.sensitivity import CONF_LEVEL, failed_runs_mask, log_failures
+from corrugation.study.sensitivity import (
+    CONF_LEVEL,
+    STATE_CONSTANT,
+    STATE_ESTIMATED,
+    STATE_TOO_FEW,
+    failed_status_mask,
+    log_failures,
+)
 from corrugation.study.space import parameter_names, to_unit
 
 __all__ = [
@@ -56,13 +64,37 @@ ROBUST_COLUMNS = [
     "n_runs",
     "excess_kurtosis",
     "contact_loss_share",
+    # the ok runs of the design in which the output is not finite (left out of its
+    # indices), and whether there are indices (`sensitivity.STATES`; NaN values if not)
+    "n_not_finite",
+    "state",
 ]
+METHODS = {"delta": "delta", "pawn": "pawn_median"}  # method: its index's name
+# The fewest finite runs an output's indices are computed from: PAWN's slices need two
+# runs each.
+MIN_RUNS = 2 * PAWN_SLIDES
 
 
 def _problem(num_vars: int) -> dict:
     # SALib's delta refuses names ending in _raw, _step, ...: neutral names, our order.
     names = [f"x{j}" for j in range(num_vars)]
     return {"num_vars": num_vars, "names": names, "bounds": [[0.0, 1.0]] * num_vars}
+
+
+def _balanced_bins(x_unit: np.ndarray) -> dict[str, list[float]]:
+    """Bin edges for SALib's "balanced" δ, which it computes beside the "raw" one used
+    here and whose failure blanks both: its default of 10 equal-width bins, merged to 10
+    runs or more each, leaves too few runs per bin below about 200 runs (δ was NaN at 38
+    or 48). Edges at the quantiles of each input give `k = n // 20` (2 to 10) bins of
+    about `n / k >= 20` runs each: never merged, never too small."""
+    n, d = x_unit.shape
+    k = min(10, max(2, n // 20))
+    bins = {}
+    for j in range(d):
+        x = np.sort(x_unit[:, j])
+        cut = [(x[i * n // k - 1] + x[i * n // k]) / 2 for i in range(1, k)]
+        bins[f"x{j}"] = [c for c in cut if x[0] < c < x[-1]]
+    return {name: edges for name, edges in bins.items() if edges}
 
 
 def delta_indices(
@@ -86,6 +118,7 @@ def delta_indices(
                 conf_level=CONF_LEVEL,
                 seed=seed,
                 method="delta",
+                bins_specs=_balanced_bins(x_unit),
             )
         finally:
             np.random.set_state(state)  # noqa: NPY002
@@ -130,35 +163,58 @@ def output_diagnostics(rows: pd.DataFrame, output: str) -> dict[str, float]:
     return {"excess_kurtosis": kurtosis, "contact_loss_share": share}
 
 
+def _output_records(
+    rows: pd.DataFrame, names: list[str], parameters: dict, output: str, design: str, seed
+) -> list[dict]:
+    """One output's rows of the table, from the ok runs in which it is finite."""
+    used = rows[np.isfinite(rows[output].to_numpy(dtype=float))]
+    y = used[output].to_numpy(dtype=float)
+    common = {
+        "design": design,
+        "n_runs": len(used),
+        **output_diagnostics(used, output),
+        "n_not_finite": len(rows) - len(used),
+    }
+    if len(used) < MIN_RUNS:
+        estimates = {method: None for method in METHODS}
+        common["state"] = STATE_TOO_FEW
+    elif np.ptp(y) == 0.0:
+        estimates = {method: None for method in METHODS}
+        common["state"] = STATE_CONSTANT
+    else:
+        x_unit = to_unit(used, parameters)
+        estimates = {
+            "delta": delta_indices(x_unit, y, seed),
+            "pawn": pawn_indices(x_unit, y, seed),
+        }
+        common["state"] = STATE_ESTIMATED
+    nan = np.full(len(names), np.nan)
+    records = []
+    for method, found in estimates.items():
+        value, conf = found if found is not None else (nan, nan)
+        for j, name in enumerate(names):
+            records.append(
+                {
+                    "output": output,
+                    "parameter": name,
+                    "method": method,
+                    "index": METHODS[method],
+                    "value": float(value[j]),
+                    "conf_95": float(conf[j]),
+                    **common,
+                }
+            )
+    return records
+
+
 def _design_records(
     rows: pd.DataFrame, parameters: dict, outputs: list[str], design: str, seed: int | None
 ) -> list[dict]:
-    rows = rows[~failed_runs_mask(rows, outputs)]
+    ok = rows[~failed_status_mask(rows)]
     names = parameter_names(parameters)
-    x_unit = to_unit(rows, parameters)
     records = []
     for output in outputs:
-        y = rows[output].to_numpy(dtype=float)
-        common = {"design": design, "n_runs": len(rows), **output_diagnostics(rows, output)}
-        if len(rows) < 2 * PAWN_SLIDES or np.ptp(y) == 0.0:
-            continue  # too few runs, or a constant output: nothing to rank
-        for method, (value, conf) in {
-            "delta": delta_indices(x_unit, y, seed),
-            "pawn": pawn_indices(x_unit, y, seed),
-        }.items():
-            index = "delta" if method == "delta" else "pawn_median"
-            for j, name in enumerate(names):
-                records.append(
-                    {
-                        "output": output,
-                        "parameter": name,
-                        "method": method,
-                        "index": index,
-                        "value": float(value[j]),
-                        "conf_95": float(conf[j]),
-                        **common,
-                    }
-                )
+        records += _output_records(ok, names, parameters, output, design, seed)
     return records
 
 
@@ -170,8 +226,10 @@ def robust_table(
     seed: int | None,
     designs: tuple[str, ...] = ROBUST_DESIGNS,
 ) -> pd.DataFrame:
-    """δ and PAWN of every output, from each sampled design the results hold (ok runs
-    only), with the output's diagnostics over those runs (`output_diagnostics`)."""
+    """δ and PAWN of every output, from each sampled design the results hold (the ok
+    runs in which that output is finite), with the output's diagnostics over those runs
+    (`output_diagnostics`); an output constant over them, or with fewer than `MIN_RUNS`,
+    has NaN indices and says so in `state`."""
     records = []
     for design in designs:
         rows = results[results["design"] == design]

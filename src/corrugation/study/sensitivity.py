@@ -5,6 +5,12 @@ nothing of Snakemake. The design's rows, ordered by `design_index`, are SALib's 
 order: for Sobol' (Saltelli's scheme) one block of `2D + 2` rows per base sample
 (`A, AB_1..AB_D, BA_1..BA_D, B`), or `D + 2` without second-order indices; for Morris one
 trajectory of `D + 1` rows each.
+
+Each output is analysed on its own finite runs: a run that failed (`status != "ok"`)
+removes its block or trajectory for every output, a value that is not finite in an ok
+run (a force band too narrow for the record, documented as NaN) only for that output.
+The tables say how many of each there were (`n_failed`, `n_not_finite`) and whether the
+indices exist (`state`: `STATE_ESTIMATED`, `STATE_CONSTANT`, `STATE_TOO_FEW`).
 """
 
 from __future__ import annotations
@@ -23,13 +29,20 @@ from corrugation.study.space import parameter_names, to_unit, unit_problem
 __all__ = [
     "CONF_LEVEL",
     "NUM_RESAMPLES",
+    "STATES",
+    "STATUS_COLUMNS",
+    "STATE_CONSTANT",
+    "STATE_ESTIMATED",
+    "STATE_TOO_FEW",
     "IncompleteDesignError",
     "complete_sobol_rows",
     "design_rows",
     "failed_runs_mask",
+    "failed_status_mask",
     "group_shares",
     "log_failures",
     "morris_table",
+    "output_blocks",
     "sobol_block_size",
     "sobol_convergence_table",
     "sobol_table",
@@ -47,6 +60,14 @@ CONF_LEVEL = 0.95
 # interval's own half-width uncertain by about 7 %; 500 brings that near 3 %.
 NUM_RESAMPLES = 500
 SOBOL_COLUMNS = ["output", "index", "parameter", "parameter_2", "value", "conf_95", "n"]
+# What the indices of an output rest on, after SOBOL_COLUMNS (sobol.parquet) or
+# MORRIS_COLUMNS (morris.parquet): the runs of the design that failed, the ok runs in which
+# this output is not finite, and whether there are indices at all.
+STATUS_COLUMNS = ["n_failed", "n_not_finite", "state"]
+STATE_ESTIMATED = "estimated"
+STATE_CONSTANT = "constant"  # the same value in every run used: no ranking exists
+STATE_TOO_FEW = "too_few_finite"  # fewer than 2 blocks (1 trajectory) with finite values
+STATES = (STATE_ESTIMATED, STATE_CONSTANT, STATE_TOO_FEW)
 CONVERGENCE_COLUMNS = ["output", "index", "parameter", "n", "value", "conf_95"]
 MORRIS_COLUMNS = [
     "output",
@@ -78,7 +99,20 @@ def failed_runs_mask(rows: pd.DataFrame, outputs: list[str]) -> np.ndarray:
     if missing:
         raise ValueError(f"outputs {missing} are not columns of the results table")
     values = rows[outputs].to_numpy(dtype=float)
-    return (rows["status"].to_numpy() != "ok") | ~np.isfinite(values).all(axis=1)
+    return failed_status_mask(rows) | ~np.isfinite(values).all(axis=1)
+
+
+def failed_status_mask(rows: pd.DataFrame) -> np.ndarray:
+    """True for runs that failed (`status != "ok"`), whatever their outputs."""
+    return rows["status"].to_numpy() != "ok"
+
+
+def _not_finite(rows: pd.DataFrame, output: str) -> np.ndarray:
+    """True for the ok runs in which `output` is not finite."""
+    if output not in rows.columns:
+        raise ValueError(f"output {output!r} is not a column of the results table")
+    y = rows[output].to_numpy(dtype=float)
+    return ~failed_status_mask(rows) & ~np.isfinite(y)
 
 
 def sobol_block_size(num_vars: int, second_order: bool) -> int:
@@ -107,18 +141,22 @@ def complete_sobol_rows(
     """The Sobol' rows with every base-sample block that holds a failed run removed.
 
     Returns the kept rows, with a `base_sample` column (`design_index // block`), and
-    the number of failed runs. Raises `IncompleteDesignError` when a run failed and
-    `allow_incomplete` is false: the estimators need every row of a block.
+    the number of failed runs (`status != "ok"`; an output that is not finite in an ok
+    run is no failure: `output_blocks` drops its blocks for that output alone). Raises
+    `IncompleteDesignError` when a run failed and `allow_incomplete` is false: the
+    estimators need every row of a block.
     """
     block = sobol_block_size(len(parameters), second_order)
     _check_sample_layout(rows, block, "sobol")
-    failed = failed_runs_mask(rows, outputs)
+    for output in outputs:
+        _not_finite(rows, output)  # every output a column
+    failed = failed_status_mask(rows)
     n_failed = int(failed.sum())
     if n_failed and not allow_incomplete:
         raise IncompleteDesignError(
-            f"{n_failed} of {len(rows)} Sobol runs failed (status != 'ok' or an output is "
-            "not finite); Sobol indices need every run. Fix the failures, or set "
-            "allow_incomplete_sobol: true to drop the base samples that hold them"
+            f"{n_failed} of {len(rows)} Sobol runs failed (status != 'ok'); Sobol indices "
+            "need every run. Fix the failures, or set allow_incomplete_sobol: true to drop "
+            "the base samples that hold them"
         )
     base_sample = rows["design_index"].to_numpy() // block
     bad = np.unique(base_sample[failed])
@@ -135,17 +173,36 @@ def complete_sobol_rows(
     return kept.reset_index(drop=True), n_failed
 
 
+def output_blocks(kept: pd.DataFrame, output: str) -> pd.DataFrame:
+    """`kept` (rows with a `base_sample` or `trajectory` column, failed runs' blocks
+    already out) less the blocks in which `output` is not finite."""
+    group = "base_sample" if "base_sample" in kept.columns else "trajectory"
+    finite = np.isfinite(kept[output].to_numpy(dtype=float))
+    bad = np.unique(kept[group].to_numpy()[~finite])
+    return kept[~kept[group].isin(bad)]
+
+
+def _output_state(y: np.ndarray, n_blocks: int, least: int) -> str:
+    if n_blocks < least:
+        return STATE_TOO_FEW
+    return STATE_CONSTANT if np.ptp(y) == 0.0 else STATE_ESTIMATED
+
+
+def _nan_sobol(d: int, second_order: bool) -> dict:
+    nan = np.full(d, np.nan)
+    si = {"S1": nan, "S1_conf": nan, "ST": nan, "ST_conf": nan}
+    if second_order:
+        si["S2"] = si["S2_conf"] = np.full((d, d), np.nan)
+    return si
+
+
 def _analyze_sobol(
     problem: dict, y: np.ndarray, second_order: bool, seed: int | None, num_resamples: int
 ) -> dict:
     """SALib's Sobol' analysis; an output constant over the sample has NaN indices."""
     d = problem["num_vars"]
-    if np.ptp(y) == 0.0:
-        nan = np.full(d, np.nan)
-        si = {"S1": nan, "S1_conf": nan, "ST": nan, "ST_conf": nan}
-        if second_order:
-            si["S2"] = si["S2_conf"] = np.full((d, d), np.nan)
-        return si
+    if y.size == 0 or np.ptp(y) == 0.0:
+        return _nan_sobol(d, second_order)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
         from SALib.analyze import sobol as salib_sobol  # scipy.stats: not at parse time
@@ -206,20 +263,35 @@ def sobol_table(
 
     Saltelli et al. (2010) estimators, as in `SALib.analyze.sobol.analyze`:
     `S1_j = mean(f(B) (f(AB_j) - f(A))) / V`, `ST_j = mean((f(A) - f(AB_j))^2) / (2V)`;
-    `conf_95` is the half-width of the 95 % bootstrap interval (`seed` fixes it).
+    `conf_95` is the half-width of the 95 % bootstrap interval (`seed` fixes it). Each
+    output uses the base samples whose every run is ok and finite for it (`n` of them);
+    `STATUS_COLUMNS` say what was left out and whether the indices exist (NaN if not).
     """
     rows = design_rows(results, "sobol")
-    kept, _ = complete_sobol_rows(
+    kept, n_failed = complete_sobol_rows(
         rows, parameters, outputs, second_order=second_order, allow_incomplete=allow_incomplete
     )
     problem = unit_problem(parameters)
-    n = int(kept["base_sample"].nunique())
     records = []
     for output in outputs:
-        y = kept[output].to_numpy(dtype=float)
-        si = _analyze_sobol(problem, y, second_order, seed, num_resamples)
-        records += _sobol_records(si, parameter_names(parameters), output, n)
-    return pd.DataFrame.from_records(records, columns=SOBOL_COLUMNS)
+        used = output_blocks(kept, output)
+        n = int(used["base_sample"].nunique())
+        y = used[output].to_numpy(dtype=float)
+        state = _output_state(y, n, least=2)
+        if state == STATE_ESTIMATED:
+            si = _analyze_sobol(problem, y, second_order, seed, num_resamples)
+        else:
+            si = _nan_sobol(problem["num_vars"], second_order)
+        status = {
+            "n_failed": n_failed,
+            "n_not_finite": int(_not_finite(rows, output).sum()),
+            "state": state,
+        }
+        records += [
+            record | status
+            for record in _sobol_records(si, parameter_names(parameters), output, n)
+        ]
+    return pd.DataFrame.from_records(records, columns=SOBOL_COLUMNS + STATUS_COLUMNS)
 
 
 def convergence_sizes(n: int, n_min: int = 8) -> list[int]:
@@ -242,8 +314,9 @@ def sobol_convergence_table(
     """S1 and ST from the first `n = 2^k` base samples of the same runs.
 
     A Sobol' sequence's power-of-two prefixes are balanced samples of their own, so the
-    first `n` base samples (the first `n (2D + 2)` rows) are a design of size `n`. With
-    `allow_incomplete`, `n` counts the complete base samples left in that prefix.
+    first `n` base samples (the first `n (2D + 2)` rows) are a design of size `n`. Where
+    a block was left out (a failed run with `allow_incomplete`, or a value of the output
+    that is not finite), `n` counts the complete blocks left in that prefix.
     """
     rows = design_rows(results, "sobol")
     kept, _ = complete_sobol_rows(
@@ -255,11 +328,12 @@ def sobol_convergence_table(
     records = []
     for size in convergence_sizes(n_design, n_min):
         prefix = kept[kept["base_sample"] < size]
-        n_used = int(prefix["base_sample"].nunique())
-        if n_used < 2:
-            continue
         for output in outputs:
-            y = prefix[output].to_numpy(dtype=float)
+            used = output_blocks(prefix, output)
+            n_used = int(used["base_sample"].nunique())
+            if n_used < 2:
+                continue
+            y = used[output].to_numpy(dtype=float)
             si = _analyze_sobol(problem, y, second_order, seed, num_resamples)
             records += _sobol_records(si, names, output, n_used)
     frame = pd.DataFrame.from_records(records, columns=SOBOL_COLUMNS)
@@ -267,11 +341,13 @@ def sobol_convergence_table(
     return frame[CONVERGENCE_COLUMNS].reset_index(drop=True)
 
 
-def _complete_trajectories(rows: pd.DataFrame, outputs: list[str], num_vars: int):
+def _complete_trajectories(rows: pd.DataFrame, num_vars: int) -> pd.DataFrame:
+    """The Morris rows, a `trajectory` column added, less the trajectories holding a
+    failed run (`status != "ok"`)."""
     size = num_vars + 1
     _check_sample_layout(rows, size, "morris")
     trajectory = rows["design_index"].to_numpy() // size
-    failed = failed_runs_mask(rows, outputs)
+    failed = failed_status_mask(rows)
     bad = np.unique(trajectory[failed])
     if failed.any():
         log.warning(
@@ -280,10 +356,10 @@ def _complete_trajectories(rows: pd.DataFrame, outputs: list[str], num_vars: int
             bad.size,
             len(rows) // size,
         )
-    kept = rows[~np.isin(trajectory, bad)]
+    kept = rows.assign(trajectory=trajectory)[~np.isin(trajectory, bad)]
     if kept.empty:
         raise IncompleteDesignError("every Morris trajectory holds a failed run; nothing left")
-    return kept, len(rows) // size - bad.size
+    return kept
 
 
 def morris_table(
@@ -300,27 +376,43 @@ def morris_table(
     The elementary effect of parameter `i` is `EE_i = (f(u + Δ e_i) - f(u)) / Δ` with
     `u` the unit-cube point and `Δ = p / (2 (p - 1))` for `p = num_levels`; `mu`,
     `mu_star` and `sigma` are the mean, mean absolute value and standard deviation of
-    `EE_i` over the trajectories. A trajectory holding a failed run is dropped whole.
+    `EE_i` over the trajectories. A trajectory holding a failed run is dropped whole, one
+    holding a value of the output that is not finite for that output (`trajectories`
+    counts those left); `STATUS_COLUMNS` as in `sobol_table` (a constant output has
+    zero effects, `state` "constant").
     """
     names = parameter_names(parameters)
     rows = design_rows(results, "morris")
-    kept, n_trajectories = _complete_trajectories(rows, outputs, len(names))
-    x_unit = to_unit(kept, parameters)
+    for output in outputs:
+        _not_finite(rows, output)  # every output a column
+    kept = _complete_trajectories(rows, len(names))
+    n_failed = int(failed_status_mask(rows).sum())
     problem = unit_problem(parameters)
     records = []
     for output in outputs:
-        y = kept[output].to_numpy(dtype=float)
-        from SALib.analyze import morris as salib_morris
+        used = output_blocks(kept, output)
+        n_trajectories = int(used["trajectory"].nunique())
+        y = used[output].to_numpy(dtype=float)
+        state = _output_state(y, n_trajectories, least=1)
+        nan = np.full(len(names), np.nan)
+        si = {"mu": nan, "mu_star": nan, "sigma": nan, "mu_star_conf": nan}
+        if state != STATE_TOO_FEW:
+            from SALib.analyze import morris as salib_morris
 
-        si = salib_morris.analyze(
-            problem,
-            x_unit,
-            y,
-            num_resamples=num_resamples,
-            conf_level=CONF_LEVEL,
-            num_levels=num_levels,
-            seed=seed,
-        )
+            si = salib_morris.analyze(
+                problem,
+                to_unit(used, parameters),
+                y,
+                num_resamples=num_resamples,
+                conf_level=CONF_LEVEL,
+                num_levels=num_levels,
+                seed=seed,
+            )
+        status = {
+            "n_failed": n_failed,
+            "n_not_finite": int(_not_finite(rows, output).sum()),
+            "state": state,
+        }
         for j, name in enumerate(names):
             records.append(
                 {
@@ -331,18 +423,29 @@ def morris_table(
                     "sigma": float(si["sigma"][j]),
                     "mu_star_conf_95": float(si["mu_star_conf"][j]),
                     "trajectories": n_trajectories,
+                    **status,
                 }
             )
-    return pd.DataFrame.from_records(records, columns=MORRIS_COLUMNS)
+    return pd.DataFrame.from_records(records, columns=MORRIS_COLUMNS + STATUS_COLUMNS)
 
 
 def log_failures(results: pd.DataFrame, design: str, outputs: list[str]) -> int:
-    """Log, and return, how many runs of `design` failed."""
+    """Log, and return, how many runs of `design` failed (`status != "ok"`); log also,
+    per output, the ok runs in which it is not finite (left out of that output alone)."""
     rows = results[results["design"] == design]
-    n_failed = int(failed_runs_mask(rows, outputs).sum())
+    n_failed = int(failed_status_mask(rows).sum())
     log.info(
         "%s design: %d runs, %d ok, %d failed", design, len(rows), len(rows) - n_failed, n_failed
     )
+    for output in outputs:
+        n_not_finite = int(_not_finite(rows, output).sum())
+        if n_not_finite:
+            log.info(
+                "%s design: %s is not finite in %d ok runs (left out of its own indices)",
+                design,
+                output,
+                n_not_finite,
+            )
     return n_failed
 
 
@@ -408,8 +511,10 @@ def group_shares(sobol: pd.DataFrame, group: list[str]) -> pd.DataFrame:
         for index in ("S1", "ST"):
             values = frame[frame["index"] == index]
             inside = values["parameter"].isin(members)
-            totals[f"group_{index.lower()}"] = float(values.loc[inside, "value"].sum())
-            totals[f"rest_{index.lower()}"] = float(values.loc[~inside, "value"].sum())
+            # NaN, not 0, for an output without indices (constant, or too few finite)
+            group, rest = values.loc[inside, "value"], values.loc[~inside, "value"]
+            totals[f"group_{index.lower()}"] = float(group.sum(min_count=1))
+            totals[f"rest_{index.lower()}"] = float(rest.sum(min_count=1))
         rows.append({"output": output, **totals})
     return pd.DataFrame(rows, columns=["output", "group_s1", "group_st", "rest_s1", "rest_st"])
 
