@@ -205,3 +205,68 @@ def test_a_rounds_shards_of_earlier_runs_are_the_earlier_rounds_own(shard_size, 
         assert set(earlier_round_shards(spec, 2).values()) == {1}
     else:  # 160 runs a round at n = 32: shards of 48 leave 3 full ones, of 40 all 4
         assert earlier_round_shards(spec, 1) == dict.fromkeys(range(160 // shard_size), 0)
+
+
+def _results_with_a_constant_output(n: int = 64) -> pd.DataFrame:
+    unit = sobol_sample.sample(PROBLEM, n, calc_second_order=False, scramble=True, seed=7)
+    frame = pd.DataFrame(unit, columns=["a", "b", "c"])
+    return frame.assign(
+        design="sobol",
+        design_index=np.arange(len(frame)),
+        status="ok",
+        error="",
+        y=10 * frame["a"] + frame["b"],
+        flat=7.0,  # elements_per_bay under `paper`: the same in every run
+    )
+
+
+UNIT_PARAMETERS = {name: {"min": 0.0, "max": 1.0} for name in "abc"}
+
+
+def test_a_constant_output_is_judged_constant_not_resolved():
+    from corrugation.study.sensitivity import sobol_table
+
+    table = sobol_table(
+        _results_with_a_constant_output(), UNIT_PARAMETERS, ["y", "flat"],
+        second_order=False, seed=3, num_resamples=100,
+    )  # fmt: skip
+    for rule in ("ranked", "width"):
+        status = output_status(table, "flat", rule, 0.05)
+        assert not status.resolved and status.judgement == "constant"
+    # without a `state` column (a table of one output, all its ST NaN): the same
+    old = st_table({"a": (np.nan, np.nan), "b": (np.nan, np.nan)})
+    assert output_status(old, "y", "ranked", 0.05).judgement == "constant"
+
+
+def test_a_constant_output_neither_stops_nor_holds_the_rounds():
+    flat = st_table({"a": (np.nan, np.nan), "b": (np.nan, np.nan)}, "flat")
+    done = pd.concat([st_table({"a": (0.6, 0.01), "b": (0.3, 0.01)}), flat])
+    open_ = pd.concat([st_table({"a": (0.6, 0.1), "b": (0.45, 0.1)}), flat])
+    both = budget(outputs=["y", "flat"])
+    assert decision(done, round=0, n=64, **both).reason == "resolved"
+    assert decision(open_, round=0, n=64, **both).reason == "continue"
+    alone = decision(flat, round=0, n=64, **budget(outputs=["flat"]))
+    assert (alone.stop, alone.reason) == (True, "constant")
+    assert [s.judgement for s in decision(open_, round=0, n=64, **both).statuses] == [
+        "open",
+        "constant",
+    ]
+
+
+def test_the_judged_round_marks_a_constant_output(tmp_path):
+    from corrugation.study.io import read_parquet_checked, write_parquet_atomic
+    from corrugation.study.rounds import judge_round
+
+    results = tmp_path / "results.parquet"
+    write_parquet_atomic(_results_with_a_constant_output(), results, "results", None)
+    until = {"outputs": ["y", "flat"], "rule": "ranked", "width": 0.2, "max_n": 64}
+    made = judge_round(
+        results, tmp_path / "judged.parquet", round=0, parameters=UNIT_PARAMETERS,
+        outputs=["y", "flat"], second_order=False, seed=3, until=until,
+        max_runs=10**6, other_runs=0,
+    )  # fmt: skip
+    frame = read_parquet_checked(tmp_path / "judged.parquet", "sobol_round")
+    flat = frame[frame["output"] == "flat"]
+    assert (flat["judgement"] == "constant").all() and not flat["resolved"].any()
+    assert made.reason != "resolved" or (frame[frame["output"] == "y"]["resolved"]).all()
+    assert set(frame[frame["output"] == "y"]["judgement"]) <= {"resolved", "open"}

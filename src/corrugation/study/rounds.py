@@ -12,8 +12,12 @@ them again. After each round the indices of the listed outputs are judged by the
   it ("depth and speed matter equally"), a resolved answer;
 - `width`: every ST's 95 % half-width is `width` or less.
 
-The rounds stop when every listed output is resolved, or when the next round would pass
-`max_n` or the run budget; `decision` says which. Nothing here knows of Snakemake.
+An output with the same value in every run (`sensitivity.STATE_CONSTANT`, e.g.
+`elements_per_bay` under `paper`) has no ranking to resolve: it is judged "constant",
+neither resolved nor open, and neither stops nor holds the rounds. The rounds stop when
+every other listed output is resolved (or when every listed output is constant), or when
+the next round would pass `max_n` or the run budget; `decision` says which. Nothing here
+knows of Snakemake.
 """
 
 from __future__ import annotations
@@ -29,7 +33,14 @@ import pandas as pd
 
 from corrugation.study.identity import made_from
 from corrugation.study.io import read_footer, read_parquet_checked, write_parquet_atomic
-from corrugation.study.sensitivity import log_failures, sobol_block_size, sobol_table
+from corrugation.study.sensitivity import (
+    STATE_CONSTANT,
+    STATE_ESTIMATED,
+    STATE_TOO_FEW,
+    log_failures,
+    sobol_block_size,
+    sobol_table,
+)
 from corrugation.study.shards import count_distinct_runs
 from corrugation.study.spec import StudySpec, study_spec
 
@@ -37,6 +48,7 @@ __all__ = [
     "MAX_SUGGESTED_N",
     "NEGLIGIBLE_ST",
     "RULES",
+    "JUDGEMENTS",
     "Decision",
     "OutputStatus",
     "check_until",
@@ -59,9 +71,12 @@ NEGLIGIBLE_ST = 0.05
 MAX_SUGGESTED_N = 2**20
 RULES = ("ranked", "width")
 ROUNDS_COLUMNS = ["round", "n", "output", "parameter", "index", "value", "conf_95", "resolved"]
-# besides the issue's columns: why the rounds stopped (or "continue") and the base samples
-# the 1/√n trend asks for, per output (0 when resolved or out of reach)
-EXTRA_COLUMNS = ["reason", "needed_n"]
+# besides the issue's columns: why the rounds stopped (or "continue"), the base samples
+# the 1/√n trend asks for, per output (0 when resolved or out of reach), and the output's
+# judgement (`JUDGEMENTS`)
+EXTRA_COLUMNS = ["reason", "needed_n", "judgement"]
+# "constant" and "too_few_finite" are `sensitivity.STATES` of an output without indices
+JUDGEMENTS = ("resolved", "open", STATE_CONSTANT, STATE_TOO_FEW)
 UNTIL_DEFAULTS = {"rule": "ranked", "width": 0.05, "max_n": 16384}
 
 
@@ -99,7 +114,8 @@ def suggested_n(n: int, gap: float, conf_sum: float, power_of_two: bool = True) 
 class OutputStatus:
     """One output judged after a round: resolved or not, the tied pairs, the open pairs
     (overlapping and not tied) or the too-wide inputs, and the `n` the 1/√n trend asks
-    for (None when resolved or out of reach)."""
+    for (None when resolved or out of reach). `state`: the Sobol' table's (an output
+    `constant` or with `too_few_finite` runs has no indices and is never resolved)."""
 
     output: str
     resolved: bool
@@ -107,6 +123,15 @@ class OutputStatus:
     open: tuple[tuple[str, str], ...] = ()
     wide: tuple[str, ...] = ()
     needed_n: int | None = None
+    state: str = STATE_ESTIMATED
+
+    @property
+    def judgement(self) -> str:
+        """One of `JUDGEMENTS`: "resolved", "open", or the state of an output without
+        indices."""
+        if self.state != STATE_ESTIMATED:
+            return self.state
+        return "resolved" if self.resolved else "open"
 
 
 def _total_indices(sobol: pd.DataFrame, output: str) -> pd.DataFrame:
@@ -115,6 +140,14 @@ def _total_indices(sobol: pd.DataFrame, output: str) -> pd.DataFrame:
         raise ValueError(f"the Sobol' table holds no ST of {output!r}")
     frame = rows.set_index("parameter")[["value", "conf_95"]].astype(float)
     return frame.sort_values("value", ascending=False, kind="stable")
+
+
+def _index_state(sobol: pd.DataFrame, output: str, frame: pd.DataFrame) -> str:
+    """The Sobol' table's `state` of `output`; without that column, "constant" when
+    every ST is NaN (the only way a table without it had no indices)."""
+    if "state" in sobol.columns:
+        return str(sobol.loc[sobol["output"] == output, "state"].iloc[0])
+    return STATE_CONSTANT if frame["value"].isna().all() else STATE_ESTIMATED
 
 
 def _width_needed_n(n: int, conf: float, width: float) -> int | None:
@@ -128,6 +161,9 @@ def output_status(sobol: pd.DataFrame, output: str, rule: str, width: float) -> 
     if rule not in RULES:
         raise ValueError(f"rule = {rule!r}: allowed {', '.join(RULES)}")
     frame = _total_indices(sobol, output)
+    state = _index_state(sobol, output, frame)
+    if state != STATE_ESTIMATED:
+        return OutputStatus(output, False, state=state)
     n = int(sobol["n"].max())
     values, confs = frame["value"].to_numpy(), frame["conf_95"].to_numpy()
     names = list(frame.index)
@@ -162,8 +198,10 @@ def output_status(sobol: pd.DataFrame, output: str, rule: str, width: float) -> 
 class Decision:
     """After round `round` (at `n` base samples): stop or run round `round + 1`, and why.
 
-    `reason`: "resolved" (every listed output), "max_n" (the next round would pass
-    `max_n`), "max_runs" (it would pass the run budget), or "continue"."""
+    `reason`: "resolved" (every listed output not constant), "constant" (every listed
+    output constant: no ranking to resolve, and more runs change nothing), "max_n" (the
+    next round would pass `max_n`), "max_runs" (it would pass the run budget), or
+    "continue"."""
 
     round: int
     n: int
@@ -194,7 +232,10 @@ def decision(
     The next round runs `2n` base samples, `2n runs_per_sample` runs besides the study's
     `other_runs`; it is refused when `2n > max_n` or that total passes `max_runs`."""
     statuses = tuple(output_status(sobol, output, rule, width) for output in outputs)
-    if all(status.resolved for status in statuses):
+    judged = [status for status in statuses if status.state != STATE_CONSTANT]
+    if not judged:
+        reason = "constant"
+    elif all(status.resolved for status in judged):
         reason = "resolved"
     elif 2 * n > max_n:
         reason = "max_n"
@@ -206,7 +247,8 @@ def decision(
 
 
 def rounds_frame(sobol: pd.DataFrame, decision_: Decision) -> pd.DataFrame:
-    """One round's S1/ST rows in `sobol_rounds.parquet`'s columns, `resolved` per output."""
+    """One round's S1/ST rows in `sobol_rounds.parquet`'s columns, `resolved` per output
+    (false for a constant one: `judgement` says "constant")."""
     resolved = {status.output: status.resolved for status in decision_.statuses}
     rows = sobol[sobol["index"].isin(["S1", "ST"]) & sobol["output"].isin(list(resolved))]
     frame = rows[["output", "parameter", "index", "value", "conf_95"]].copy()
@@ -343,13 +385,18 @@ def judge_round(
     frame["reason"] = made.reason
     needed = {status.output: status.needed_n or 0 for status in made.statuses}
     frame["needed_n"] = frame["output"].map(needed).astype(np.int64)
+    judgement = {status.output: status.judgement for status in made.statuses}
+    frame["judgement"] = frame["output"].map(judgement)
     extra = {"stop": str(made.stop).lower(), "reason": made.reason}
     write_parquet_atomic(frame, output, "sobol_round", made_from, extra)
     for status in made.statuses:
-        log.info(
-            "round %d, n = %d, %s: %s", round, n, status.output,
-            "resolved" if status.resolved else f"open (trend asks n = {status.needed_n})",
-        )  # fmt: skip
+        said = {
+            "open": f"open (trend asks n = {status.needed_n})",
+            STATE_CONSTANT: "constant (no ranking to resolve; not judged)",
+            STATE_TOO_FEW: "open (fewer than 2 base samples with finite values)",
+        }
+        log.info("round %d, n = %d, %s: %s", round, n, status.output,
+                 said.get(status.judgement, status.judgement))  # fmt: skip
     log.info("round %d: %s", round, made.reason)
     return made
 
