@@ -275,29 +275,34 @@ def test_the_budget_can_be_raised_explicitly(no_solve):
 
 
 @pytest.mark.slow
-def test_the_memory_estimate_bounds_the_measured_peak():
-    """A long run (259,200 steps) in a fresh process: its peak resident memory grows by
-    less than the estimate (the old one, 16 floats a step, was 1.5x low here)."""
+@pytest.mark.parametrize(("speed_kmh", "n_steps"), [(1.5, 259200), (0.7, 555429)])
+def test_the_memory_estimate_bounds_the_measured_peak(speed_kmh, n_steps):
+    """A long run in a fresh process, after a short one (the kernel loaded): the growth
+    of its peak resident memory (VmHWM, reset just before the run, less VmRSS then: an
+    earlier peak cannot hide it) is below the estimate, and the estimate within 1.5x of
+    it (26 floats a step gave 0.47x: 52 MiB against 110 MiB at 1.5 km/h)."""
     import subprocess
     import sys
 
     code = (
-        "import resource\n"
         "from corrugation import Scenario, simulate, ModelParameters\n"
         "from corrugation.simulation import check_run_size\n"
+        "def status(key):\n"
+        "    line = next(x for x in open('/proc/self/status') if x.startswith(key + ':'))\n"
+        "    return int(line.split()[1]) * 1024\n"
         "simulate(Scenario(0.5, 0.2, 14.875, 100.0), discretisation='paper')\n"
-        "before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss\n"
-        "s = Scenario(0.5, 0.2, 14.875, 1.5)\n"
+        f"s = Scenario(0.5, 0.2, 14.875, {speed_kmh})\n"
         "big = {'max_steps': 10**7, 'max_memory_mb': 10**4}\n"
         "size = check_run_size(s, 'converged', ModelParameters(), big)\n"
+        "open('/proc/self/clear_refs', 'w').write('5')\n"
+        "before = status('VmRSS')\n"
         "simulate(s, budget=big)\n"
-        "after = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss\n"
-        "print((after - before) * 1024, size['memory_bytes'], size['n_steps'])\n"
+        "print(status('VmHWM') - before, size['memory_bytes'], size['n_steps'])\n"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    measured, estimate, n_steps = map(int, out.stdout.split())
-    assert n_steps == 259200
-    assert measured <= estimate  # (a higher earlier peak can hide growth: no lower bound)
+    measured, estimate, steps = map(int, out.stdout.split())
+    assert steps == n_steps
+    assert measured <= estimate <= 1.5 * measured, (measured, estimate)
 
 
 def test_minus_zero_and_zero_give_the_same_run_id():
@@ -397,7 +402,11 @@ def test_the_memory_estimate_of_a_history_run_bounds_its_peak(tmp_path):
         "plain = check_run_size(s, 'converged', ModelParameters())\n"
         "write_history(entry, fixed, sys.argv[1] + '/long.parquet')\n"
         "peak = tracemalloc.get_traced_memory()[1]\n"
-        "print(peak, kept['memory_bytes'], plain['memory_bytes'],\n"
+        "tracemalloc.reset_peak()\n"
+        "base = tracemalloc.get_traced_memory()[0]\n"
+        "simulate(s)\n"
+        "plain_peak = tracemalloc.get_traced_memory()[1] - base\n"
+        "print(peak, kept['memory_bytes'], plain['memory_bytes'], plain_peak,\n"
         "      kept['n_steps'])\n"
     )
     # The kernel compiled in a process of its own first: compiling peaks higher than the
@@ -407,10 +416,11 @@ def test_the_memory_estimate_of_a_history_run_bounds_its_peak(tmp_path):
     out = subprocess.run(
         [sys.executable, "-c", code, str(tmp_path)], capture_output=True, text=True, check=True
     )
-    measured, estimate, plain, n_steps = map(int, out.stdout.split())
+    measured, estimate, plain, plain_peak, n_steps = map(int, out.stdout.split())
     assert n_steps == 108000
     assert measured <= estimate
-    assert measured > plain  # what the estimate was: histories left out
+    # what the histories add is more than nothing and within what the estimate adds
+    assert 0 < measured - plain_peak <= estimate - plain
 
 
 def test_converged_v1_is_selectable_for_comparisons_and_not_offered():

@@ -43,8 +43,8 @@ MODEL_VERSION = "1"
 # memory per step, beyond run_size's FLOATS_PER_STEP: the 15 channels of the history
 # table, their unit-converted copies, the table's own block and the Arrow table the rule
 # writes. Measured (tracemalloc peak of `write_history`, 108,000 steps x 962 DOF): 36.7
-# floats per step in all against run_size's 26, and 40.8 in resident memory with the
-# Parquet write; 26 + 30 bounds both (tests/test_simulate.py checks it).
+# floats per step in all, and 40.8 in resident memory with the Parquet write; run_size's
+# FLOATS_PER_STEP + 30 bounds both (tests/test_simulate.py checks it).
 HISTORY_FLOATS_PER_STEP = 30
 
 SOLVERS = {"fast": solve_fast, "reference": solve_reference}

@@ -56,7 +56,7 @@ TIMOSHENKO_ELEMENTS_PER_BENDING_WAVE = 14
 TIMOSHENKO_MIN_ELEMENTS_PER_BAY = 3
 F_SYSTEM_HZ = 100.0
 PAPER_DT_S = 0.005
-FLOATS_PER_STEP = 26  # peak working memory per time step, see `run_size`
+FLOATS_PER_STEP = 64  # peak working memory per time step, see `run_size`
 # The most one run may cost unless the caller says otherwise: `simulate(budget=...)`,
 # `corrugation simulate --max-steps/--max-memory-mb`, and a study's `budget` (its
 # schema, workflow/schemas/config.schema.yaml, has the same defaults).
@@ -176,12 +176,14 @@ def run_size(
     """Steps, DOF and the solver's working memory for one run, without running it.
 
     The fast solver holds the dense inverse of the rail's effective matrix (n_rail² floats;
-    sleeper DOFs are condensed out) and 15 history channels per step; the metrics and the
-    history frame add temporaries of the same length, so the peak is ~24 floats per step.
-    Measured peak resident memory (`ru_maxrss` less that before the run) at 259,200 steps ×
-    322 DOF: 48 MiB, and at 270,000 steps × 3,042 DOF: 107 MiB; this estimate (26 floats
-    per step) gives 52 and 124 MiB, an upper bound (16 per step gave 32 MiB, 1.5× low, at
-    the long run).
+    sleeper DOFs are condensed out) and 16 history floats per step; the metrics and the
+    contact force's band levels (a periodogram of the settled record: copies, the FFT's
+    own buffers, which tracemalloc does not see) add temporaries of the same length.
+    Measured growth of the peak resident memory (VmHWM reset just before the run, less
+    VmRSS then) at 322 DOF: 110 MiB at 259,200 steps and 235 MiB at 555,429 (443-444
+    bytes, 55 floats, a step), 383 MiB at 1,555,200 (258 bytes a step); this estimate (64
+    floats a step) is 1.16x the first two and bounds all three
+    (tests/test_simulate.py measures it).
     """
     choice = choose_discretisation(
         name, depth_m, wavelength_m, speed_m_per_s, rail, supports, shortest_wavelength_m
