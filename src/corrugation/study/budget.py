@@ -1,5 +1,6 @@
 """The run budget: what one run costs (steps and memory of its discretisation), how
-many runs a design holds, and the line that says what would fit when a run does not."""
+many runs a design holds, the line that says what would fit when a run does not, and
+the force-band outputs a run's record cannot give (`check_force_bands`)."""
 
 from __future__ import annotations
 
@@ -7,8 +8,9 @@ import math
 from collections.abc import Mapping
 
 from corrugation.model.profile import shortest_wavelength_m
-from corrugation.model.system import run_path_m
+from corrugation.model.system import SETTLING_DISTANCE_M, run_path_m
 from corrugation.names import KMH_PER_MS, MODEL_INPUTS
+from corrugation.roughness import BAND_EDGE_FACTOR, force_band_centre_hz, force_band_outputs
 from corrugation.scenario import MAX_SPEED_KMH, ModelParameters
 from corrugation.simulation import history_memory_bytes
 from corrugation.solver.discretisation import run_size
@@ -16,10 +18,12 @@ from corrugation.study.errors import ConfigError
 from corrugation.study.factors import factor_value, is_factor, row_parameters, split_row
 from corrugation.study.settings import model_parameters
 from corrugation.study.spec import Fixed
-from corrugation.study.variants import variant_configs
+from corrugation.study.variants import as_discretisation, variant_configs
 
 __all__ = [
+    "check_force_bands",
     "corner_travel_m",
+    "force_band_gap",
     "design_row_count",
     "history_memory_mb",
     "over_budget",
@@ -201,3 +205,62 @@ def refinement_run_count(raw: dict) -> int:
     searches = 2 if section.get("plausible") else 1
     evaluations = section.get("max_evaluations", 50) * (len(section["parameters"]) + 1) + 1
     return (searches * evaluations + 1 + searches) * len(section["targets"])
+
+
+def force_band_gap(
+    nominal_hz: float, values: dict, discretisation: str, params: ModelParameters, travel: float
+) -> str | None:
+    """Why a run at `values` has no level of the force band `nominal_hz` (NaN, as
+    `roughness.force_band_levels` leaves it out), or None if it has one: the settled
+    record's periodogram (bins every `1 / (n Δt)` Hz over its `n` samples after the
+    settling distance) holds no bin in `[f_c / E, f_c E)`, or the band's upper edge
+    lies above the Nyquist frequency `1 / (2 Δt)`."""
+    centre = force_band_centre_hz(nominal_hz)
+    low, high = centre / BAND_EDGE_FACTOR, centre * BAND_EDGE_FACTOR
+    speed = values["speed_kmh"] / KMH_PER_MS
+    n_steps = run_cost(values, discretisation, params, travel)["n_steps"]
+    dt = travel / speed / n_steps
+    edges = f"the {low:.3g}-{high:.3g} Hz band"
+    if high > 0.5 / dt:
+        return (
+            f"{edges} lies above the {0.5 / dt:.4g} Hz its time step of {dt:.3g} s resolves "
+            "(a finer fixed.discretisation, or leave the output out)"
+        )
+    settled_steps = math.floor(n_steps * (1.0 - SETTLING_DISTANCE_M / travel) + 1e-9)
+    bin_hz = 1.0 / ((settled_steps + 1) * dt)
+    if math.ceil(low / bin_hz - 1e-9) * bin_hz < high:
+        return None
+    # a record of 1 / (band width) seconds holds a bin of the band whatever its length
+    needed = SETTLING_DISTANCE_M + speed / (high - low)
+    return (
+        f"the settled record of {travel - SETTLING_DISTANCE_M:.1f} m lasts "
+        f"{(travel - SETTLING_DISTANCE_M) / speed:.3g} s, and its frequency bins (every "
+        f"{bin_hz:.3g} Hz) miss {edges}; it needs {needed - SETTLING_DISTANCE_M:.1f} m of "
+        f"settled travel at this speed (rail.length_m {needed - travel:+.1f} m), a lower "
+        "speed_kmh, or leave the output out"
+    )
+
+
+def check_force_bands(raw: dict, box_points: list) -> None:
+    """Raise `ConfigError` (one line naming the output, the band's limits and the record
+    it needs) for a force-band output that a bounding corner's run cannot give.
+    Validation stage (`config.check_config`): `raw` is the validated dict, `box_points`
+    the corners `_check_budget` gets."""
+    bands = {name: hz for name, hz in force_band_outputs().items() if name in raw["outputs"]}
+    if not bands:
+        return
+    discretisation = as_discretisation(raw["fixed"]["discretisation"])
+    for where, points in box_points:
+        if where.startswith("histories["):
+            continue  # a history run computes no study output
+        for point, _, corner_params in points:
+            inputs, _ = split_row(point)
+            travel = run_path_m(corner_params)[1]
+            for name, hz in bands.items():
+                gap = force_band_gap(hz, inputs, discretisation, corner_params, travel)
+                if gap is not None:
+                    at = ", ".join(f"{k} = {v:g}" for k, v in inputs.items())
+                    raise ConfigError(
+                        f"config outputs: {name} would be NaN in the run at {at} "
+                        f"({where}): {gap}"
+                    )

@@ -23,6 +23,7 @@ from corrugation.solver.discretisation import (
     Discretisation,
 )
 from corrugation.study.budget import (
+    check_force_bands,
     corner_travel_m,
     design_row_count,
     over_budget,
@@ -93,6 +94,7 @@ def check_config(config: dict) -> None:
         points = _box_points(config)
         _check_limits(config, points)
         _check_budget(config, params, points)
+        check_force_bands(config, points)
 
 
 def _check_variants(config: dict) -> None:
