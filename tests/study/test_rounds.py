@@ -270,3 +270,16 @@ def test_the_judged_round_marks_a_constant_output(tmp_path):
     assert (flat["judgement"] == "constant").all() and not flat["resolved"].any()
     assert made.reason != "resolved" or (frame[frame["output"] == "y"]["resolved"]).all()
     assert set(frame[frame["output"] == "y"]["judgement"]) <= {"resolved", "open"}
+
+
+def test_the_trend_counts_the_outputs_own_base_samples():
+    # an output whose NaN values left it 32 of the round's 64 base samples: its 1/√n
+    # trend starts from 32
+    frame = pd.concat(
+        [
+            st_table({"a": (0.6, 0.01), "b": (0.3, 0.01)}, "y", n=64),
+            st_table({"a": (0.6, 0.1), "b": (0.45, 0.1)}, "band", n=32),
+        ]
+    )
+    status = output_status(frame, "band", "ranked", 0.05)
+    assert status.needed_n == 64  # 32 (0.2 / 0.15)² = 56.9 -> 64

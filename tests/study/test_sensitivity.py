@@ -337,3 +337,13 @@ def test_morris_marks_a_constant_output(morris_results):
     flat = table[table["output"] == "flat"]
     assert (flat["state"] == "constant").all() and (flat["mu_star"] == 0.0).all()
     assert (table[table["output"] == "y"]["state"] == "estimated").all()
+
+
+def test_group_shares_of_an_output_without_indices_are_nan_not_zero():
+    from corrugation.study.sensitivity import group_shares
+
+    results = _two_outputs(16).assign(flat=2.0)
+    table = sobol_table(results, ISHIGAMI, ["y", "flat"], second_order=True, seed=SEED)
+    shares = group_shares(table, ["x1"]).set_index("output")
+    assert shares.loc["flat"].isna().all()
+    assert shares.loc["y"].notna().all()

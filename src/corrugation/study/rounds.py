@@ -164,7 +164,7 @@ def output_status(sobol: pd.DataFrame, output: str, rule: str, width: float) -> 
     state = _index_state(sobol, output, frame)
     if state != STATE_ESTIMATED:
         return OutputStatus(output, False, state=state)
-    n = int(sobol["n"].max())
+    n = int(sobol.loc[sobol["output"] == output, "n"].max())  # its own finite blocks
     values, confs = frame["value"].to_numpy(), frame["conf_95"].to_numpy()
     names = list(frame.index)
     if rule == "width":
