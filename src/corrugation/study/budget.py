@@ -261,6 +261,5 @@ def check_force_bands(raw: dict, box_points: list) -> None:
                 if gap is not None:
                     at = ", ".join(f"{k} = {v:g}" for k, v in inputs.items())
                     raise ConfigError(
-                        f"config outputs: {name} would be NaN in the run at {at} "
-                        f"({where}): {gap}"
+                        f"config outputs: {name} would be NaN in the run at {at} ({where}): {gap}"
                     )
