@@ -24,6 +24,7 @@ from corrugation.solver.discretisation import (
     Discretisation,
 )
 from corrugation.study.budget import (
+    check_force_bands,
     corner_travel_m,
     design_row_count,
     over_budget,
@@ -100,6 +101,7 @@ def check_config(config: dict, used_in_variants: frozenset = frozenset()) -> Non
         _check_limits(config, points)
         _check_budget(config, params, points)
         _check_whole_bays(config, params)
+        check_force_bands(config, points)
 
 
 def _check_variants(config: dict) -> None:
