@@ -261,3 +261,16 @@ def test_history_captions_and_titles_say_what_the_histories_hold():
     ax = figures["history_rail_mid"].axes[0]
     assert ax.get_title() == "measured profile"
     assert [t.get_text() for t in ax.get_legend().get_texts()] == ["measured profile"]
+
+
+def test_a_constant_output_is_worded_as_such_not_as_unresolved():
+    """`rounds.output_status` judges a constant output "constant" (no ranking to resolve);
+    the findings must not call it one that "did not resolve within the budget"."""
+    from corrugation.report.findings.rounds import rounds_findings
+
+    rounds = _rounds([64, 128]).assign(resolved=False, reason="constant", judgement="constant")
+    config = {"parameters": {"x1": {}, "x2": {}}, "designs": {"sobol": {"n": 64}}}
+    texts = [f.text for f in rounds_findings(as_spec(config), None, {"sobol_rounds": rounds})]
+    assert not any("did not resolve" in t for t in texts)
+    assert any("is constant over the sample: it has no ranking to resolve" in t for t in texts)
+    assert any("The rounds stopped because every listed output is constant" in t for t in texts)

@@ -14,6 +14,12 @@ __all__ = ["rounds_findings"]
 STOPPED = {
     "max_n": "the next round would pass designs.sobol.until.max_n",
     "max_runs": "the next round would pass budget.max_runs",
+    "constant": "every listed output is constant over the sample (no ranking to resolve)",
+}
+# an output without indices, as `rounds.output_status` judges it
+WITHOUT_INDICES = {
+    "constant": "is constant over the sample: it has no ranking to resolve",
+    "too_few_finite": "has too few finite values to rank its inputs",
 }
 
 
@@ -27,6 +33,11 @@ def rounds_findings(spec: StudySpec, results: pd.DataFrame, tables: dict) -> lis
     out = []
     for output in dict.fromkeys(rounds["output"]):
         rows = rounds[rounds["output"] == output]
+        judged = _last_judgement(last, output)
+        if judged in WITHOUT_INDICES:
+            text = f"The {w.name(output)} {WITHOUT_INDICES[judged]}."
+            out.append(Finding("sensitivity", text, output, warning=True))
+            continue
         first = rows.loc[rows["resolved"], "n"]
         if not first.empty:
             n = int(first.min())
@@ -58,6 +69,13 @@ def rounds_findings(spec: StudySpec, results: pd.DataFrame, tables: dict) -> lis
         )
         out.append(Finding("sensitivity", text))
     return out
+
+
+def _last_judgement(last: pd.DataFrame, output: str) -> str:
+    """The last round's `judgement` of `output` ("" in a table from before the column)."""
+    if "judgement" not in last.columns:
+        return ""
+    return str(last.loc[last["output"] == output, "judgement"].iloc[0])
 
 
 def _runs_per_sample(spec: StudySpec) -> int:
