@@ -14,7 +14,9 @@ from corrugation.study import models
 from corrugation.study.errors import ConfigError
 from corrugation.study.models import ishigami
 from corrugation.study.surrogate import (
+    MAX_TERMS,
     check_surrogate,
+    max_degree,
     pce_term_count,
     surrogate_design,
     surrogate_table,
@@ -64,7 +66,76 @@ def test_pce_at_256_runs_within_002_of_the_closed_form(ishigami_pce):
 def test_table_has_sobol_columns_then_q2_and_method(ishigami_pce):
     from corrugation.study.sensitivity import SOBOL_COLUMNS
 
-    assert list(ishigami_pce.columns) == [*SOBOL_COLUMNS, "q2", "method"]
+    assert list(ishigami_pce.columns) == [*SOBOL_COLUMNS, "q2", "method", "degree"]
+    assert (ishigami_pce["degree"] == 8).all()
+
+
+@pytest.mark.parametrize("seed", [7, 3])
+def test_without_a_degree_every_index_within_003_of_the_closed_form(seed):
+    """The degree chosen by leave-one-out Q² (today the default 5 gave ST(x1) 0.66 at
+    seed 7 against 0.558)."""
+    table = surrogate_table(ishigami_results(256, seed), PARAMETERS, ["y"], degree=None,
+                            seed=seed)  # fmt: skip
+    first, total = ishigami_indices()
+    np.testing.assert_allclose(table["value"], np.concatenate([first, total]), atol=0.03)
+    chosen = table["degree"].iloc[0]
+    assert 6 <= chosen <= max_degree(256, 3) and (table["q2"] > 0.98).all()
+
+
+def test_intervals_hold_the_model_error():
+    """At degree 4 (Q² ≈ 0.7) the PCE is far off; its stated half-widths cover the closed
+    form, as they hold 1 − Q² besides the bootstrap's spread."""
+    table = surrogate_table(ishigami_results(256, 7), PARAMETERS, ["y"], degree=4, seed=7)
+    first, total = ishigami_indices()
+    error = np.abs(table["value"] - np.concatenate([first, total]))
+    assert error.max() > 0.05  # a poor fit, so the test means something
+    assert (table["conf_95"] >= 1.0 - table["q2"]).all()
+    assert (error <= table["conf_95"]).all()
+
+
+@pytest.mark.slow
+def test_stated_intervals_cover_the_closed_form_over_seeds():
+    first, total = ishigami_indices()
+    exact = np.concatenate([first, total])
+    covered = []
+    for seed in (1, 2, 4, 5, 6):
+        table = surrogate_table(ishigami_results(256, seed), PARAMETERS, ["y"], degree=None,
+                                seed=seed)  # fmt: skip
+        covered += list(np.abs(table["value"] - exact) <= table["conf_95"])
+    assert np.mean(covered) >= 0.9
+
+
+def test_each_output_is_fitted_on_its_own_finite_runs():
+    """A NaN of one output (a force band too narrow for a record) in ok runs leaves the
+    other output's fit on all its runs (today: on the runs where both are finite)."""
+    results = ishigami_results(96, 2)
+    results["z"] = results["y"]
+    results.loc[results.index[::4], "z"] = np.nan  # 24 of 96
+    results.loc[results.index[1], "status"] = "failed"
+    table = surrogate_table(results, PARAMETERS, ["y", "z"], degree=None, seed=2)
+    n = table.groupby("output")["n"].first()
+    assert n["y"] == 95 and n["z"] == 95 - 24
+    assert table["value"].notna().all()
+
+
+def test_an_output_with_too_few_finite_runs_has_no_indices():
+    results = ishigami_results(32, 2)
+    results["z"] = np.nan
+    results.loc[results.index[:5], "z"] = 1.0 + np.arange(5)
+    table = surrogate_table(results, PARAMETERS, ["y", "z"], degree=None, seed=2)
+    z = table[table["output"] == "z"]
+    assert z["value"].isna().all() and (z["n"] == 5).all()
+    assert table[table["output"] == "y"]["value"].notna().all()
+
+
+def test_every_run_failed_is_one_line():
+    results = ishigami_results(16, 2).assign(status="failed", error="RuntimeError: boom")
+    results["y"] = np.nan
+    with pytest.raises(ValueError, match="every surrogate run failed") as error:
+        surrogate_table(results, PARAMETERS, ["y"], degree=None, seed=2, where="r.parquet")
+    message = str(error.value)
+    assert "16 of 16" in message and "RuntimeError: boom" in message and "r.parquet" in message
+    assert "\n" not in message
 
 
 @pytest.mark.parametrize(
@@ -74,12 +145,39 @@ def test_table_has_sobol_columns_then_q2_and_method(ishigami_pce):
         ({"method": "pce", "n": 256, "degree": 0}, "degree = 0 must be in [1, 20]"),
         ({"method": "pce", "n": 256, "degree": 21}, "degree = 21 must be in [1, 20]"),
         ({"method": "pce", "n": 100, "degree": 8}, "n = 100 is below the 165 terms"),
+        ({"method": "pce", "n": 7}, "n = 7 is too few runs to choose a degree"),
+        # the review's: still fitting at 568 s
+        (
+            {"method": "pce", "n": 1771, "degree": 20},
+            "degree = 20 with n = 1771 asks for a basis of 1771 terms",
+        ),
     ],
 )
 def test_bad_section_refused_in_one_line(section, message):
     with pytest.raises(ConfigError, match="designs.surrogate") as error:
         check_surrogate(section, PARAMETERS)
     assert message in str(error.value) and "\n" not in str(error.value)
+
+
+def test_a_basis_too_large_to_fit_is_refused_with_its_memory():
+    """The review's 6 inputs at n = 230,230 and degree 20: ~424 GB for one copy of the
+    design matrix, accepted today."""
+    six = {f"x{i}": {"min": 0.0, "max": 1.0} for i in range(6)}
+    with pytest.raises(ConfigError) as error:
+        check_surrogate({"method": "pce", "n": 230230, "degree": 20}, six)
+    message = str(error.value)
+    assert "designs.surrogate.degree = 20 with n = 230230" in message
+    assert "230230 terms" in message and f"limit is {MAX_TERMS} terms" in message
+    assert "about 1,213,208 MB" in message and "\n" not in message
+
+
+def test_the_chosen_degree_stays_within_the_runs_and_the_limits():
+    assert max_degree(256, 3) == 7  # 120 terms <= 128
+    assert max_degree(512, 4) == 6  # 210 terms <= 256
+    assert max_degree(10**5, 4) == 8  # 495 terms <= MAX_TERMS
+    assert max_degree(10**6, 4) == 4  # 126 terms: 2.9 GB at 5, over MAX_FIT_MEMORY_MB
+    assert max_degree(7, 3) == 0
+    check_surrogate({"method": "pce", "n": 8}, PARAMETERS)
 
 
 def test_term_count_is_the_total_degree_basis():

@@ -166,7 +166,7 @@ properties:
           method: {type: string, default: pce}
           n: {type: integer, minimum: 1}
           seed: {$ref: "#/$defs/seed", default: 20261214}
-          degree: {type: integer, default: 5}
+          degree: {type: integer, description: "absent: chosen by leave-one-out Q²"}
   calibration:
     description: >
       Calibration against reported responses (corrugation.study.calibration): every

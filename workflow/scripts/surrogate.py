@@ -10,7 +10,7 @@ with logged_job(snakemake.log[0], "surrogate"):  # noqa: F821 (snakemake is inje
         snakemake.output[0],  # noqa: F821
         parameters=snakemake.params.parameters,  # noqa: F821
         outputs=list(snakemake.params.outputs),  # noqa: F821
-        degree=design["degree"],
+        degree=design.get("degree"),
         seed=design["seed"],
         made_from=snakemake.params.made_from,  # noqa: F821
     )

@@ -105,7 +105,7 @@ class SurrogateDesign:
     method: str  # "pce"
     n: int  # runs of its own space-filling sample
     seed: int
-    degree: int
+    degree: int | None  # None: chosen by leave-one-out Q² (`surrogate.choose_degree`)
 
 
 @dataclass(frozen=True)
@@ -260,7 +260,7 @@ def _designs(designs: dict) -> Designs:
         if morris
         else None,
         surrogate=SurrogateDesign(
-            surrogate["method"], surrogate["n"], surrogate["seed"], surrogate["degree"]
+            surrogate["method"], surrogate["n"], surrogate["seed"], surrogate.get("degree")
         )
         if surrogate
         else None,

@@ -5,10 +5,16 @@ on a scrambled Sobol' sequence in the unit cube (`space.from_unit` maps them as 
 sampled design), run through the same shards and cache as every design. Each output
 gets a sparse PCE (OpenTURNS: Legendre polynomials of total degree ≤ `degree` in the
 unit-cube inputs, terms chosen by LARS with the corrected leave-one-out error, Blatman &
-Sudret 2011), whose coefficients give the indices (Sudret 2008, eq. 32–33); the 95 %
-intervals come from refitting on bootstrap resamples of the runs, and `q2` is the
-leave-one-out Q² = 1 − Σ(y_i − ŷ_(−i))² / Σ(y_i − ȳ)² on the selected terms
-(`FunctionalChaosValidation`). docs/surrogates.md says why OpenTURNS.
+Sudret 2011), whose coefficients give the indices (Sudret 2008, eq. 32–33), fitted on
+that output's own finite runs. Without `degree`, each degree from 1 up to what the runs
+support (`max_degree`: a basis of at most half the runs, `MAX_TERMS` and
+`MAX_FIT_MEMORY_MB`) is fitted and the one of best leave-one-out Q² kept (`choose_degree`).
+`q2` is the leave-one-out Q² = 1 − Σ(y_i − ŷ_(−i))² / Σ(y_i − ȳ)² on the selected terms
+(`FunctionalChaosValidation`). The 95 % half-width is the bootstrap's (refits on
+resamples of the runs, LARS included) plus the model error `1 − q2`: the variance share
+the PCE does not reproduce, which could belong to any input, so an index may be off by
+up to that share whatever the sample (docs/surrogates.md). docs/surrogates.md says why
+OpenTURNS, and measures the intervals' coverage.
 """
 
 from __future__ import annotations
@@ -27,12 +33,17 @@ from corrugation.study.space import from_unit, parameter_names, to_unit
 
 __all__ = [
     "DEGREE_RANGE",
+    "MAX_FIT_MEMORY_MB",
+    "MAX_TERMS",
     "METHODS",
     "Q2_TRUSTED",
     "SURROGATE_COLUMNS",
     "SURROGATE_RESAMPLES",
     "check_surrogate",
+    "choose_degree",
+    "fit_memory_mb",
     "fit_pce",
+    "max_degree",
     "pce_indices",
     "pce_term_count",
     "surrogate_design",
@@ -46,10 +57,19 @@ METHODS = ("pce",)
 DEGREE_RANGE = (1, 20)
 Q2_TRUSTED = 0.9  # below it, the findings call the surrogate untrusted for that output
 SURROGATE_RESAMPLES = 20  # bootstrap refits (LARS included) per output
-# sobol.parquet's columns (`sensitivity.SOBOL_COLUMNS`), then the fit's; the design module
-# imports this one, and a shard job needs not SALib's import time.
+# The largest candidate basis a fit may use: LARS with the corrected leave-one-out error
+# takes ~15 s at 495 terms on 512 runs (one core), and 21 fits are made per output; 1,771
+# terms on 1,771 runs did not finish in 10 min.
+MAX_TERMS = 500
+# The fit's memory: OpenTURNS holds the n × terms design matrix (8 bytes a value) about
+# FIT_MEMORY_COPIES times over (the matrix, its decomposition, the LARS path's copy).
+MAX_FIT_MEMORY_MB = 2000
+FIT_MEMORY_COPIES = 3
+# sobol.parquet's columns (`sensitivity.SOBOL_COLUMNS`), then the fit's (`degree` the
+# degree used, chosen or given); the design module imports this one, and a shard job
+# needs not SALib's import time.
 SURROGATE_COLUMNS = ["output", "index", "parameter", "parameter_2", "value", "conf_95", "n",
-                     "q2", "method"]  # fmt: skip
+                     "q2", "method", "degree"]  # fmt: skip
 
 
 def pce_term_count(num_vars: int, degree: int) -> int:
@@ -57,23 +77,60 @@ def pce_term_count(num_vars: int, degree: int) -> int:
     return math.comb(num_vars + degree, degree)
 
 
+def fit_memory_mb(n: int, terms: int) -> float:
+    """Estimated memory of one fit on `n` runs over a basis of `terms` candidates."""
+    return FIT_MEMORY_COPIES * 8.0 * n * terms / 2**20
+
+
+def max_degree(n: int, num_vars: int) -> int:
+    """The highest degree a fit without a given `degree` tries on `n` runs: a basis of at
+    most `n // 2` terms, `MAX_TERMS` and `MAX_FIT_MEMORY_MB`, and at most
+    `DEGREE_RANGE[1]`; 0 when not even degree 1 fits."""
+    degree = 0
+    while degree < DEGREE_RANGE[1]:
+        terms = pce_term_count(num_vars, degree + 1)
+        if terms > min(n // 2, MAX_TERMS) or fit_memory_mb(n, terms) > MAX_FIT_MEMORY_MB:
+            break
+        degree += 1
+    return degree
+
+
 def check_surrogate(raw: dict, parameters: dict) -> None:
     """Raise `ConfigError` (one line) for a `designs.surrogate` the fit cannot use.
     Validation stage (`config.check_config`): `raw` is the validated `designs.surrogate`
-    section, before a spec exists."""
+    section, before a spec exists. Without `degree`, `n` must support degree 1 at least
+    (`max_degree`); with it, the basis must fit in `n` runs, `MAX_TERMS` terms and
+    `MAX_FIT_MEMORY_MB`."""
     where = "config designs.surrogate"
     if raw["method"] not in METHODS:
         raise ConfigError(f"{where}.method = {raw['method']!r}; allowed: {', '.join(METHODS)}")
     if not parameters:
         raise ConfigError(f"{where} samples the ranges of `parameters`, but none are given")
-    degree, (lo, hi) = raw["degree"], DEGREE_RANGE
+    d, n = len(parameters), raw["n"]
+    degree, (lo, hi) = raw.get("degree"), DEGREE_RANGE
+    if degree is None:
+        if max_degree(n, d) < 1:
+            need = 2 * pce_term_count(d, 1)
+            raise ConfigError(
+                f"{where}.n = {n} is too few runs to choose a degree in {d} parameters "
+                f"(a degree-1 PCE has {need // 2} terms, at most n/2); give n >= {need}"
+            )
+        return
     if not lo <= degree <= hi:
         raise ConfigError(f"{where}.degree = {degree} must be in [{lo}, {hi}]")
-    terms = pce_term_count(len(parameters), degree)
-    if raw["n"] < terms:
+    terms = pce_term_count(d, degree)
+    if n < terms:
         raise ConfigError(
-            f"{where}.n = {raw['n']} is below the {terms} terms of a degree-{degree} "
-            f"PCE in {len(parameters)} parameters; give n >= {terms} or a lower degree"
+            f"{where}.n = {n} is below the {terms} terms of a degree-{degree} "
+            f"PCE in {d} parameters; give n >= {terms} or a lower degree"
+        )
+    memory = fit_memory_mb(n, terms)
+    if terms > MAX_TERMS or memory > MAX_FIT_MEMORY_MB:
+        raise ConfigError(
+            f"{where}.degree = {degree} with n = {n} asks for a basis of {terms} terms "
+            f"in {d} parameters, about {memory:,.0f} MB and 21 fits per output; the limit "
+            f"is {MAX_TERMS} terms and {MAX_FIT_MEMORY_MB} MB: give a lower degree, a "
+            "smaller n, or no degree (chosen by cross-validation)"
         )
 
 
@@ -137,12 +194,32 @@ def loo_q2(result) -> float:
     return float(ot.FunctionalChaosValidation(result).computeR2Score()[0])
 
 
+def choose_degree(x_unit: np.ndarray, y: np.ndarray, highest: int) -> tuple[int, object, float]:
+    """`(degree, result, q2)` of the degree in 1..`highest` whose fit has the best
+    leave-one-out Q²; the search stops after two degrees in a row that do not improve it
+    (a higher degree then only fits noise, and costs the most)."""
+    best, worse = None, 0
+    for degree in range(1, highest + 1):
+        result = fit_pce(x_unit, y, degree)
+        q2 = loo_q2(result)
+        if best is None or q2 > best[2]:
+            best, worse = (degree, result, q2), 0
+        else:
+            worse += 1
+            if worse == 2:
+                break
+    return best
+
+
 def _output_records(
-    x_unit: np.ndarray, y: np.ndarray, names: list[str], output: str, degree: int, seed
+    x_unit: np.ndarray, y: np.ndarray, names: list[str], output: str, degree, seed
 ) -> list[dict]:
-    result = fit_pce(x_unit, y, degree)
+    if degree is None:
+        degree, result, q2 = choose_degree(x_unit, y, max_degree(len(y), len(names)))
+    else:
+        result = fit_pce(x_unit, y, degree)
+        q2 = loo_q2(result)
     first, total = pce_indices(result)
-    q2 = loo_q2(result)
     rng = np.random.default_rng(seed)
     boot = np.empty((SURROGATE_RESAMPLES, 2, len(names)))
     for b in range(SURROGATE_RESAMPLES):
@@ -151,11 +228,13 @@ def _output_records(
     from corrugation.study.sensitivity import CONF_LEVEL
 
     z = _normal_quantile(0.5 + CONF_LEVEL / 2)
-    conf = z * boot.std(axis=0, ddof=1)
-    return _records(output, names, np.stack([first, total]), conf, len(y), q2)
+    # sampling (the bootstrap) plus the model error: the unexplained variance share
+    conf = z * boot.std(axis=0, ddof=1) + min(max(1.0 - q2, 0.0), 1.0)
+    values = np.stack([first, total])
+    return _records(output, names, values, conf, len(y), q2, degree)
 
 
-def _records(output, names, values, conf, n, q2) -> list[dict]:
+def _records(output, names, values, conf, n, q2, degree) -> list[dict]:
     """`surrogate.parquet`'s rows of one output: S1 then ST (`values[0]`, `values[1]`,
     with their half-widths `conf`) per parameter."""
     return [
@@ -169,6 +248,7 @@ def _records(output, names, values, conf, n, q2) -> list[dict]:
             "n": n,
             "q2": q2,
             "method": "pce",
+            "degree": degree,
         }
         for i, index in enumerate(("S1", "ST"))
         for j, name in enumerate(names)
@@ -182,28 +262,50 @@ def _normal_quantile(p: float) -> float:
 
 
 def surrogate_table(
-    results: pd.DataFrame, parameters: dict, outputs: list[str], *, degree: int, seed: int
+    results: pd.DataFrame,
+    parameters: dict,
+    outputs: list[str],
+    *,
+    degree: int | None,
+    seed: int,
+    where: str = "the results table",
 ) -> pd.DataFrame:
-    """S1 and ST of every output from its PCE over the surrogate design's ok runs (`n`
-    the runs used), with the output's LOO `q2`; an output constant over the runs has
-    NaN indices."""
+    """S1 and ST of every output from its PCE over the surrogate design's ok runs where
+    that output is finite (`n` the runs used, per output), with the output's LOO `q2` and
+    the `degree` used (`degree` None: chosen, `choose_degree`). An output constant over
+    its runs, or with too few of them for a degree-1 fit, has NaN indices. Every run
+    failed: `ValueError` in one line naming `where` (the table's path)."""
     rows = results[results["design"] == "surrogate"].sort_values("design_index")
     if rows.empty:
         raise ValueError("results hold no rows with design = 'surrogate'")
-    from corrugation.study.sensitivity import failed_runs_mask
-
-    rows = rows[~failed_runs_mask(rows, outputs)]
+    missing = [name for name in outputs if name not in rows.columns]
+    if missing:
+        raise ValueError(f"outputs {missing} are not columns of the results table")
+    ok = rows["status"].to_numpy() == "ok"
+    if not ok.any():
+        first = rows["error"].iloc[0] if "error" in rows else ""
+        raise ValueError(
+            f"every surrogate run failed ({len(rows)} of {len(rows)}; the first: "
+            f"{first or 'no error given'}): see the `error` column of {where} and the "
+            "simulate jobs' logs"
+        )
+    rows = rows[ok]
     names = parameter_names(parameters)
-    x_unit = to_unit(rows, parameters)
+    x_all = to_unit(rows, parameters)
     records = []
     for output in outputs:
         y = rows[output].to_numpy(dtype=float)
-        if np.ptp(y) == 0.0:  # constant: no indices
+        finite = np.isfinite(y)  # each output on its own finite runs
+        x_unit, y = x_all[finite], y[finite]
+        if len(y) < 2 * pce_term_count(len(names), 1) or np.ptp(y) == 0.0:
+            if len(y) and np.ptp(y) != 0.0:
+                log.warning("%s: %d finite runs, too few for a PCE: no indices", output, len(y))
             nan = np.full((2, len(names)), np.nan)
-            records += _records(output, names, nan, nan, len(y), np.nan)
+            records += _records(output, names, nan, nan, len(y), np.nan, degree or 0)
             continue
         records += _output_records(x_unit, y, names, output, degree, seed)
-    return pd.DataFrame.from_records(records, columns=SURROGATE_COLUMNS)
+    table = pd.DataFrame.from_records(records, columns=SURROGATE_COLUMNS)
+    return table.astype({"degree": "int64"})
 
 
 def write_surrogate_table(
@@ -212,12 +314,14 @@ def write_surrogate_table(
     *,
     parameters: dict,
     outputs: list[str],
-    degree: int,
+    degree: int | None,
     seed: int,
     made_from: str | None = None,
 ) -> None:
     """Read the results table, write `surrogate.parquet` (kind "surrogate")."""
     results = read_parquet_checked(results_path, "results")
-    table = surrogate_table(results, parameters, outputs, degree=degree, seed=seed)
+    table = surrogate_table(
+        results, parameters, outputs, degree=degree, seed=seed, where=str(results_path)
+    )
     write_parquet_atomic(table, surrogate_path, "surrogate", made_from)
     log.info("surrogate indices:\n%s", table.to_string(index=False))
