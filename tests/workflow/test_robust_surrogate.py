@@ -9,7 +9,8 @@ from corrugation.study.io import read_parquet_checked
 from corrugation.study.robust import ROBUST_COLUMNS
 from corrugation.study.surrogate import SURROGATE_COLUMNS
 
-SURROGATE = {"n": 64, "degree": 4, "seed": 9}  # 35 terms
+SURROGATE = {"n": 64, "seed": 9}  # no degree: chosen, at most 3 (20 terms <= n/2)
+FAULT = "CORRUGATION_FAULT_INJECT"
 
 
 def test_robust_and_surrogate_tables(workdir):
@@ -27,6 +28,20 @@ def test_robust_and_surrogate_tables(workdir):
     assert list(surrogate.columns) == SURROGATE_COLUMNS
     assert len(surrogate) == 6 and (surrogate["n"] == 64).all()
     assert surrogate["q2"].between(-1, 1).all()
+    assert surrogate["degree"].between(1, 3).all()
+
+
+def test_every_surrogate_run_failed_is_one_line(workdir):
+    """Today: "zero-size array" tracebacks, the job retried."""
+    workdir.write_config(ishigami_config(designs={"surrogate": {"n": 16, "seed": 1}}))
+    target = "results/ish/analysis/surrogate.parquet"
+    proc = workdir.run(target, env={FAULT: "raise@always"}, check=False)
+    assert proc.returncode != 0
+    assert "zero-size array" not in proc.output
+    log = (workdir.results("ish") / "logs" / "surrogate.log").read_text()
+    line = "every surrogate run failed (16 of 16; the first: RuntimeError"
+    assert sum(line in x for x in log.splitlines()) >= 1, log
+    assert "results/ish/results.parquet" in log
 
 
 def test_too_few_surrogate_runs_refused_in_one_line(workdir):
