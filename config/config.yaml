@@ -31,7 +31,7 @@ designs:
       speed_kmh: [50.0, 75.0, 100.0, 125.0, 150.0, 175.0, 200.0]
   sobol: {n: 128, second_order: false, seed: 20261214}
   morris: {trajectories: 20, levels: 4, seed: 20261214}
-  surrogate: {method: pce, n: 512, seed: 20261214, degree: 5}
+  surrogate: {method: pce, n: 512, seed: 20261214}   # degree chosen by leave-one-out Q²
 histories:
   - {name: smooth_0.2m, depth_mm: 0.0, wavelength_m: 0.2, axle_load_t: 14.875, speed_kmh: 100.0}
   - {name: corrugated_0.2m, depth_mm: 0.5, wavelength_m: 0.2, axle_load_t: 14.875, speed_kmh: 100.0}
