@@ -3,10 +3,14 @@ earlier round's runs reused from the cache, the rounds table and the final indic
 
 from __future__ import annotations
 
-import pandas as pd
-from workflow_helpers import ishigami_config
+import re
 
+import pandas as pd
+from workflow_helpers import PI, ishigami_config
+
+from corrugation.report.content import run_statistics
 from corrugation.study.io import read_parquet_checked
+from corrugation.study.sensitivity import sobol_table
 
 # Ishigami's largest ST half-width with seed 1: 0.52 at n = 32, 0.33 at n = 64, so a width
 # of 0.4 takes two rounds
@@ -44,7 +48,9 @@ def test_rounds_run_until_every_interval_is_narrow(workdir):
         final[["parameter", "value", "conf_95"]].reset_index(drop=True),
     )
     # round k's first rows are round k-1's runs, and every one of them came from the cache
-    previous = read_parquet_checked(workdir.results("ish") / "results.parquet", "results")
+    previous = read_parquet_checked(
+        workdir.results("ish") / "rounds" / "round-0" / "results.parquet", "results"
+    )
     for k in range(1, last + 1):
         results = read_parquet_checked(
             workdir.results("ish") / "rounds" / f"round-{k}" / "results.parquet", "results"
@@ -70,7 +76,7 @@ def test_a_round_the_budget_refuses_is_not_run(workdir):
     )
     assert list(rounds["round"].unique()) == [0]
     assert set(rounds["reason"]) == {"max_runs"} and not rounds["resolved"].any()
-    assert not (workdir.results("ish") / "rounds").exists()
+    assert not (workdir.results("ish") / "rounds" / "round-1").exists()
 
 
 def test_a_round_reads_the_shards_an_earlier_round_ran(workdir):
@@ -85,7 +91,7 @@ def test_a_round_reads_the_shards_an_earlier_round_ran(workdir):
     root = workdir.results("ish")
     ran = sorted(p.name for p in (root / "rounds" / "round-1" / "runs").glob("shard-*"))
     assert ran == [f"shard-{i:05d}.parquet" for i in range(4, 8)]
-    previous = read_parquet_checked(root / "results.parquet", "results")
+    previous = read_parquet_checked(root / "rounds" / "round-0" / "results.parquet", "results")
     results = read_parquet_checked(root / "rounds" / "round-1" / "results.parquet", "results")
     assert len(results) == 2 * len(previous) == 320
     head = results.iloc[: len(previous)]
@@ -95,3 +101,52 @@ def test_a_round_reads_the_shards_an_earlier_round_ran(workdir):
     log = (root / "rounds" / "round-1" / "logs" / "gather.log").read_text()
     assert "160 computed, 160 reused" in log
     assert "Nothing to be done" in workdir.run("-n", *targets).output
+
+
+def shard_summaries(root) -> list[tuple[int, int]]:
+    """(computed, reused) of every shard job's log under `root`, all rounds."""
+    pattern = r"shard \d+: \d+ runs, (\d+) computed, (\d+) reused"
+    found = []
+    for log in sorted(root.glob("**/logs/simulate/shard-*.log")):
+        found += [tuple(map(int, m)) for m in re.findall(pattern, log.read_text())]
+    return found
+
+
+def test_results_parquet_holds_the_last_rounds_runs(workdir):
+    """Case 10: results.parquet holds every design's rows with the last round's Sobol'
+    rows, so the indices recomputed from it are the study's; `cached` says which runs the
+    study computed, also after an extension (a narrower width: one more round)."""
+    oat = {"levels": {"x1": [-1.0, 0.0, 1.0]}}
+    config = rounds_config()
+    config["designs"]["oat"] = oat
+    workdir.write_config(config)
+    targets = ("results/ish/results.parquet", "results/ish/analysis/sobol.parquet")
+    workdir.run(*targets)
+    root = workdir.results("ish")
+
+    def check(last: int) -> pd.DataFrame:
+        results = read_parquet_checked(root / "results.parquet", "results")
+        assert results["design"].value_counts().to_dict() == {"sobol": 32 * 2**last * 5, "oat": 3}
+        sobol = read_parquet_checked(root / "analysis" / "sobol.parquet", "sobol")
+        parameters = {name: {"min": -PI, "max": PI} for name in ("x1", "x2", "x3")}
+        again = sobol_table(results, parameters, ["y"], second_order=False, seed=1)
+        pd.testing.assert_series_equal(again["value"], sobol["value"], check_names=False)
+        return results
+
+    results = check(last=1)
+    stats = run_statistics(results).set_index("design")
+    assert stats.loc["all (unique runs)", "computed"] == len(results) == 323
+    assert stats.loc["sobol", "runs"] == 320
+    gathered = (root / "logs" / "gather.log").read_text()
+    assert "323 distinct runs, 323 computed, 0 reused" in gathered
+
+    config["designs"]["sobol"]["until"]["width"] = 0.25  # one more round, 640 base samples
+    workdir.write_config(config)
+    workdir.run(*targets)
+    results = check(last=2)
+    stats = run_statistics(results).set_index("design")
+    assert stats.loc["all (unique runs)", "computed"] == 643  # 323, then 320 new ones
+    # each shard job's log holds its own invocation's summary once
+    summaries = shard_summaries(root)
+    assert len(summaries) == 1 + 1 + 2  # shards of 400 runs: 163, 320, 640 runs
+    assert sum(computed for computed, _ in summaries) == 643

@@ -97,6 +97,11 @@ config = SPEC.raw
 STUDY = SPEC.study
 RESULTS = f"results/{STUDY}"
 CACHE = "results/cache"
+# With Sobol' rounds (designs.sobol.until), rule gather writes the study's own design's
+# results as round 0's; results.parquet is then the study's rows with the last round's
+# Sobol' rows (rule final_results, rounds.smk).
+ROUNDS = SPEC.designs.sobol is not None and SPEC.designs.sobol.until is not None
+GATHERED = f"{RESULTS}/rounds/round-0" if ROUNDS else RESULTS
 N_SHARDS = shard_count(SPEC, f"{RESULTS}/design.parquet")
 SHARDS = shard_paths(RESULTS, N_SHARDS)
 SPECTRA_SHARDS = spectra_paths(RESULTS, N_SHARDS)
@@ -140,6 +145,15 @@ def pipeline_tables():
     tables |= {path: ("shard_spectra", study) for path in SPECTRA_SHARDS}
     tables[f"{RESULTS}/results.parquet"] = ("results", made_from(config, "results"))
     tables[f"{RESULTS}/spectra.parquet"] = ("spectra", made_from(config, "spectra"))
+    if ROUNDS:
+        tables[f"{GATHERED}/results.parquet"] = (
+            "results",
+            made_from(config, "results"),
+        )
+        tables[f"{GATHERED}/spectra.parquet"] = (
+            "spectra",
+            made_from(config, "spectra"),
+        )
     for name in HISTORIES:
         tables[f"{RESULTS}/histories/{name}.parquet"] = (
             "history",

@@ -180,5 +180,19 @@ def sobol_results(wildcards):
     """The results the Sobol' indices come from: the last round's with `until`."""
     if not sobol_until():
         return ANALYSIS_RESULTS
+    return round_results_path(final_round())
+
+
+def round_results_path(k):
+    """Round k's results: round 0's are the study's own design's (rule gather)."""
+    return f"{ROUNDS_DIR}/round-{k}/results.parquet"
+
+
+def final_results_inputs(wildcards):
+    """Every round's results, round 0 to the last, and round 0's and the last round's
+    spectra (rule final_results)."""
     k = final_round()
-    return ANALYSIS_RESULTS if k == 0 else f"{ROUNDS_DIR}/round-{k}/results.parquet"
+    return {
+        "rounds": [round_results_path(j) for j in range(k + 1)],
+        "spectra": [f"{ROUNDS_DIR}/round-{j}/spectra.parquet" for j in sorted({0, k})],
+    }

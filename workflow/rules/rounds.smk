@@ -117,3 +117,26 @@ rule sobol_rounds:
         made_from=made_from(config, "sobol"),
     script:
         "../scripts/sobol_rounds.py"
+
+
+# Without rounds, rule gather writes results.parquet itself (simulate.smk).
+if ROUNDS:
+
+    rule final_results:
+        """results.parquet and spectra.parquet of a study with rounds: its rows, the Sobol'
+        ones those of the last round (the runs sobol.parquet is computed from)."""
+        input:
+            unpack(final_results_inputs),
+        output:
+            results=f"{RESULTS}/results.parquet",
+            spectra=f"{RESULTS}/spectra.parquet",
+        log:
+            f"{RESULTS}/logs/gather.log",
+        localrule: True
+        conda:
+            "../envs/study.yaml"
+        params:
+            made_from=made_from(config, "results"),
+            spectra_made_from=made_from(config, "spectra"),
+        script:
+            "../scripts/final_results.py"

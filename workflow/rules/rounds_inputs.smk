@@ -53,9 +53,8 @@ def round_earlier_shards(wildcards):
 
 
 def round_results(wildcards):
-    """Round 0 is the study's own results; round k >= 1 has a results table of its own."""
-    k = int(wildcards.round)
-    return ANALYSIS_RESULTS if k == 0 else f"{ROUNDS_DIR}/round-{k}/results.parquet"
+    """Round k's results table (round 0: the study's own design's, rule gather)."""
+    return round_results_path(int(wildcards.round))
 
 
 def until_settings_of_study(wildcards):

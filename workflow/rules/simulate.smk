@@ -33,10 +33,10 @@ rule gather:
         shards=SHARDS,
         spectra=SPECTRA_SHARDS,
     output:
-        results=f"{RESULTS}/results.parquet",
-        spectra=f"{RESULTS}/spectra.parquet",
+        results=f"{GATHERED}/results.parquet",
+        spectra=f"{GATHERED}/spectra.parquet",
     log:
-        f"{RESULTS}/logs/gather.log",
+        f"{GATHERED}/logs/gather.log",
     localrule: True
     conda:
         "../envs/study.yaml"

@@ -22,7 +22,14 @@ from corrugation.study.models import MODEL_METRICS, band_outputs
 from corrugation.study.shard_run import DESIGN_COLUMNS, SPECTRUM_COLUMNS, STATUS_COLUMNS, _log
 from corrugation.study.variants import VARIANT
 
-__all__ = ["ShardFileError", "footer_version", "gather", "read_shard", "spectra_table"]
+__all__ = [
+    "ShardFileError",
+    "final_results",
+    "footer_version",
+    "gather",
+    "read_shard",
+    "spectra_table",
+]
 
 
 class ShardFileError(RuntimeError):
@@ -144,3 +151,58 @@ def spectra_table(design: pd.DataFrame, spectra: pd.DataFrame) -> pd.DataFrame:
     table.insert(table.columns.get_loc("band_hz") + 1, "centre_hz",
                  table["band_hz"].map(force_band_centre_hz).astype("float64"))  # fmt: skip
     return table.reset_index(drop=True)
+
+
+def _with_final_sobol(study: pd.DataFrame, sobol: pd.DataFrame) -> pd.DataFrame:
+    """`study`'s rows with its Sobol' rows replaced by `sobol`, in their place."""
+    is_sobol = (study["design"] == "sobol").to_numpy()
+    first = int(is_sobol.argmax()) if is_sobol.any() else len(study)
+    before = study.iloc[:first][~is_sobol[:first]]
+    after = study.iloc[first:][~is_sobol[first:]]
+    return pd.concat([before, sobol, after], ignore_index=True)
+
+
+def final_results(
+    round_paths: list[str | os.PathLike],
+    spectra_paths: tuple[str | os.PathLike, str | os.PathLike],
+    output: str | os.PathLike,
+    spectra_output: str | os.PathLike,
+    log: TextIO | None = None,
+    made_from: str | None = None,
+    spectra_made_from: str | None = None,
+) -> dict:
+    """A study with Sobol' rounds: `results.parquet` and `spectra.parquet` hold the
+    study's rows with its Sobol' rows those of the last round (the runs its indices
+    come from), every design in one table.
+
+    `round_paths` are the rounds' results, round 0 (the study's own design) to the last;
+    `spectra_paths` round 0's and the last round's spectra. A run's `cached` is what the
+    round that first held it says: false for a run that a shard job of this study
+    computed, true for one taken from the run cache."""
+    rounds = [read_parquet_checked(path, "results") for path in round_paths]
+    first_cached: dict[str, bool] = {}
+    for table in rounds:
+        for run, cached in zip(table["run_id"], table["cached"], strict=True):
+            first_cached.setdefault(run, bool(cached))
+    last = rounds[-1]
+    sobol = last.assign(cached=last["run_id"].map(first_cached).astype(bool))
+    results = _with_final_sobol(rounds[0], sobol)
+    write_parquet_atomic(results, output, "results", made_from)
+    study_spectra, last_spectra = (read_parquet_checked(p, "spectra") for p in spectra_paths)
+    spectra = _with_final_sobol(study_spectra, last_spectra)
+    write_parquet_atomic(spectra, spectra_output, "spectra", spectra_made_from)
+    runs = results.drop_duplicates("run_id")
+    counts = {
+        "rows": len(results),
+        "runs": len(runs),
+        "sobol_runs": len(sobol),
+        "round": len(rounds) - 1,
+        "reused": int((runs["cached"] & (runs["status"] == "ok")).sum()),
+        "failed": int((runs["status"] == "failed").sum()),
+    }
+    counts["computed"] = counts["runs"] - counts["reused"] - counts["failed"]
+    _log(log, f"gathered {counts['rows']} rows, the Sobol' rows ({counts['sobol_runs']}) of "
+              f"round {counts['round']}: {counts['runs']} distinct runs, {counts['computed']} "
+              f"computed, {counts['reused']} reused from the cache, "
+              f"{counts['failed']} failed")  # fmt: skip
+    return counts

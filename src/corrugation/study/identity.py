@@ -163,6 +163,9 @@ def made_from(raw: Mapping, kind: str, name: str | None = None) -> str:
         bands = [o for o in raw.get("outputs") or [] if o in force_band_outputs()]
         if kind == "results" and bands:  # the band levels it takes from spectra.parquet
             parts["band_outputs"] = bands
+        until = raw.get("designs", {}).get("sobol", {}).get("until")
+        if kind in ("results", "spectra") and until is not None:
+            parts["until"] = until  # which round's Sobol' rows they hold
     elif kind == "history_spectra":
         parts = {"model": raw["model"], "fixed": raw["fixed"],
                  "histories": raw.get("histories") or []}  # fmt: skip
