@@ -150,3 +150,26 @@ def test_results_parquet_holds_the_last_rounds_runs(workdir):
     summaries = shard_summaries(root)
     assert len(summaries) == 1 + 1 + 2  # shards of 400 runs: 163, 320, 640 runs
     assert sum(computed for computed, _ in summaries) == 643
+
+
+def test_a_new_shard_size_remakes_the_rounds_tables(workdir):
+    """A finished study with rounds, rerun with another shard_size: the rounds' designs,
+    shards and results made from the old one are removed at start-up and made again (the
+    runs from the cache), also where Snakemake keeps no record of the old params
+    (`--rerun-triggers mtime`, or a lost .snakemake/): before, every rerun failed with
+    "shard 5 has no runs in rounds/round-1/design.parquet"."""
+    config = ishigami_config(designs={"sobol": rounds_config()["designs"]["sobol"]},
+                             shard_size=100)  # fmt: skip
+    workdir.write_config(config)
+    targets = ("results/ish/results.parquet", "results/ish/analysis/sobol.parquet")
+    workdir.run(*targets)
+    config["shard_size"] = 40
+    workdir.write_config(config)
+    proc = workdir.run(*targets, "--rerun-triggers", "mtime")
+    assert "removed results/ish/rounds/round-1/design.parquet too" in proc.output
+    root = workdir.results("ish")
+    design = read_parquet_checked(root / "rounds" / "round-1" / "design.parquet", "design")
+    assert design["shard"].max() == 320 // 40 - 1
+    results = read_parquet_checked(root / "results.parquet", "results")
+    assert len(results) == 320 and results["status"].eq("ok").all()
+    assert "Nothing to be done" in workdir.run("-n", *targets).output

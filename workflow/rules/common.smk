@@ -14,6 +14,7 @@ from corrugation.study.cache import CacheFormatError, check_format
 from corrugation.study.design import verify_run_ids
 from corrugation.study.io import SchemaVersionError, read_parquet_checked
 from corrugation.study.results_dir import check_results_dir
+from corrugation.study.rounds import round_tables
 from corrugation.study.shards import shard_count, shard_paths, spectra_paths
 from corrugation.study.spec import variant_fixed
 
@@ -28,13 +29,21 @@ def is_dry_run():
 def checked_results(results_dir, expected):
     """Remove the tables that are damaged or were made from another config, so that
     they are made again (not in a dry run: it says what a real run would remove, and
-    removes nothing); refuse foreign versions and foreign files at pipeline paths.
+    removes nothing); refuse foreign versions and foreign files at pipeline paths. The
+    Sobol' rounds' tables are checked too, each round's directory as a study's.
     Returns the paths removed (or that a real run would remove)."""
     dry = is_dry_run()
+    gathered = [f"{results_dir}/results.parquet"]
+    if ROUNDS:
+        gathered.append(f"{GATHERED}/results.parquet")
     try:
         damaged, stale = check_results_dir(
-            results_dir, remove=not dry, expected=expected
+            results_dir, remove=not dry, expected=expected, gathered=gathered
         )
+        if ROUNDS:
+            for directory, tables in round_tables(SPEC, results_dir).items():
+                found = check_results_dir(directory, remove=not dry, expected=tables)
+                damaged, stale = damaged + found[0], stale + found[1]
     except SchemaVersionError as error:
         raise ConfigError(str(error)) from None
     done = "would remove (dry run: nothing removed)" if dry else "removed"

@@ -21,6 +21,7 @@ def check_results_dir(
     results_dir: str | os.PathLike,
     remove: bool = True,
     expected: dict[str, tuple[str, str | None]] | None = None,
+    gathered: list[str] | None = None,
 ) -> tuple[list[str], list[str]]:
     """Check the footer of each table the pipeline writes under `results_dir`.
 
@@ -33,7 +34,8 @@ def check_results_dir(
     it), plus `results.parquet` when a damaged or stale table upstream of it is not a
     history. With `remove`, both are deleted, so that they are made again (their runs
     come from the cache): Snakemake does not remake a missing intermediate file while
-    the final one is present, so the gathered table goes too. Without `remove` (a dry
+    the final one is present, so the gathered tables go too (`gathered`, by default
+    `results_dir/results.parquet`). Without `remove` (a dry
     run) nothing is touched. Raises `SchemaVersionError`, touching nothing, for a table
     at a pipeline path written by another schema version, of another kind, or not by
     this pipeline at all.
@@ -73,11 +75,12 @@ def check_results_dir(
             )
         if want is not None and footer.get("made_from") != want:
             stale.append(path)
-    gathered = str(root / "results.parquet")
+    tables = [str(p) for p in gathered] if gathered else [str(root / "results.parquet")]
     upstream = [p for p in damaged + stale if Path(p).parent.name not in ("histories",)
-                and Path(p).parent.name != "analysis" and p != gathered]  # fmt: skip
-    if upstream and Path(gathered).is_file() and gathered not in damaged + stale:
-        stale.append(gathered)
+                and Path(p).parent.name != "analysis" and p not in tables]  # fmt: skip
+    for table in tables:
+        if upstream and Path(table).is_file() and table not in damaged + stale:
+            stale.append(table)
     if remove:
         for path in damaged + stale:
             Path(path).unlink(missing_ok=True)

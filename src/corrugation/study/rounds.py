@@ -23,6 +23,7 @@ import logging
 import math
 import os
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -48,6 +49,7 @@ __all__ = [
     "round_n",
     "round_spec",
     "round_stops",
+    "round_tables",
     "rounds_frame",
     "suggested_n",
     "write_rounds_table",
@@ -266,6 +268,38 @@ def round_spec(spec: StudySpec, k: int) -> StudySpec:
         made.pop(key, None)
     made["histories"] = []  # in no design hash (`identity.DESIGN_KEYS`)
     return study_spec(made)
+
+
+def round_tables(spec: StudySpec, results_dir: str | os.PathLike) -> dict[str, dict]:
+    """The tables of the Sobol' rounds already on disk under `results_dir`, for the
+    start-up check (`results_dir.check_results_dir`): `{round directory: {path: (kind,
+    made_from)}}` for each `rounds/round-<k>` (k >= 1) with its design, shards and
+    results, hashed as this config makes them, and `{analysis/rounds: ...}` for the
+    judged rounds. A round's tables made from another config (another `shard_size`, say)
+    are then removed and made again, as the study's own are."""
+    root = Path(results_dir)
+    found: dict[str, dict] = {}
+    for directory in sorted((root / "rounds").glob("round-*")):
+        k = directory.name.removeprefix("round-")
+        if not k.isdigit() or int(k) < 1:
+            continue  # round 0's tables are the study's own (the workflow's list)
+        want = made_from(round_spec(spec, int(k)).raw, "design")
+        tables = {str(directory / f"{name}.parquet"): (name, want)
+                  for name in ("design", "results", "spectra")}  # fmt: skip
+        for pattern, kind in (
+            ("shard-*.parquet", "shard"),
+            ("spectra-*.parquet", "shard_spectra"),
+        ):
+            tables |= {
+                str(path): (kind, want) for path in sorted((directory / "runs").glob(pattern))
+            }
+        found[str(directory)] = tables
+    judged = made_from(spec.raw, "sobol")
+    found[str(root / "analysis" / "rounds")] = {
+        str(path): ("sobol_round", judged)
+        for path in sorted((root / "analysis" / "rounds").glob("round-*.parquet"))
+    }
+    return found
 
 
 def _full_shards(spec: StudySpec, k: int) -> int:
