@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import pytest
 from workflow_helpers import ishigami_config
 
 from corrugation.study.cache import CACHE_FORMAT, RunCache
@@ -29,4 +30,32 @@ def test_a_cache_of_a_newer_format_is_refused_before_any_work(workdir):
     proc = workdir.run("results/ish/results.parquet", check=False)
     assert proc.returncode != 0
     assert "written by a newer corrugation" in proc.output
+    assert not (workdir.results("ish") / "design.parquet").exists()
+
+
+@pytest.mark.parametrize(
+    ("damage", "message"),
+    [
+        ("bytes", "results/cache/FORMAT holds bytes that are not text"),
+        ("directory", "results/cache/FORMAT is a directory, not the cache's format file"),
+        ("cache-file", "results/cache is a file, not the run cache's directory"),
+    ],
+)
+def test_a_damaged_cache_format_is_one_line_naming_the_path(workdir, damage, message):
+    """A FORMAT file of non-UTF-8 bytes, a directory at FORMAT, a file at results/cache:
+    one line naming the path and what to do, before any work (were tracebacks)."""
+    workdir.write_config(ishigami_config())
+    if damage == "cache-file":
+        workdir.cache.parent.mkdir(parents=True)
+        workdir.cache.write_text("not a cache\n")
+    else:
+        workdir.cache.mkdir(parents=True)
+        if damage == "bytes":
+            (workdir.cache / "FORMAT").write_bytes(b"\xff\xfe2\n")
+        else:
+            (workdir.cache / "FORMAT").mkdir()
+    proc = workdir.run("results/ish/results.parquet", check=False)
+    assert proc.returncode != 0
+    assert message in proc.output
+    assert "Traceback" not in proc.output
     assert not (workdir.results("ish") / "design.parquet").exists()

@@ -60,10 +60,31 @@ class CacheFormatError(ValueError):
 
 def _found_format(root: Path) -> int | None:
     """The cache's format; None for a cache without a FORMAT file."""
+    path = root / FORMAT_FILE
+    if root.exists() and not root.is_dir():
+        raise CacheFormatError(
+            f"{root} is a file, not the run cache's directory; move it away (or delete it) "
+            "and run again: the cache is made anew"
+        )
     try:
-        text = (root / FORMAT_FILE).read_text().strip()
+        text = path.read_text(encoding="utf-8").strip()
     except FileNotFoundError:
         return None
+    except IsADirectoryError:
+        raise CacheFormatError(
+            f"{path} is a directory, not the cache's format file; remove it and run again "
+            "(the file is written anew)"
+        ) from None
+    except UnicodeDecodeError:
+        raise CacheFormatError(
+            f"{path} holds bytes that are not text, not a cache format number; delete it "
+            "and run again (the file is written anew) or point the study at another cache"
+        ) from None
+    except OSError as error:
+        raise CacheFormatError(
+            f"{path} cannot be read ({error.strerror}); fix its permissions or point the "
+            "study at another cache"
+        ) from None
     if not text.isdigit():
         raise CacheFormatError(
             f"{root / FORMAT_FILE} holds {text[:40]!r}, not a cache format number; "
