@@ -173,3 +173,20 @@ def test_a_new_shard_size_remakes_the_rounds_tables(workdir):
     results = read_parquet_checked(root / "results.parquet", "results")
     assert len(results) == 320 and results["status"].eq("ok").all()
     assert "Nothing to be done" in workdir.run("-n", *targets).output
+
+
+def test_a_round_that_cannot_be_judged_fails_once_in_one_line(workdir):
+    """Every Sobol' run failing: judge_round fails the same way each time, so it is not
+    retried (`retries: 0`, while the shard jobs keep the profile's retries) and says why in
+    one line, without a traceback on the terminal."""
+    workdir.write_config(rounds_config())
+    proc = workdir.run(
+        "results/ish/analysis/sobol.parquet",
+        env={"CORRUGATION_FAULT_INJECT": "raise@always"},
+        check=False,
+    )
+    assert proc.returncode != 0
+    assert proc.output.count("Error in rule judge_round") == 1
+    assert "corrugation: round 0: " in proc.output and "Sobol runs failed" in proc.output
+    log = (workdir.results("ish") / "logs" / "rounds" / "round-0.log").read_text()
+    assert "Traceback" not in log

@@ -14,6 +14,7 @@ rule sobol:
         convergence=f"{ANALYSIS_DIR}/sobol_convergence.parquet",
     log:
         f"{ANALYSIS_LOGS}/sobol.log",
+    retries: 0
     localrule: True
     conda:
         "../envs/study.yaml"
@@ -36,6 +37,7 @@ rule morris:
         f"{ANALYSIS_DIR}/morris.parquet",
     log:
         f"{ANALYSIS_LOGS}/morris.log",
+    retries: 0
     localrule: True
     conda:
         "../envs/study.yaml"
@@ -57,6 +59,7 @@ rule robust:
         f"{ANALYSIS_DIR}/robust.parquet",
     log:
         f"{ANALYSIS_LOGS}/robust.log",
+    retries: 0
     localrule: True
     conda:
         "../envs/study.yaml"
@@ -77,6 +80,7 @@ rule surrogate:
         f"{ANALYSIS_DIR}/surrogate.parquet",
     log:
         f"{ANALYSIS_LOGS}/surrogate.log",
+    retries: 0
     localrule: True
     conda:
         "../envs/study.yaml"
@@ -98,6 +102,7 @@ rule critical_speed:
         fit=f"{ANALYSIS_DIR}/critical_speed_fit.parquet",
     log:
         f"{ANALYSIS_LOGS}/critical_speed.log",
+    retries: 0
     localrule: True
     conda:
         "../envs/study.yaml"
@@ -117,6 +122,7 @@ rule variance_share:
         f"{ANALYSIS_DIR}/variance_share.parquet",
     log:
         f"{ANALYSIS_LOGS}/variance_share.log",
+    retries: 0
     localrule: True
     conda:
         "../envs/study.yaml"
@@ -135,6 +141,7 @@ rule track:
         models=f"{ANALYSIS_DIR}/track_models.parquet",
     log:
         f"{ANALYSIS_LOGS}/track.log",
+    retries: 0
     localrule: True
     conda:
         "../envs/study.yaml"
@@ -156,6 +163,7 @@ rule history_spectra:
         f"{ANALYSIS_DIR}/history_spectra.parquet",
     log:
         f"{ANALYSIS_LOGS}/history_spectra.log",
+    retries: 0
     localrule: True
     conda:
         "../envs/study.yaml"
@@ -173,6 +181,7 @@ rule paper:
         **{kind: f"{ANALYSIS_DIR}/{kind}.parquet" for kind in PAPER_KINDS},
     log:
         f"{ANALYSIS_LOGS}/paper.log",
+    retries: 0
     localrule: True
     conda:
         "../envs/study.yaml"

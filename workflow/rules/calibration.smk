@@ -31,6 +31,7 @@ rule calibration_verdict:
         f"{ANALYSIS_DIR}/calibration_verdict.parquet",
     log:
         f"{ANALYSIS_LOGS}/calibration_verdict.log",
+    retries: 0
     localrule: True
     conda:
         "../envs/study.yaml"

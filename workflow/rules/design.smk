@@ -4,6 +4,7 @@ rule design:
         f"{RESULTS}/design.parquet",
     log:
         f"{RESULTS}/logs/design.log",
+    retries: 0
     localrule: True
     conda:
         "../envs/study.yaml"

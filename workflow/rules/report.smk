@@ -18,6 +18,7 @@ rule figures:
         ),
     log:
         f"{REPORT_STUDY}/logs/figures.log",
+    retries: 0
     localrule: True
     conda:
         "../envs/report.yaml"
@@ -51,6 +52,7 @@ rule report:
         ),
     log:
         f"{REPORT_STUDY}/logs/report.log",
+    retries: 0
     localrule: True
     conda:
         "../envs/report.yaml"

@@ -15,6 +15,7 @@ rule round_design:
         f"{ROUNDS_DIR}/round-{{round}}/design.parquet",
     log:
         f"{ROUNDS_DIR}/round-{{round}}/logs/design.log",
+    retries: 0
     localrule: True
     conda:
         "../envs/study.yaml"
@@ -62,6 +63,7 @@ rule gather_round:
         spectra=f"{ROUNDS_DIR}/round-{{round}}/spectra.parquet",
     log:
         f"{ROUNDS_DIR}/round-{{round}}/logs/gather.log",
+    retries: 0
     localrule: True
     conda:
         "../envs/study.yaml"
@@ -86,6 +88,7 @@ checkpoint judge_round:
         f"{ANALYSIS_DIR}/rounds/round-{{round}}.parquet",
     log:
         f"{ANALYSIS_LOGS}/rounds/round-{{round}}.log",
+    retries: 0
     localrule: True
     conda:
         "../envs/study.yaml"
@@ -110,6 +113,7 @@ rule sobol_rounds:
         f"{ANALYSIS_DIR}/sobol_rounds.parquet",
     log:
         f"{ANALYSIS_LOGS}/sobol_rounds.log",
+    retries: 0
     localrule: True
     conda:
         "../envs/study.yaml"
@@ -132,6 +136,7 @@ if ROUNDS:
             spectra=f"{RESULTS}/spectra.parquet",
         log:
             f"{RESULTS}/logs/gather.log",
+        retries: 0
         localrule: True
         conda:
             "../envs/study.yaml"

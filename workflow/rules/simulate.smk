@@ -37,6 +37,7 @@ rule gather:
         spectra=f"{GATHERED}/spectra.parquet",
     log:
         f"{GATHERED}/logs/gather.log",
+    retries: 0
     localrule: True
     conda:
         "../envs/study.yaml"
