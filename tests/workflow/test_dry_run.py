@@ -52,3 +52,20 @@ def test_a_dry_run_set_in_a_profile_removes_nothing(workdir):
     assert f"would remove (dry run: nothing removed) unreadable {relative}" in proc.output
     assert "This was a dry-run" in proc.output
     assert shard.read_bytes() == damaged  # still there, as it was
+
+
+def test_the_plan_of_a_finished_study_as_docs_cluster_shows_it(workdir):
+    """Case 13: a dry run of a finished study says only "Nothing to be done"; the command
+    docs/cluster.md gives for the whole plan lists every job, and runs or removes nothing."""
+    doc = " ".join((REPO / "docs" / "cluster.md").read_text().split())
+    assert "snakemake --profile profiles/slurm -n --forceall" in doc
+    workdir.write_config(ishigami_config(designs={"sobol": {"n": 8, "seed": 1}}, shard_size=15))
+    target = "results/ish/results.parquet"
+    workdir.run(target)
+    assert "Nothing to be done" in workdir.run("-n", target).output
+    files = sorted(p.stat().st_mtime_ns for p in workdir.results("ish").rglob("*.parquet"))
+    plan = workdir.run(target, "-n", "--forceall", "--quiet", "rules").output
+    counts = dict(line.split() for line in plan.splitlines()
+                  if len(line.split()) == 2 and line.split()[1].isdigit())  # fmt: skip
+    assert counts["simulate"] == "3" and counts["gather"] == "1"  # 40 runs, shards of 15
+    assert sorted(p.stat().st_mtime_ns for p in workdir.results("ish").rglob("*.parquet")) == files
