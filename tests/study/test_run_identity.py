@@ -96,3 +96,29 @@ def test_quantised_keeps_a_bound_written_with_more_digits():
     out = space.quantised(values, lo, hi)
     assert float(f"{values[0]:.10g}") > hi
     assert out.tolist() == [hi, 0.11, lo]
+
+
+def test_the_design_hash_covers_a_measured_profiles_content(tmp_path):
+    """`design_settings` (so every table's `made_from`) changes with the file's bytes,
+    not only its name; a path that is no regular file (a named pipe) is never read."""
+    import os
+
+    from corrugation.study.identity import design_settings, profile_files
+
+    file = tmp_path / "profile.csv"
+    file.write_text("position_m,dip_mm\n0,0\n48,0\n")
+    grid = {"factors": {"profile.file": [str(file), "other.csv"]}}
+    raw = {"fixed": {"params": {"profile": {"kind": "measured", "file": str(file)}}},
+           "designs": {"grid": grid}}  # fmt: skip
+    assert profile_files(raw) == sorted([str(file), "other.csv"])
+    before = design_settings(raw)
+    file.write_text("position_m,dip_mm\n0,0\n48,0.1\n")
+    after = design_settings(raw)
+    assert before["profile_sha256"][str(file)] != after["profile_sha256"][str(file)]
+    assert after["profile_sha256"]["other.csv"] == ""  # missing: the config checks say so
+    pipe = tmp_path / "pipe.csv"
+    os.mkfifo(pipe)
+    assert design_settings({"fixed": {"params": {"profile": {"file": str(pipe)}}}})[
+        "profile_sha256"
+    ] == {str(pipe): ""}
+    assert "profile_sha256" not in design_settings({"fixed": {"params": {}}})
