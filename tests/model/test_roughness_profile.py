@@ -291,3 +291,53 @@ def test_a_user_spectrum_of_only_bands_below_the_contact_filter_is_refused():
 def test_a_background_under_the_papers_step_is_refused():
     with pytest.raises(ValueError, match="the paper's 5 ms step does not resolve"):
         simulate(Scenario(), "paper", params={"profile": {"kind": "spectrum"}})
+
+
+# A parse of a measured profile in a fresh interpreter, its readers warmed on a small
+# file first: the peak of Python's and numpy's allocations (tracemalloc) plus that of
+# arrow's pool, which tracemalloc does not see.
+_PARSE_MEMORY = """
+import json, sys, tracemalloc
+import pyarrow as pa, pyarrow.parquet  # noqa: F401
+from corrugation.scenario import ModelParameters
+
+def parse(file):
+    params = ModelParameters.from_dict({"profile": {"kind": "measured", "file": file}})
+    params.identity()
+
+parse(sys.argv[2])
+pool = pa.default_memory_pool()
+arrow = pool.max_memory()
+tracemalloc.start()
+parse(sys.argv[1])
+print(json.dumps(tracemalloc.get_traced_memory()[1] + pool.max_memory() - arrow))
+"""
+
+
+@pytest.mark.parametrize("suffix", [".csv", ".parquet"])
+def test_a_large_profile_file_is_parsed_holding_little_more_than_its_two_columns(tmp_path, suffix):
+    """A parse keeps two float64 arrays (16 bytes a row). Hashed and read in chunks, the
+    file adds at most one chunk to them: a CSV chunk of CHUNK_ROWS rows, or one column of
+    a Parquet row group (this file is one group, so up to half the arrays again): at most
+    twice the arrays in all. Hashing the file's bytes whole and reading the whole table
+    through pandas took 4-5 times (1.15 and 1.65 times after; a 228 MB CSV of 9 million
+    rows added 498 MB to the resident set, 151 MB after)."""
+    import json
+    import os
+    import subprocess
+    import sys
+
+    rows = 1_000_000
+    x = np.linspace(0.0, 48.0, rows)
+    file = _write(tmp_path / f"large{suffix}", x, 1e-5 * np.sin(2 * np.pi * x / 0.05))
+    coarse = np.linspace(0.0, 48.0, 1000)
+    small = _write(tmp_path / f"small{suffix}", coarse, np.zeros(coarse.size))
+    run = subprocess.run(
+        [sys.executable, "-c", _PARSE_MEMORY, file, small],
+        capture_output=True,
+        text=True,
+        env=os.environ | {"PYTHONPATH": os.pathsep.join(sys.path)},
+    )
+    assert run.returncode == 0, run.stderr
+    kept = 2 * 8 * rows
+    assert json.loads(run.stdout) <= 2 * kept

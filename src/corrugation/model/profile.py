@@ -68,6 +68,11 @@ MIN_SCALE, MAX_SCALE = 1e-6, 100.0
 # A profile reaching this many rail lengths is read in the wrong unit (mm for m).
 MM_LIKE_FACTOR = 100.0
 MAX_SEED = 2**32 - 1
+# A measured profile's file is hashed READ_CHUNK_BYTES and read CHUNK_ROWS rows at a
+# time: a parse holds the two float64 columns and little more.
+PROFILE_COLUMNS = ("position_m", "dip_mm")
+READ_CHUNK_BYTES = 1 << 20
+CHUNK_ROWS = 1 << 16
 
 
 def corrugation_dip(x_m, depth_m: float, wavelength_m: float):
@@ -250,32 +255,104 @@ def _file_key(path: str) -> tuple[str, int, int]:
     return str(Path(path).resolve()), stat.st_mtime_ns, stat.st_size
 
 
-@functools.lru_cache(maxsize=8)
-def _read_table(key: tuple[str, int, int]) -> tuple[np.ndarray, np.ndarray, str]:
-    """(position m, dip m, sha256 of the file) of a measured profile, read once."""
-    import pandas as pd
+class _FileFault(ValueError):
+    """A fault of the file's content, worded already (not a reader's error)."""
 
-    path = key[0]
-    suffix = Path(path).suffix.lower()
-    try:
-        table = pd.read_parquet(path) if suffix in (".parquet", ".pq") else pd.read_csv(path)
-    except Exception as error:  # noqa: BLE001 - any reader's error is one line here
-        first = str(error).splitlines()[0] if str(error) else type(error).__name__
-        raise ValueError(f"params.profile.file = {path!r} cannot be read: {first}") from None
-    missing = [c for c in ("position_m", "dip_mm") if c not in table.columns]
+
+def _digest_and_lines(path: str) -> tuple[str, int]:
+    """The file's sha256 and its count of newlines, read a chunk at a time: the whole
+    file is never in memory (a 200 MB profile held as bytes doubled a parse's memory)."""
+    digest = hashlib.sha256()
+    lines = 0
+    with open(path, "rb") as file:
+        while chunk := file.read(READ_CHUNK_BYTES):
+            digest.update(chunk)
+            lines += chunk.count(b"\n")
+    return digest.hexdigest(), lines
+
+
+def _check_columns(path: str, names) -> None:
+    missing = [c for c in PROFILE_COLUMNS if c not in names]
     if missing:
-        raise ValueError(
+        raise _FileFault(
             f"params.profile.file = {path!r} lacks the column(s) {', '.join(missing)} "
             "(it needs position_m and dip_mm)"
         )
+
+
+def _numbers(path: str, position, dip_mm) -> tuple[np.ndarray, np.ndarray]:
     try:
-        x = table["position_m"].to_numpy(dtype=float)
-        dip = 1e-3 * table["dip_mm"].to_numpy(dtype=float)
+        return np.asarray(position, dtype=float), np.asarray(dip_mm, dtype=float)
     except (TypeError, ValueError):
-        raise ValueError(
+        raise _FileFault(
             f"params.profile.file = {path!r}: position_m and dip_mm must be numbers"
         ) from None
-    digest = hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+def _csv_chunks(path: str):
+    """`(position_m, dip_mm)` of a CSV file, CHUNK_ROWS rows at a time, the other
+    columns not read."""
+    import pandas as pd
+
+    _check_columns(path, pd.read_csv(path, nrows=0).columns)
+    columns = list(PROFILE_COLUMNS)
+    with pd.read_csv(path, usecols=columns, chunksize=CHUNK_ROWS) as reader:
+        for chunk in reader:
+            yield _numbers(path, chunk["position_m"], chunk["dip_mm"])
+
+
+def _parquet_chunks(path: str):
+    """`(position_m, dip_mm)` of a Parquet file, CHUNK_ROWS rows at a time."""
+    import pyarrow.parquet as pq
+
+    # pre-buffering reads whole column chunks ahead (the file's size again, in arrow's pool)
+    table = pq.ParquetFile(path, pre_buffer=False, buffer_size=READ_CHUNK_BYTES)
+    _check_columns(path, table.schema_arrow.names)
+    for batch in table.iter_batches(batch_size=CHUNK_ROWS, columns=list(PROFILE_COLUMNS)):
+        yield _numbers(
+            path, *(batch.column(c).to_numpy(zero_copy_only=False) for c in PROFILE_COLUMNS)
+        )
+
+
+def _filled(chunks, rows: int) -> tuple[np.ndarray, np.ndarray]:
+    """The chunks copied into two arrays made once for `rows` rows (grown should the
+    estimate be short), so that no second copy of the profile is ever held."""
+    x, dip = np.empty(rows), np.empty(rows)
+    n = 0
+    for position, dip_mm in chunks:
+        end = n + position.size
+        if end > x.size:  # more rows than newlines (a file with lone \r line ends)
+            x.resize(max(end, 2 * x.size), refcheck=False)
+            dip.resize(max(end, 2 * dip.size), refcheck=False)
+        x[n:end], dip[n:end] = position, dip_mm
+        n = end
+    x.resize(n, refcheck=False)
+    dip.resize(n, refcheck=False)
+    dip *= 1e-3  # mm to m
+    return x, dip
+
+
+@functools.lru_cache(maxsize=8)
+def _read_table(key: tuple[str, int, int]) -> tuple[np.ndarray, np.ndarray, str]:
+    """(position m, dip m, sha256 of the file) of a measured profile, read once per
+    process and file version: the file is hashed in chunks, and only its two columns
+    are read, in chunks, into one float64 array each."""
+    path = key[0]
+    try:
+        digest, lines = _digest_and_lines(path)
+        if Path(path).suffix.lower() in (".parquet", ".pq"):
+            import pyarrow.parquet as pq
+
+            x, dip = _filled(_parquet_chunks(path), pq.ParquetFile(path).metadata.num_rows)
+        else:
+            x, dip = _filled(_csv_chunks(path), lines)
+    except _FileFault:
+        raise
+    except Exception as error:  # noqa: BLE001 - any reader's error is one line here
+        first = str(error).splitlines()[0] if str(error) else type(error).__name__
+        raise ValueError(f"params.profile.file = {path!r} cannot be read: {first}") from None
+    for values in (x, dip):
+        values.setflags(write=False)
     return x, dip, digest
 
 
@@ -299,22 +376,31 @@ def read_measured(path: str, length_m: float) -> tuple[np.ndarray, np.ndarray, s
         key = _file_key(path)
     except OSError as error:
         raise ValueError(f"params.profile.file = {path!r}: {error.strerror}") from None
+    return _checked(key, float(length_m), path)
+
+
+@functools.lru_cache(maxsize=8)
+def _checked(
+    key: tuple[str, int, int], length_m: float, path: str
+) -> tuple[np.ndarray, np.ndarray, str]:
+    """`_read_table` checked against a rail of `length_m`, once per file and length (the
+    checks make no temporary larger than one boolean per row)."""
     x, dip, digest = _read_table(key)
     where = f"params.profile.file = {path!r}"
     if x.size < 2:
         raise ValueError(f"{where} has {x.size} rows; a profile needs at least 2")
-    bad = ~(np.isfinite(x) & np.isfinite(dip))
-    if bad.any():
+    if not (np.isfinite(x).all() and np.isfinite(dip).all()):
+        bad = ~(np.isfinite(x) & np.isfinite(dip))
         raise ValueError(f"{where} has a NaN or infinite value in row {int(np.argmax(bad)) + 2}")
-    step = np.diff(x)
-    if (step <= 0).any():
-        row = int(np.argmax(step <= 0)) + 3
+    if (x[1:] <= x[:-1]).any():
+        row = int(np.argmax(x[1:] <= x[:-1])) + 3
         raise ValueError(f"{where}: position_m does not increase strictly (row {row})")
     if x[0] > 1e-6 or x[-1] < length_m - 1e-6:
         raise ValueError(
             f"{where} covers {x[0]:g}-{x[-1]:g} m; it must cover the rail, 0-{length_m:g} m"
         )
-    if np.count_nonzero(x > length_m + 1e-6) > 1:  # more than the sample just past L
+    past_the_rail = x.size - np.searchsorted(x, length_m + 1e-6, side="right")
+    if past_the_rail > 1:  # more than the sample just past L
         unit = (
             " (position_m looks like millimetres: it must be in metres)"
             if x[-1] > MM_LIKE_FACTOR * length_m
