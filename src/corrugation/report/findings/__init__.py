@@ -8,7 +8,8 @@ finder (same signature, returning `[]` when its tables are absent) to `FINDERS`,
 passing ready sentences to `findings(..., extra=[...])` (`write_report`'s
 `extra_findings`). One module per topic: `paper` (a paper check), `calibration` (its
 verdict), `variance_share`, `sensitivity`, `roughness` (a roughness study's),
-`critical_speed`, `runs` (contact loss and failed runs); `words` names quantities with
+`critical_speed`, `runs` (contact loss and failed runs), `ignored_settings` (which
+runs ignore a setting others use); `words` names quantities with
 their units. Every sentence the report generates is written here: the notes of the
 report's tables quote these modules.
 
@@ -35,6 +36,7 @@ import pandas as pd
 from corrugation.report.findings.base import Finder, Finding
 from corrugation.report.findings.calibration import calibration_findings
 from corrugation.report.findings.critical_speed import POOR_FIT_SHARE, critical_speed_findings
+from corrugation.report.findings.ignored_settings import ignored_settings_findings
 from corrugation.report.findings.paper import paper_findings
 from corrugation.report.findings.ranking import has_verdicts, ranking_findings
 from corrugation.report.findings.robust import robust_findings, surrogate_findings
@@ -72,6 +74,7 @@ __all__ = [
     "detail",
     "findings",
     "grouped",
+    "ignored_settings_findings",
     "listed",
     "morris_findings",
     "overlapping_neighbours",
@@ -112,6 +115,7 @@ FINDERS: list[Finder] = [
     critical_speed_findings,
     contact_loss_findings,
     run_findings,
+    ignored_settings_findings,
 ]
 
 
