@@ -317,11 +317,12 @@ print(json.dumps(tracemalloc.get_traced_memory()[1] + pool.max_memory() - arrow)
 @pytest.mark.parametrize("suffix", [".csv", ".parquet"])
 def test_a_large_profile_file_is_parsed_holding_little_more_than_its_two_columns(tmp_path, suffix):
     """A parse keeps two float64 arrays (16 bytes a row). Hashed and read in chunks, the
-    file adds at most one chunk to them: a CSV chunk of CHUNK_ROWS rows, or one column of
-    a Parquet row group (this file is one group, so up to half the arrays again): at most
-    twice the arrays in all. Hashing the file's bytes whole and reading the whole table
-    through pandas took 4-5 times (1.15 and 1.65 times after; a 228 MB CSV of 9 million
-    rows added 498 MB to the resident set, 151 MB after)."""
+    file adds about one chunk to them: pandas' chunk of CHUNK_ROWS rows (a quarter of this
+    file) with its parser's buffers, or one column of a Parquet row group (this file is
+    one group, so half the arrays again): at most twice the arrays in all. Hashing the
+    file's bytes whole and reading the whole table through pandas took 4-5 times (1.5 and
+    1.65 after; a 228 MB CSV of 9 million rows added 493 MB to the resident set, 159 MB
+    after)."""
     import json
     import os
     import subprocess

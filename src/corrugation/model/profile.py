@@ -68,11 +68,13 @@ MIN_SCALE, MAX_SCALE = 1e-6, 100.0
 # A profile reaching this many rail lengths is read in the wrong unit (mm for m).
 MM_LIKE_FACTOR = 100.0
 MAX_SEED = 2**32 - 1
-# A measured profile's file is hashed READ_CHUNK_BYTES and read CHUNK_ROWS rows at a
+# A measured profile's file is hashed READ_CHUNK_BYTES, and read CHUNK_ROWS rows (a
+# CSV's; fewer and pandas' chunking costs time) or BATCH_ROWS rows (a Parquet's) at a
 # time: a parse holds the two float64 columns and little more.
 PROFILE_COLUMNS = ("position_m", "dip_mm")
 READ_CHUNK_BYTES = 1 << 20
-CHUNK_ROWS = 1 << 16
+CHUNK_ROWS = 1 << 18
+BATCH_ROWS = 1 << 16
 
 
 def corrugation_dip(x_m, depth_m: float, wavelength_m: float):
@@ -302,13 +304,13 @@ def _csv_chunks(path: str):
 
 
 def _parquet_chunks(path: str):
-    """`(position_m, dip_mm)` of a Parquet file, CHUNK_ROWS rows at a time."""
+    """`(position_m, dip_mm)` of a Parquet file, BATCH_ROWS rows at a time."""
     import pyarrow.parquet as pq
 
     # pre-buffering reads whole column chunks ahead (the file's size again, in arrow's pool)
     table = pq.ParquetFile(path, pre_buffer=False, buffer_size=READ_CHUNK_BYTES)
     _check_columns(path, table.schema_arrow.names)
-    for batch in table.iter_batches(batch_size=CHUNK_ROWS, columns=list(PROFILE_COLUMNS)):
+    for batch in table.iter_batches(batch_size=BATCH_ROWS, columns=list(PROFILE_COLUMNS)):
         yield _numbers(
             path, *(batch.column(c).to_numpy(zero_copy_only=False) for c in PROFILE_COLUMNS)
         )
