@@ -378,16 +378,16 @@ def read_measured(path: str, length_m: float) -> tuple[np.ndarray, np.ndarray, s
         key = _file_key(path)
     except OSError as error:
         raise ValueError(f"params.profile.file = {path!r}: {error.strerror}") from None
-    return _checked(key, float(length_m), path)
+    _check(key, float(length_m), path)
+    return _read_table(key)
 
 
-@functools.lru_cache(maxsize=8)
-def _checked(
-    key: tuple[str, int, int], length_m: float, path: str
-) -> tuple[np.ndarray, np.ndarray, str]:
-    """`_read_table` checked against a rail of `length_m`, once per file and length (the
-    checks make no temporary larger than one boolean per row)."""
-    x, dip, digest = _read_table(key)
+@functools.lru_cache(maxsize=32)
+def _check(key: tuple[str, int, int], length_m: float, path: str) -> None:
+    """`ValueError` where the profile of `key` (as `_read_table` reads it) cannot serve a
+    rail of `length_m`: checked once per file and length, with no temporary larger than
+    one boolean a row, so that a parse's later reads cost nothing."""
+    x, dip, _ = _read_table(key)
     where = f"params.profile.file = {path!r}"
     if x.size < 2:
         raise ValueError(f"{where} has {x.size} rows; a profile needs at least 2")
@@ -415,7 +415,6 @@ def _checked(
             "longer rail takes more steps: raise max_steps), or cut the file into pieces of "
             f"{length_m:g} m, each starting at position_m 0"
         )
-    return x, dip, digest
 
 
 def _band_limited(samples: np.ndarray, length_m: float) -> np.ndarray:
