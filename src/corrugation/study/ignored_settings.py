@@ -70,20 +70,18 @@ def _needs(group: str, field: str, contacts: list[str]) -> str:
     return f"contact = {' or '.join(dict.fromkeys(contacts))}"
 
 
-def _given(value) -> bool:
-    return value is not None and not (isinstance(value, float) and value != value)
-
-
-def _run_settings(spec: StudySpec, row: dict) -> tuple[dict, str, dict]:
+def _run_settings(spec: StudySpec, key: dict, factors: list[str]) -> tuple[dict, str, dict]:
     """(the settings a run is given, `{group.field: value}`, its contact law, its
-    deciding values) of one row of a design or results table."""
-    one = spec.variants.get(row.get(VARIANT), spec) if spec.variants else spec
+    deciding values) of the runs with `key`'s variant and deciding values (`factors`,
+    the table's factor columns, are given in every row: a variant without one holds it
+    at its own value)."""
+    one = spec.variants.get(key.get(VARIANT), spec) if spec.variants else spec
     given = {
         f"{group}.{field}": value
         for group, values in one.fixed.overrides.items()
         for field, value in values.items()
     }
-    given |= {name: value for name, value in row.items() if is_factor(name) and _given(value)}
+    given |= {name: key.get(name) for name in factors}
     deciding = {name: given[name] for name in DECIDING if name in given}
     return given, one.fixed.contact, deciding
 
@@ -98,7 +96,8 @@ def ignored_settings(spec: StudySpec, runs: pd.DataFrame) -> pd.DataFrame:
     every run uses every setting it is given."""
     if spec.model != "vehicle_track" or runs.empty:
         return pd.DataFrame(columns=IGNORED_COLUMNS)
-    names = [c for c in runs.columns if is_factor(c) or c == VARIANT]
+    factors = [c for c in runs.columns if is_factor(c)]
+    names = [c for c in runs.columns if c in DECIDING or c == VARIANT]
     ids = runs["run_id"] if "run_id" in runs.columns else pd.Series(runs.index, runs.index)
     used: dict[str, set] = {}
     ignored: dict[tuple[str, str], set] = {}
@@ -106,12 +105,13 @@ def ignored_settings(spec: StudySpec, runs: pd.DataFrame) -> pd.DataFrame:
     values: dict[str, set] = {}
     keys = runs[names].astype(object).itertuples(index=False, name=None)
     for key, run_ids in _run_ids_by_key(keys, ids).items():
-        given, contact, deciding = _run_settings(spec, dict(zip(names, key, strict=True)))
+        row = dict(zip(names, key, strict=True))
+        given, contact, deciding = _run_settings(spec, row, factors)
         params = _choices_only(deciding)
         for setting, value in given.items():
             group, _, field = setting.partition(".")
             values.setdefault(setting, set()).add(
-                "a factor" if setting in runs.columns else _shown(value)
+                "a factor" if setting in factors else _shown(value)
             )
             if params.unused_reason(group, field, contact) is None:
                 used.setdefault(setting, set()).update(run_ids)
