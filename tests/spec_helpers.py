@@ -44,7 +44,7 @@ def partial_spec(config: dict) -> SimpleNamespace:
             else None,  # fmt: skip
         ),
         variants={},
-        fixed=SimpleNamespace(overrides={}),
+        fixed=SimpleNamespace(overrides={}, contact=config.get("fixed", {}).get("contact", "")),
         calibration=None,
         histories=(),
         raw=config,

@@ -19,7 +19,9 @@ def write_profile(path, depth_mm: float) -> None:
 def test_an_edited_profile_file_gives_new_runs(workdir):
     profile = workdir.root / "profile.csv"
     write_profile(profile, 0.2)
-    fixed = {"discretisation": "paper", "contact": "linear",
+    # an explicit step: the paper's 5 ms is refused with a measured profile
+    step = {"dt_s": 5e-4, "elements_per_bay": 2}
+    fixed = {"discretisation": step, "contact": "linear",
              "params": {"profile": {"kind": "measured", "file": "profile.csv"}}}  # fmt: skip
     oat = {"levels": {"speed_kmh": [60.0, 120.0]}}
     config = vehicle_config(fixed=fixed, designs={"oat": oat}, histories=[])
