@@ -196,3 +196,35 @@ def test_the_readme_study_example_has_its_surrogate_rows():
     design = build_design(as_spec(config))
     assert (design["design"] == "surrogate").sum() == config["designs"]["surrogate"]["n"]
     assert config["robust_indices"] is True
+
+
+def test_the_variance_a_low_degree_misses_is_credited_to_the_interactions():
+    """y = L1(u1) + L1(u2) + L1(u1)L1(u2) + L5(u1)L5(u2) (orthonormal Legendre): a
+    degree-4 PCE holds the first three terms, not the degree-10 interaction, so its own
+    indices (S1 1/3, ST 2/3) are off by 0.08; normalised by the output's variance and the
+    missed share credited to the interactions, they are the closed form's (S1 1/4, ST 3/4)."""
+    from numpy.polynomial import legendre
+
+    from corrugation.study.surrogate import (
+        explained_share,
+        fit_pce,
+        loo_q2,
+        missed_variance_indices,
+        pce_indices,
+    )
+
+    def shifted(k, u):
+        return math.sqrt(2 * k + 1) * legendre.legval(2 * u - 1, [0] * k + [1])
+
+    u = np.random.default_rng(3).random((2048, 2))
+    y = (shifted(1, u[:, 0]) + shifted(1, u[:, 1]) + shifted(1, u[:, 0]) * shifted(1, u[:, 1])
+         + shifted(5, u[:, 0]) * shifted(5, u[:, 1]))  # fmt: skip
+    result = fit_pce(u, y, 4)
+    own = pce_indices(result)
+    corrected = np.concatenate(
+        missed_variance_indices(*own, explained_share(result, loo_q2(result)))
+    )
+    own = np.concatenate(own)
+    exact = np.array([0.25, 0.25, 0.75, 0.75])
+    assert np.abs(own - exact).max() > 0.06  # the PCE's own indices miss the interaction
+    assert np.abs(corrected - exact).max() < 0.03

@@ -10,11 +10,14 @@ that output's own finite runs. Without `degree`, each degree from 1 up to what t
 support (`max_degree`: a basis of at most half the runs, `MAX_TERMS` and
 `MAX_FIT_MEMORY_MB`) is fitted and the one of best leave-one-out Q² kept (`choose_degree`).
 `q2` is the leave-one-out Q² = 1 − Σ(y_i − ŷ_(−i))² / Σ(y_i − ȳ)² on the selected terms
-(`FunctionalChaosValidation`). The 95 % half-width is the bootstrap's (refits on
-resamples of the runs, LARS included) plus the model error `1 − q2`: the variance share
-the PCE does not reproduce, which could belong to any input, so an index may be off by
-up to that share whatever the sample (docs/surrogates.md). docs/surrogates.md says why
-OpenTURNS, and measures the intervals' coverage.
+(`FunctionalChaosValidation`). The indices are shares of the output's variance, not of
+the PCE's own: the share the PCE misses (about 1 − Q²) is credited to the interactions,
+in the proportions of the PCE's own (`missed_variance_indices`). The 95 % half-width is
+the bootstrap's (refits on resamples of the runs, LARS included) plus the model error
+`1 − q2`: the variance share the PCE does not reproduce, which could belong to any
+input, so an index may be off by up to that share whatever the sample
+(docs/surrogates.md). docs/surrogates.md says why OpenTURNS, and measures the intervals'
+coverage.
 """
 
 from __future__ import annotations
@@ -41,9 +44,11 @@ __all__ = [
     "SURROGATE_RESAMPLES",
     "check_surrogate",
     "choose_degree",
+    "explained_share",
     "fit_memory_mb",
     "fit_pce",
     "max_degree",
+    "missed_variance_indices",
     "pce_indices",
     "pce_term_count",
     "surrogate_design",
@@ -180,13 +185,47 @@ def fit_pce(x_unit: np.ndarray, y: np.ndarray, degree: int):
 
 
 def pce_indices(result) -> tuple[np.ndarray, np.ndarray]:
-    """First-order and total indices from the PCE's coefficients."""
+    """First-order and total indices from the PCE's coefficients (shares of the PCE's
+    own variance; `missed_variance_indices` makes them shares of the output's)."""
     ot = _openturns()
     sobol = ot.FunctionalChaosSobolIndices(result)
     d = result.getDistribution().getDimension()
     first = np.array([sobol.getSobolIndex(j) for j in range(d)])
     total = np.array([sobol.getSobolTotalIndex(j) for j in range(d)])
     return first, total
+
+
+def explained_share(result, q2: float) -> float:
+    """The share of the output's variance the PCE reproduces: its own variance V̂ (the
+    squared coefficients of the non-constant terms, the basis being orthonormal) over
+    V̂ plus the leave-one-out error (1 − `q2`) · Var(y) of the runs it was fitted on."""
+    coefficients = np.asarray(result.getCoefficients(), dtype=float).ravel()
+    terms = np.asarray(list(result.getIndices()))
+    explained = float(np.sum(coefficients[terms != 0] ** 2))
+    y = np.asarray(result.getOutputSample(), dtype=float).ravel()
+    missed = max(1.0 - q2, 0.0) * float(np.var(y, ddof=1))
+    if not explained + missed > 0.0 or not np.isfinite(explained + missed):
+        return 1.0
+    return explained / (explained + missed)
+
+
+def missed_variance_indices(
+    first: np.ndarray, total: np.ndarray, share: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """The PCE's indices (shares of its own variance) as shares of the output's, when
+    the PCE reproduces a share `share` of it (`explained_share`): the missed share
+    1 − s is taken as interactions, credited to each input's total index in the
+    proportion of the PCE's own interactions it takes part in. A total-degree
+    truncation cuts the high-order interaction terms first, while each input's main
+    effect is a one-dimensional curve the basis fits well (docs/surrogates.md measures
+    it). S1_i = s · S1_i; ST_i = s · ST_i + (1 − s) · (ST_i − S1_i) / (1 − ΣS1); the
+    totals alone are not corrected where the PCE has no interactions."""
+    share = min(max(share, 0.0), 1.0)
+    interactions = 1.0 - float(np.sum(first))
+    if interactions <= 1e-9:
+        return share * first, share * total
+    missed = (1.0 - share) * np.clip(total - first, 0.0, None) / interactions
+    return share * first, share * total + missed
 
 
 def loo_q2(result) -> float:
@@ -222,12 +261,16 @@ def _output_records(
     else:
         result = fit_pce(x_unit, y, degree)
         q2 = loo_q2(result)
-    first, total = pce_indices(result)
+    # the variance the PCE misses, credited to the interactions; the bootstrap's refits
+    # take the same share (a resample's duplicated runs make its own LOO meaningless)
+    share = explained_share(result, q2)
+    first, total = missed_variance_indices(*pce_indices(result), share)
     rng = np.random.default_rng(seed)
     boot = np.empty((SURROGATE_RESAMPLES, 2, len(names)))
     for b in range(SURROGATE_RESAMPLES):
         rows = rng.integers(0, len(y), len(y))
-        boot[b] = pce_indices(fit_pce(x_unit[rows], y[rows], degree))
+        refit = pce_indices(fit_pce(x_unit[rows], y[rows], degree))
+        boot[b] = missed_variance_indices(*refit, share)
     from corrugation.study.sensitivity import CONF_LEVEL
 
     z = _normal_quantile(0.5 + CONF_LEVEL / 2)
