@@ -283,7 +283,7 @@ def test_a_reader_that_stops_early_gets_no_traceback():
     assert "Traceback" not in stderr and "BrokenPipeError" not in stderr
 
 
-# ---------------------------------------------- issue 25: settings that do nothing, refused
+# ---------------------------------------------- settings that do nothing, refused
 
 
 @pytest.mark.parametrize(

@@ -429,7 +429,7 @@ def test_the_memory_estimate_of_a_history_run_bounds_its_peak(tmp_path):
 
 
 def test_converged_v1_is_selectable_for_comparisons_and_not_offered():
-    """`converged_v1` pins the converged rule as issue 16 measured it (today the same),
+    """`converged_v1` pins the first converged rule (today the same as converged),
     for before/after benchmarks; the CLI and studies do not list it."""
     from corrugation.scenario import DISCRETISATIONS
 

@@ -37,7 +37,7 @@ __all__ = [
 MAX_SPEED_KMH = 500.0
 DISCRETISATIONS = ("converged", "paper")
 # Accepted by `simulate` for before/after comparisons, not offered to studies or the CLI:
-# the converged rule before issue 16 (solver/discretisation.py).
+# the first converged rule, kept fixed while the live one may change (solver/discretisation.py).
 COMPARISON_DISCRETISATIONS = ("converged_v1",)
 # One default contact law for the API, the CLI and a study's `fixed.contact` (schema):
 # the paper's linear law. The default study (config/config.yaml) chooses Hertz.

@@ -248,7 +248,7 @@ def test_detrend_is_numpys_polyfit_line(n):
         assert abs(np.polyfit(j, _detrended(r), 1)[0]) < 1e-12 * np.abs(r).max()
 
 
-# ------------------------------------------- issue 25: files a run cannot use as given
+# ------------------------------------------- files a run cannot use as given
 
 
 def test_a_profile_longer_than_the_rail_is_refused_saying_how_much_is_used(tmp_path):

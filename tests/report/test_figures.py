@@ -120,7 +120,7 @@ def test_axis_labels_carry_units():
     assert quantity_label("unknown_metric") == "unknown_metric (–)"
 
 
-# --- the critical-speed figure's legend and what its maxima follow (issue 25, cases 9, 11) ---
+# --- the critical-speed figure's legend and what its maxima follow ---
 
 
 def _critical_lines(n_depths: int) -> tuple[pd.DataFrame, pd.DataFrame]:
@@ -163,7 +163,7 @@ def test_the_critical_speed_figure_names_no_resonance_where_there_is_none():
     assert critical_speed_figure(none, fit, ["depth_mm"]) == []
 
 
-# --- a constant output, and a single Sobol' round (issue 25, review and case 9) ---------------
+# --- a constant output, and a single Sobol' round ---------------
 
 
 def test_a_constant_output_is_drawn_not_failed(synthetic_study, tmp_path):

@@ -376,7 +376,7 @@ def test_the_default_report_lists_one_bullet_per_output():
     assert len(entry.frame) == len(detail(found))
 
 
-# --- critical speeds that are no corrugation resonance (issue 25, cases 11, 12 and 4) ---------
+# --- critical speeds that are no corrugation resonance ---------
 
 
 def _critical(wavelengths, speeds, output="rail_disp_max_mm"):

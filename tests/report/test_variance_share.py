@@ -84,7 +84,7 @@ def test_a_bound_printed_below_its_estimate_is_called_sampling_noise():
 
 
 def test_the_profile_scale_is_no_track_parameter():
-    """A measured profile's `profile.scale` is an excitation input (issue 25, case 4)."""
+    """A measured profile's `profile.scale` is an excitation input."""
     sobol = ishigami_sobol(["x1", K_S, "profile.scale"])
     content = _content(sobol)
     (finding,) = [f for f in content.findings if f.topic == "variance share"]

@@ -750,7 +750,7 @@ def test_more_variants_than_the_limit_are_refused_in_one_line_at_once():
     validated(config)  # the limit itself passes
 
 
-# ------------------------------------- issue 25: settings no run uses; profile.file a factor
+# ------------------------------------- settings no run uses; profile.file a factor
 
 
 def _smooth_grid(**factors) -> dict:
@@ -893,7 +893,7 @@ def test_a_rail_length_of_no_whole_number_of_bays_is_refused_in_a_study(where, v
         validated(config)
 
 
-# ------------------------------------- issue 25: integer settings, quoted numbers
+# ------------------------------------- integer settings, quoted numbers
 
 
 def _integer_paths(schema: dict, node: dict, path: tuple = ()) -> list[tuple]:

@@ -129,7 +129,7 @@ def test_tables_written_with_their_kinds(tmp_path, grid_rows):
                                  "speed_residual_rms_kmh", "explained_by"]  # fmt: skip
 
 
-# --- which effect the maxima follow (issue 25, case 11) ---------------------------------------
+# --- which effect the maxima follow ---------------------------------------
 
 
 def speed_effect_rows(wavelengths_m, peak_kmh=100.0) -> pd.DataFrame:

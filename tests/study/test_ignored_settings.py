@@ -1,5 +1,5 @@
 """Which runs of a study ignore which of its settings (study/ignored_settings.py), and
-the findings' sentence that says so (issue 25: a combination a study may legitimately
+the findings' sentence that says so (a combination a study may legitimately
 hold, a grid over supports.model with a field only one model uses, is kept and named)."""
 
 from __future__ import annotations

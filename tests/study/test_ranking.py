@@ -105,7 +105,7 @@ def test_a_sobol_warning_is_no_warning_where_the_surrogate_ranks(config):
     assert not beside.warning and "surrogate's ST ranks it instead" in beside.text
 
 
-# A clear leader over two that overlap (issue 25, case 6): depth's ST 0.54 ± 0.03, the
+# A clear leader over two that overlap: depth's ST 0.54 ± 0.03, the
 # pad stiffness and the speed overlapping below it.
 PAD = "supports.pad_stiffness_n_per_m"
 LEADER = {"depth_mm": (0.54, 0.03), PAD: (0.20, 0.10), "speed_kmh": (0.15, 0.08)}

@@ -43,9 +43,9 @@ from corrugation.model.supports import SupportParameters
 __all__ = ["DEFAULT_BUDGET", "Discretisation", "choose_discretisation", "run_size"]
 
 STEPS_PER_PERIOD = 40
-# `"converged_v1"`: the converged rule as measured for issue 16, pinned for before/after
-# comparisons (`simulate(..., discretisation="converged_v1")`): today the same as
-# `"converged"`; it keeps 40 steps per period and the samples if that rule changes.
+# `"converged_v1"`: the first converged rule, fixed so that a before/after comparison
+# (`simulate(..., discretisation="converged_v1")`) has a rule that does not move: today the
+# same as `"converged"`; it keeps 40 steps per period and the samples if that rule changes.
 V1_STEPS_PER_PERIOD = 40
 ELEMENTS_PER_BENDING_WAVE = 8
 MIN_ELEMENTS_PER_BAY = 2
@@ -140,8 +140,8 @@ def choose_discretisation(
     supports: SupportParameters | None = None,
     shortest_wavelength_m: float | None = None,
 ) -> Discretisation:
-    """The discretisation `name` ('paper', 'converged', or 'converged_v1', the converged
-    rule before issue 16, for comparisons) for one run; a roughness background's
+    """The discretisation `name` ('paper', 'converged', or 'converged_v1', the first
+    converged rule, fixed for comparisons) for one run; a roughness background's
     `shortest_wavelength_m` is driven at `v / λ_min` like a corrugation."""
     if isinstance(name, Discretisation):  # an explicit step and mesh (the Δt sweep)
         return name
