@@ -381,8 +381,8 @@ def test_the_verdict_follows_the_plausible_search_and_the_tolerance():
 
 
 def _readme_yaml(section: str) -> list[dict]:
-    """The YAML code blocks of one README section."""
-    text = (Path(__file__).resolve().parents[2] / "README.md").read_text()
+    """The YAML code blocks of one section of docs/studies.md (the README's reference)."""
+    text = (Path(__file__).resolve().parents[2] / "docs" / "studies.md").read_text()
     body = text.split(f"\n## {section}\n", 1)[1].split("\n## ", 1)[0]
     return [yaml.safe_load(block) for block in re.findall(r"```yaml\n(.*?)```", body, re.S)]
 
@@ -394,7 +394,7 @@ def test_the_readme_calibration_example_is_a_valid_study():
 
 
 def test_the_readme_factor_example_gives_numbers():
-    """YAML reads 5.5e6 as a string: the README's numbers must be written to parse."""
+    """YAML reads 5.5e6 as a string: the docs' numbers must be written to parse."""
     (example,) = _readme_yaml("Varying the track and the vehicle")
     values = [v for spec in example["parameters"].values() for v in (spec["min"], spec["max"])]
     values += example["designs"]["grid"]["factors"]["vehicle.primary_stiffness_n_per_m"]
