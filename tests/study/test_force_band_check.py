@@ -10,7 +10,7 @@ import pytest
 from corrugation import ModelParameters, Scenario, simulate
 from corrugation.model.system import run_path_m
 from corrugation.roughness import FORCE_BANDS_HZ
-from corrugation.study.budget import force_band_gap
+from corrugation.study.budget import force_band_gap, run_cost
 from corrugation.study.errors import ConfigError
 from corrugation.study.load import load_study
 
@@ -30,8 +30,9 @@ def test_the_gap_is_exactly_the_bands_a_run_leaves_out(discretisation, speed_kmh
     have = set(run.force_bands["band_hz"])
     missing = [hz for hz in FORCE_BANDS_HZ if hz not in have]
     assert missing  # each case leaves some band out
+    n_steps = run_cost(values, discretisation, params, travel)["n_steps"]
     for hz in FORCE_BANDS_HZ:
-        gap = force_band_gap(hz, values, discretisation, params, travel)
+        gap = force_band_gap(hz, speed_kmh, n_steps, travel)
         assert (gap is None) == (hz in have), (hz, gap)
 
 

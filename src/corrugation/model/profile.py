@@ -44,6 +44,7 @@ __all__ = [
     "SPECTRA",
     "ProfileParameters",
     "background",
+    "file_digest",
     "background_at",
     "background_values",
     "corrugation_dip",
@@ -255,6 +256,26 @@ def _grid(length_m: float) -> int:
 def _file_key(path: str) -> tuple[str, int, int]:
     stat = os.stat(path)
     return str(Path(path).resolve()), stat.st_mtime_ns, stat.st_size
+
+
+def file_digest(path: str) -> str:
+    """sha256 (hex) of a regular file's content, "" for a path that is none (a missing
+    file, a pipe, a device: the checks refuse it, naming the file; a pipe is never
+    read). Read once per file version (path, mtime, size)."""
+    try:
+        mode = os.stat(path).st_mode
+    except OSError:
+        return ""
+    return _digest_of(_file_key(path)) if stat.S_ISREG(mode) else ""
+
+
+@functools.lru_cache(maxsize=64)
+def _digest_of(key: tuple[str, int, int]) -> str:
+    digest = hashlib.sha256()
+    with open(key[0], "rb") as file:
+        while chunk := file.read(READ_CHUNK_BYTES):
+            digest.update(chunk)
+    return digest.hexdigest()
 
 
 class _FileFault(ValueError):

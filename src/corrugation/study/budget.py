@@ -207,18 +207,16 @@ def refinement_run_count(raw: dict) -> int:
     return (searches * evaluations + 1 + searches) * len(section["targets"])
 
 
-def force_band_gap(
-    nominal_hz: float, values: dict, discretisation: str, params: ModelParameters, travel: float
-) -> str | None:
-    """Why a run at `values` has no level of the force band `nominal_hz` (NaN, as
+def force_band_gap(nominal_hz: float, speed_kmh: float, n_steps: int, travel: float) -> str | None:
+    """Why a run at `speed_kmh` of `n_steps` over `travel` m (`run_cost`'s) has no level of
+    the force band `nominal_hz` (NaN, as
     `roughness.force_band_levels` leaves it out), or None if it has one: the settled
     record's periodogram (bins every `1 / (n Δt)` Hz over its `n` samples after the
     settling distance) holds no bin in `[f_c / E, f_c E)`, or the band's upper edge
     lies above the Nyquist frequency `1 / (2 Δt)`."""
     centre = force_band_centre_hz(nominal_hz)
     low, high = centre / BAND_EDGE_FACTOR, centre * BAND_EDGE_FACTOR
-    speed = values["speed_kmh"] / KMH_PER_MS
-    n_steps = run_cost(values, discretisation, params, travel)["n_steps"]
+    speed = speed_kmh / KMH_PER_MS
     dt = travel / speed / n_steps
     edges = f"the {low:.3g}-{high:.3g} Hz band"
     if high > 0.5 / dt:
@@ -256,8 +254,9 @@ def check_force_bands(raw: dict, box_points: list) -> None:
         for point, _, corner_params in points:
             inputs, _ = split_row(point)
             travel = run_path_m(corner_params)[1]
+            n_steps = run_cost(inputs, discretisation, corner_params, travel)["n_steps"]
             for name, hz in bands.items():
-                gap = force_band_gap(hz, inputs, discretisation, corner_params, travel)
+                gap = force_band_gap(hz, inputs["speed_kmh"], n_steps, travel)
                 if gap is not None:
                     at = ", ".join(f"{k} = {v:g}" for k, v in inputs.items())
                     raise ConfigError(

@@ -8,16 +8,14 @@ keys, so that the same study gives the same bytes on every machine.
 
 from __future__ import annotations
 
-import functools
 import hashlib
 import json
-import os
 from collections.abc import Mapping
-from stat import S_ISREG
 from typing import TYPE_CHECKING
 
 import numpy as np
 
+from corrugation.model.profile import file_digest
 from corrugation.roughness import force_band_outputs
 from corrugation.scenario import ModelParameters
 from corrugation.simulation import MODEL_VERSION
@@ -34,7 +32,6 @@ __all__ = [
     "canonical",
     "canonical_json",
     "design_settings",
-    "file_sha256",
     "made_from",
     "profile_files",
     "run_id",
@@ -156,7 +153,7 @@ def design_settings(raw: Mapping) -> dict:
         settings["calibration"] = design_part(raw["calibration"])
     files = profile_files(raw)
     if files:  # a measured profile is its content too (as in each run's id)
-        settings["profile_sha256"] = {path: file_sha256(path) for path in files}
+        settings["profile_sha256"] = {path: file_digest(path) for path in files}
     return settings
 
 
@@ -182,27 +179,6 @@ def profile_files(raw: Mapping) -> list[str]:
 
     walk(raw)
     return sorted(found)
-
-
-def file_sha256(path: str) -> str:
-    """sha256 (hex) of a regular file's content; "" for a path that is none (the config
-    checks refuse it, naming the file). Read once per content (path, mtime, size)."""
-    try:
-        stat = os.stat(path)
-    except OSError:
-        return ""
-    if not S_ISREG(stat.st_mode):
-        return ""  # a pipe or a device is never read here
-    return _sha256(os.path.realpath(path), stat.st_mtime_ns, stat.st_size)
-
-
-@functools.lru_cache(maxsize=64)
-def _sha256(path: str, mtime_ns: int, size: int) -> str:
-    digest = hashlib.sha256()
-    with open(path, "rb") as stream:
-        for block in iter(lambda: stream.read(1 << 20), b""):
-            digest.update(block)
-    return digest.hexdigest()
 
 
 # Which config parts decide each kind of table (besides the model and schema versions).
@@ -258,7 +234,7 @@ def made_from(raw: Mapping, kind: str, name: str | None = None) -> str:
         raise ValueError(f"no table kind {kind!r}")
     files = profile_files(raw)
     if files and kind in ("history", "history_spectra"):  # a measured profile's content
-        parts["profile_sha256"] = {path: file_sha256(path) for path in files}
+        parts["profile_sha256"] = {path: file_digest(path) for path in files}
     parts |= {"kind": "history" if kind == "history" else "study", "model_version":
               MODEL_VERSION, "schema_version": SCHEMA_VERSION}  # fmt: skip
     return hashlib.sha256(canonical_json(parts, unknown=repr).encode()).hexdigest()[:16]
