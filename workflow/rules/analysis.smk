@@ -110,6 +110,8 @@ rule critical_speed:
         factors=grid_factors,
         outputs=config["outputs"],
         made_from=made_from(config, "critical_speed"),
+        # the sleeper-passing test's v/a (from fixed.params, which made_from covers)
+        sleeper_spacing_m=SPEC.fixed.params.rail.sleeper_spacing_m,
     script:
         "../scripts/critical_speed.py"
 

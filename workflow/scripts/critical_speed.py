@@ -2,7 +2,6 @@
 
 from corrugation.study.critical_speed import write_critical_speed_tables
 from corrugation.study.joblog import logged_job
-from corrugation.study.load import load_study
 
 with logged_job(snakemake.log[0], "critical_speed"):  # noqa: F821 (snakemake is injected)
     write_critical_speed_tables(
@@ -12,6 +11,5 @@ with logged_job(snakemake.log[0], "critical_speed"):  # noqa: F821 (snakemake is
         factors=list(snakemake.params.factors),  # noqa: F821
         outputs=list(snakemake.params.outputs),  # noqa: F821
         made_from=snakemake.params.made_from,  # noqa: F821
-        # the sleeper-passing test's v/a (from fixed.params, which made_from covers)
-        sleeper_spacing_m=load_study(snakemake.config).fixed.params.rail.sleeper_spacing_m,  # noqa: F821
+        sleeper_spacing_m=snakemake.params.sleeper_spacing_m,  # noqa: F821
     )

@@ -121,18 +121,22 @@ def gather(
         table = spectra_table(design, spectra)
         write_parquet_atomic(table, spectra_output, "spectra", spectra_made_from)
     write_parquet_atomic(results, output, "results", made_from)
-    counts = {
-        "rows": len(results),
-        "runs": len(runs),
-        "reused": int(runs["cached"].sum()),
-        "failed": int((runs["status"] == "failed").sum()),
-    }
-    counts["computed"] = counts["runs"] - counts["reused"] - counts["failed"]
+    counts = {"rows": len(results)} | _run_counts(runs)
     _log(log, f"gathered {counts['rows']} rows: {counts['runs']} distinct runs, "
               f"{counts['computed']} computed, {counts['reused']} reused from the cache, "
               f"{counts['failed']} failed")  # fmt: skip
     for row in runs.loc[runs["status"] == "failed"].itertuples():
         _log(log, f"failed: {row.run_id}: {row.error}")
+    return counts
+
+
+def _run_counts(runs: pd.DataFrame) -> dict:
+    """Distinct `runs`: how many, reused from the cache (cached and ok: a run that failed
+    in an earlier round stays failed, not reused), failed, and computed (the rest)."""
+    failed = runs["status"] == "failed"
+    counts = {"runs": len(runs), "reused": int((runs["cached"] & ~failed).sum())}
+    counts["failed"] = int(failed.sum())
+    counts["computed"] = counts["runs"] - counts["reused"] - counts["failed"]
     return counts
 
 
@@ -192,15 +196,8 @@ def final_results(
     spectra = _with_final_sobol(study_spectra, last_spectra)
     write_parquet_atomic(spectra, spectra_output, "spectra", spectra_made_from)
     runs = results.drop_duplicates("run_id")
-    counts = {
-        "rows": len(results),
-        "runs": len(runs),
-        "sobol_runs": len(sobol),
-        "round": len(rounds) - 1,
-        "reused": int((runs["cached"] & (runs["status"] == "ok")).sum()),
-        "failed": int((runs["status"] == "failed").sum()),
-    }
-    counts["computed"] = counts["runs"] - counts["reused"] - counts["failed"]
+    counts = {"rows": len(results), "sobol_runs": len(sobol), "round": len(rounds) - 1}
+    counts |= _run_counts(runs)
     _log(log, f"gathered {counts['rows']} rows, the Sobol' rows ({counts['sobol_runs']}) of "
               f"round {counts['round']}: {counts['runs']} distinct runs, {counts['computed']} "
               f"computed, {counts['reused']} reused from the cache, "
